@@ -1,0 +1,112 @@
+// jamfarm bench: the engine's figure of merit, particle-steps per second on the
+// reference scene (16 x 16 x 8, the paper's parameters), one thread.
+#include <chrono>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "engine/engine.hpp"
+#include "engine/gap_profile.hpp"
+#include "engine/preparation.hpp"
+#include "engine/scene_io.hpp"
+
+namespace jamfarm::app {
+
+namespace {
+struct BenchArgs {
+  double phi = 0.60, sigma = 2e-3, mu = 0.1, skin = 0.4;
+  long steps = 20000;
+  unsigned long seed = 1;
+  std::string scene_file, save_scene;
+  bool json = false, lammps_plate_mass = false, profile = false;
+};
+
+void run_bench(const BenchArgs& a) {
+  ModelParams model = paper_model(a.mu);
+  if (a.lammps_plate_mass) model.top_plate_mass = ModelParams::TopPlateMass::grain;
+  Scene scene;
+  double prep_seconds = 0;
+  if (!a.scene_file.empty()) {
+    scene = read_scene_file(a.scene_file, model);
+    scene.model.mu = a.mu;
+    scene.model.top_plate_mass = model.top_plate_mass;
+  } else {
+    Box box;  // the reference scene
+    const auto t0 = std::chrono::steady_clock::now();
+    scene = prepare_packing(box, grains_for_phi(box, a.phi), model, {}, a.seed).scene;
+    prep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  if (!a.save_scene.empty()) write_scene_json(scene, a.save_scene);
+  EngineOptions opt;
+  opt.skin = a.skin;
+  Engine e(scene, opt);
+  e.set_applied_stress({a.sigma, 0});
+  const PhaseTimers before = e.timers();
+  const auto t0 = std::chrono::steady_clock::now();
+  e.run(a.steps);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const PhaseTimers& t = e.timers();
+  const auto particles = static_cast<double>(scene.particle_count());
+  const double rate = particles * static_cast<double>(a.steps) / seconds;
+  const Observables o = e.observables();
+  if (a.json) {
+    nlohmann::json j{{"particles", scene.particle_count()},
+                     {"grains", scene.grains.size()},
+                     {"steps", a.steps},
+                     {"seconds", seconds},
+                     {"particle_steps_per_s", rate},
+                     {"skin", a.skin},
+                     {"rebuilds", t.rebuilds - before.rebuilds},
+                     {"neighbor_s", t.neighbor - before.neighbor},
+                     {"forces_s", t.forces - before.forces},
+                     {"integrate_s", t.integrate - before.integrate},
+                     {"preparation_s", prep_seconds},
+                     {"plate_velocity", o.plate_velocity.x()},
+                     {"plate_displacement", o.plate_displacement.x()},
+                     {"sim_time", o.time}};
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << "particles " << scene.particle_count() << " (" << scene.grains.size() << " grains + "
+            << scene.bottom.size() + scene.top.size() << " plate grains), " << a.steps << " steps, skin " << a.skin
+            << " D\n"
+            << "particle-steps/s " << rate << " (one thread, " << seconds << " s)\n"
+            << "  neighbour " << t.neighbor - before.neighbor << " s (" << t.rebuilds - before.rebuilds
+            << " rebuilds), forces " << t.forces - before.forces << " s, integration "
+            << t.integrate - before.integrate << " s\n"
+            << "  " << static_cast<double>(e.neighbor_pairs()) / static_cast<double>(scene.grains.size())
+            << " listed pairs and " << static_cast<double>(o.contacts) / static_cast<double>(scene.grains.size())
+            << " contacts per grain at the end\n"
+            << "  plate velocity " << o.plate_velocity.x() << " D/tau, displacement " << o.plate_displacement.x()
+            << " D at t = " << o.time << " tau\n";
+  if (a.profile) {
+    const GapProfile p = gap_profile(e, 8);
+    std::cout << "velocity profile across the gap (wall slip " << p.wall_slip() << "):\n"
+              << "  z/D     phi     v_x (D/tau)\n";
+    std::cout << "  top plate        " << p.top_velocity_x << "\n";
+    for (int s = static_cast<int>(p.z.size()) - 1; s >= 0; --s)
+      std::cout << "  " << p.z[s] << "  " << p.packing[s] << "  " << p.velocity_x[s] << "\n";
+    std::cout << "  bottom plate     " << p.bottom_velocity_x << "\n";
+  }
+}
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  auto* c = app.add_subcommand("bench", "Particle-steps per second of the engine on the reference scene");
+  c->add_option("--phi", a->phi, "nominal volume fraction of the prepared packing")->capture_default_str();
+  c->add_option("--sigma", a->sigma, "applied shear stress, kn/D")->capture_default_str();
+  c->add_option("--mu", a->mu, "friction coefficient")->capture_default_str();
+  c->add_option("--steps", a->steps, "timed steps")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--seed", a->seed, "preparation seed")->capture_default_str();
+  c->add_option("--skin", a->skin, "neighbour skin, D")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--scene", a->scene_file, "start from this scene (jamfarm JSON or LAMMPS data file)");
+  c->add_option("--save-scene", a->save_scene, "write the starting packing here (JSON)");
+  c->add_flag("--lammps-plate-mass", a->lammps_plate_mass,
+              "top-plate contacts use m_eff = M/2, as the LAMMPS harness does");
+  c->add_flag("--json", a->json, "print one JSON object");
+  c->add_flag("--profile", a->profile, "also print the density and velocity profiles across the gap");
+  c->callback([a] { run_bench(*a); });
+}
+
+}  // namespace jamfarm::app

@@ -1,0 +1,13 @@
+jamfarm_library(jamfarm_engine
+  cell_list.cpp
+  checkpoint.cpp
+  engine.cpp
+  gap_profile.cpp
+  model.cpp
+  neighbor_list.cpp
+  plates.cpp
+  preparation.cpp
+  scene.cpp
+  scene_io.cpp
+)
+target_link_libraries(jamfarm_engine PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

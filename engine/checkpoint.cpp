@@ -1,0 +1,125 @@
+// Exact binary checkpoints of an Engine: every array bit for bit, so that a run
+// resumed from one continues exactly as the uninterrupted run would.
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "engine/engine.hpp"
+
+namespace jamfarm {
+
+namespace {
+constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '1'};
+
+class Writer {
+ public:
+  explicit Writer(std::ostream& o) : out_(o) {}
+  template <class T> void pod(const T& v) { out_.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T> void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
+  }
+
+ private:
+  std::ostream& out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(std::istream& i) : in_(i) {}
+  template <class T> void pod(T& v) {
+    in_.read(reinterpret_cast<char*>(&v), sizeof(T));
+    if (!in_) throw std::runtime_error("checkpoint: truncated");
+  }
+  template <class T> void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    if (n > (1ull << 32)) throw std::runtime_error("checkpoint: corrupt array length");
+    v.resize(n);
+    in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+    if (!in_) throw std::runtime_error("checkpoint: truncated");
+  }
+
+ private:
+  std::istream& in_;
+};
+}  // namespace
+
+// One list of the members, used by both directions, so save and load cannot drift apart.
+#define JAMFARM_CHECKPOINT_FIELDS(io, self)                                                                      \
+  io.pod(self.box_);                                                                                          \
+  io.pod(self.model_);                                                                                          \
+  io.pod(self.options_);                                                                                        \
+  io.pod(self.n_);                                                                                              \
+  io.pod(self.nb_);                                                                                             \
+  io.pod(self.nt_);                                                                                             \
+  io.pod(self.first_top_);                                                                                      \
+  io.vec(self.x_);                                                                                              \
+  io.vec(self.v_);                                                                                              \
+  io.vec(self.omega_);                                                                                          \
+  io.vec(self.f_);                                                                                              \
+  io.vec(self.torque_);                                                                                         \
+  io.vec(self.radius_);                                                                                         \
+  io.vec(self.inv_contact_mass_);                                                                               \
+  io.vec(self.mass_);                                                                                           \
+  io.vec(self.inv_mass_);                                                                                       \
+  io.vec(self.inv_inertia_);                                                                                    \
+  io.vec(self.id_);                                                                                            \
+  io.vec(self.slot_);                                                                                          \
+  io.vec(self.identity_);                                                                                      \
+  io.vec(self.bottom_ref_);                                                                                     \
+  io.vec(self.top_ref_);                                                                                        \
+  io.vec(self.top_grain_mass_);                                                                                 \
+  io.vec(self.bottom_mass_);                                                                                    \
+  io.pod(self.plate_mass_);                                                                                     \
+  io.pod(self.plate_x_);                                                                                        \
+  io.pod(self.plate_v_);                                                                                        \
+  io.pod(self.plate_force_);                                                                                    \
+  io.pod(self.top_frozen_);                                                                                     \
+  io.pod(self.sigma_);                                                                                          \
+  io.pod(self.damping_);                                                                                        \
+  io.pod(self.backstop_low_);                                                                                   \
+  io.pod(self.backstop_high_);                                                                                  \
+  io.vec(self.x_at_build_);                                                                                     \
+  io.pod(self.plate_x_at_build_);                                                                               \
+  io.pod(self.contact_range_at_build_);                                                                         \
+  io.pod(self.contact_range_);                                                                                  \
+  io.pod(self.rebuild_requested_);                                                                              \
+  io.pod(self.max_overlap_);                                                                                    \
+  io.pod(self.worst_pair_);                                                                                     \
+  io.pod(self.time_);                                                                                           \
+  io.pod(self.step_);
+
+void Engine::save_checkpoint(std::ostream& out) const {
+  out.write(kMagic, sizeof kMagic);
+  Writer w(out);
+  JAMFARM_CHECKPOINT_FIELDS(w, (*this))
+  w.vec(neighbors_.raw_start());
+  w.vec(neighbors_.raw_partner());
+  w.vec(neighbors_.tangential());
+  w.vec(neighbors_.state());
+  if (!out) throw std::runtime_error("checkpoint: write failed");
+}
+
+Engine Engine::load_checkpoint(std::istream& in) {
+  char magic[8];
+  in.read(magic, sizeof magic);
+  if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error("checkpoint: not a jamfarm engine checkpoint");
+  Engine e;
+  Reader r(in);
+  JAMFARM_CHECKPOINT_FIELDS(r, e)
+  std::vector<std::uint32_t> start, partner;
+  std::vector<Vec3> u_t;
+  std::vector<std::uint8_t> state;
+  r.vec(start);
+  r.vec(partner);
+  r.vec(u_t);
+  r.vec(state);
+  e.neighbors_.restore(std::move(start), std::move(partner), std::move(u_t), std::move(state));
+  return e;
+}
+
+#undef JAMFARM_CHECKPOINT_FIELDS
+
+}  // namespace jamfarm

@@ -1,0 +1,452 @@
+#include "engine/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "engine/contact_law.hpp"
+
+namespace jamfarm {
+
+Engine::Engine(const Scene& s, const EngineOptions& options) : box_(s.box), model_(s.model), options_(options) {
+  validate(s);
+  if (!(options.skin > 0)) throw std::invalid_argument("engine: skin must be > 0");
+  n_ = s.grains.size();
+  nb_ = s.bottom.size();
+  nt_ = s.top.size();
+  first_top_ = n_ + nb_;
+  const std::size_t np = n_ + nb_ + nt_;
+  x_.resize(np);
+  v_.assign(np, Vec3::Zero());
+  omega_.assign(np, Vec3::Zero());
+  f_.assign(np, Vec3::Zero());
+  torque_.assign(np, Vec3::Zero());
+  radius_.resize(np);
+  inv_contact_mass_.assign(np, 0.0);
+  mass_ = s.grains.mass;
+  inv_mass_.resize(n_);
+  inv_inertia_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) {
+    x_[i] = s.grains.x[i];
+    v_[i] = s.grains.v[i];
+    omega_[i] = s.grains.omega[i];
+    radius_[i] = 0.5 * s.grains.diameter[i];
+    inv_mass_[i] = 1.0 / mass_[i];
+    inv_contact_mass_[i] = inv_mass_[i];
+    inv_inertia_[i] = 1.0 / (0.1 * mass_[i] * s.grains.diameter[i] * s.grains.diameter[i]);
+  }
+  bottom_ref_ = s.bottom.x;
+  for (std::size_t k = 0; k < nb_; ++k) {
+    x_[n_ + k] = s.bottom.x[k];
+    radius_[n_ + k] = 0.5 * s.bottom.diameter[k];
+  }
+  top_ref_ = s.top.x;
+  top_grain_mass_ = s.top.mass;
+  plate_mass_ = s.top.total_mass();
+  plate_x_ = s.top.displacement;
+  plate_v_ = s.top.velocity;
+  for (std::size_t k = 0; k < nt_; ++k) {
+    x_[first_top_ + k] = s.top.x[k] + Vec3(plate_x_.x(), plate_x_.y(), 0);
+    v_[first_top_ + k] = Vec3(plate_v_.x(), plate_v_.y(), 0);
+    radius_[first_top_ + k] = 0.5 * s.top.diameter[k];
+  }
+  update_plate_masses();
+  if (s.has_plates()) {
+    double zlo = s.bottom.x[0].z(), zhi = s.top.x[0].z(), rmax = 0;
+    for (const auto& p : s.bottom.x) zlo = std::min(zlo, p.z());
+    for (const auto& p : s.top.x) zhi = std::max(zhi, p.z());
+    for (std::size_t i = 0; i < n_; ++i) rmax = std::max(rmax, radius_[i]);
+    // Touching the plane needs the centre to pass the plate grains' centres.
+    backstop_low_ = zlo - std::max(rmax, 0.5);
+    backstop_high_ = zhi + std::max(rmax, 0.5);
+  }
+  update_contact_range();
+  time_ = s.time;
+  step_ = s.step;
+  bottom_mass_ = s.bottom.mass;
+  identity_.resize(n_);
+  for (std::size_t i = 0; i < n_; ++i) identity_[i] = static_cast<std::uint32_t>(i);
+  id_ = slot_ = identity_;
+  std::vector<PairRecord> contacts;
+  for (const auto& h : s.history) contacts.push_back({h.i, h.j, h.u_t, NeighborList::kTouching});
+  sort_pairs(contacts);
+  rebuild_neighbors(&contacts);
+  compute_forces(/*advance_history=*/false);
+}
+
+void Engine::update_plate_masses() {
+  for (std::size_t k = 0; k < nb_; ++k) inv_contact_mass_[n_ + k] = 0.0;  // fixed: m_eff = M
+  for (std::size_t k = 0; k < nt_; ++k) {
+    double inv = 0.0;
+    if (!top_frozen_)
+      inv = model_.top_plate_mass == ModelParams::TopPlateMass::plate ? 1.0 / plate_mass_ : 1.0 / top_grain_mass_[k];
+    inv_contact_mass_[first_top_ + k] = inv;
+  }
+}
+
+void Engine::set_applied_stress(const Vec2& sigma) { sigma_ = sigma; }
+
+void Engine::set_mu(double mu) {
+  if (!(mu >= 0)) throw std::invalid_argument("engine: mu must be >= 0");
+  if (mu > 0 && !(model_.kt > 0)) throw std::invalid_argument("engine: mu > 0 needs kt > 0");
+  if ((mu > 0) != (model_.mu > 0)) {
+    // Friction switched on or off: tangential springs start from zero, and the
+    // torques of the last (frictionless or frictional) evaluation no longer apply.
+    std::fill(neighbors_.tangential().begin(), neighbors_.tangential().end(), Vec3::Zero());
+    std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
+  }
+  model_.mu = mu;
+}
+
+void Engine::set_top_plate_frozen(bool frozen) {
+  top_frozen_ = frozen;
+  if (frozen) plate_v_.setZero();
+  update_plate_masses();
+}
+
+void Engine::set_grain_diameter(double d) {
+  if (!(d > 0)) throw std::invalid_argument("engine: grain diameter must be > 0");
+  for (std::size_t i = 0; i < n_; ++i) {
+    radius_[i] = 0.5 * d;
+    inv_inertia_[i] = 1.0 / (0.1 * mass_[i] * d * d);
+  }
+  update_contact_range();
+}
+
+void Engine::update_contact_range() {
+  // Largest R_i + R_j of a pair that can touch: a grain with any particle.
+  const double grain_max = *std::max_element(radius_.begin(), radius_.begin() + static_cast<std::ptrdiff_t>(n_));
+  const double any_max = *std::max_element(radius_.begin(), radius_.end());
+  contact_range_ = grain_max + any_max;
+}
+
+void Engine::fail(EngineError::Kind k, const std::string& what) const {
+  std::ostringstream os;
+  os << what << " at step " << step_ << " (t = " << time_ << " tau)";
+  throw EngineError(k, step_, time_, os.str());
+}
+
+void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) {
+  ScopedTimer timer(timers_.neighbor);
+  for (std::size_t i = 0; i < n_; ++i) x_[i] = box_.wrap(x_[i]);
+  for (std::size_t k = first_top_; k < x_.size(); ++k) x_[k] = box_.wrap(x_[k]);
+  std::vector<PairRecord> contacts = initial_contacts ? *initial_contacts : neighbors_.touching(identity_);
+  const double cutoff = contact_range_ + options_.skin;
+  if (options_.sort_every > 0 && timers_.rebuilds % options_.sort_every == 0) {
+    const std::vector<std::uint32_t> order = spatial_order(sort_cells_, box_, x_, n_, cutoff);
+    std::vector<std::uint32_t> new_slot(n_);
+    for (std::size_t k = 0; k < n_; ++k) new_slot[order[k]] = static_cast<std::uint32_t>(k);
+    for (auto& c : contacts) {
+      c.i = new_slot[c.i];
+      if (c.j < n_) c.j = new_slot[c.j];
+    }
+    sort_pairs(contacts);
+    reorder_grains(order);
+  }
+  neighbors_.build(box_, x_, n_, cutoff, contacts);
+  x_at_build_.assign(x_.begin(), x_.begin() + static_cast<std::ptrdiff_t>(n_));
+  plate_x_at_build_ = plate_x_;
+  contact_range_at_build_ = contact_range_;
+  rebuild_requested_ = false;
+  ++timers_.rebuilds;
+}
+
+void Engine::reorder_grains(const std::vector<std::uint32_t>& order) {
+  auto permute = [&](auto& a) {
+    auto copy = a;
+    for (std::size_t k = 0; k < n_; ++k) a[k] = copy[order[k]];
+  };
+  permute(x_);
+  permute(v_);
+  permute(omega_);
+  permute(f_);
+  permute(torque_);
+  permute(radius_);
+  permute(inv_contact_mass_);
+  permute(mass_);
+  permute(inv_mass_);
+  permute(inv_inertia_);
+  permute(id_);
+  for (std::size_t k = 0; k < n_; ++k) slot_[id_[k]] = static_cast<std::uint32_t>(k);
+}
+
+template <bool Friction>
+void Engine::pair_forces(const ModelParams& model_in) {
+  const ModelParams model = model_in;  // a local copy: the force stores cannot alias it
+  std::array<Vec3, 27> shift;
+  for (int c = 0; c < 27; ++c) shift[c] = image_shift(box_, c);
+  // Local pointers: the byte-sized state writes may alias anything, and would
+  // otherwise force every array's address to be reloaded after each of them.
+  const Vec3* const x = x_.data();
+  const Vec3* const v = v_.data();
+  const Vec3* const omega = omega_.data();
+  const double* const radius = radius_.data();
+  const double* const inv_m = inv_contact_mass_.data();
+  Vec3* const f = f_.data();
+  Vec3* const torque = torque_.data();
+  Vec3* const u_t = neighbors_.tangential().data();
+  std::uint8_t* const state = neighbors_.state().data();
+  const std::uint32_t* const start = neighbors_.raw_start().data();
+  const std::uint32_t* const partner = neighbors_.raw_partner().data();
+  const std::size_t n = n_;
+  touching_.resize(neighbors_.longest_list());
+  std::uint32_t* const touching = touching_.data();
+  double max_overlap = 0;
+  std::uint32_t worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 xi = x[i];
+    const double ri = radius[i];
+    // Pass 1, lean: which listed pairs touch (most do not).
+    std::uint32_t nt = 0;
+    const std::uint32_t end = start[i + 1];
+    for (std::uint32_t k = start[i]; k < end; ++k) {
+      const std::uint32_t j = partner[k] & NeighborList::kIndexMask;
+      const Vec3 d = xi - x[j] + shift[partner[k] >> NeighborList::kImageShift];
+      const double rsum = ri + radius[j];
+      const bool touches = d.squaredNorm() < rsum * rsum;
+      touching[nt] = k;
+      nt += touches;  // no branch: a quarter of the listed pairs touch, unpredictably
+      if (!touches && state[k]) {  // the contact opened: erase its history
+        state[k] = 0;
+        if constexpr (Friction) u_t[k].setZero();
+      }
+    }
+    // Pass 2: the contact law on the touching pairs (scalar accumulation, see ContactForce).
+    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+    for (std::uint32_t c = 0; c < nt; ++c) {
+      const std::uint32_t k = touching[c];
+      const std::uint32_t j = partner[k] & NeighborList::kIndexMask;
+      const Vec3 d = xi - x[j] + shift[partner[k] >> NeighborList::kImageShift];
+      const double rj = radius[j];
+      const PairKinematics kin{d, v[i] - v[j], omega[i], omega[j], ri, rj, 1.0 / (inv_m[i] + inv_m[j])};
+      const ContactForce cf = contact_force<Friction>(kin, model, u_t[k]);
+      state[k] = static_cast<std::uint8_t>(NeighborList::kTouching | (cf.sliding ? NeighborList::kSliding : 0));
+      fx += cf.f[0];
+      fy += cf.f[1];
+      fz += cf.f[2];
+      Vec3& fj = f[j];
+      fj.x() -= cf.f[0];
+      fj.y() -= cf.f[1];
+      fj.z() -= cf.f[2];
+      if constexpr (Friction) {
+        tx -= ri * cf.n_cross_ft[0];
+        ty -= ri * cf.n_cross_ft[1];
+        tz -= ri * cf.n_cross_ft[2];
+        Vec3& tj = torque[j];
+        tj.x() -= rj * cf.n_cross_ft[0];
+        tj.y() -= rj * cf.n_cross_ft[1];
+        tj.z() -= rj * cf.n_cross_ft[2];
+      }
+      if (cf.overlap > max_overlap) {
+        max_overlap = cf.overlap;
+        worst = k;
+      }
+    }
+    f[i].x() += fx;
+    f[i].y() += fy;
+    f[i].z() += fz;
+    if constexpr (Friction) {
+      torque[i].x() += tx;
+      torque[i].y() += ty;
+      torque[i].z() += tz;
+    }
+  }
+  max_overlap_ = max_overlap;
+  worst_pair_ = worst;
+}
+
+void Engine::wall_forces() {
+  if (nt_ == 0) return;
+  const double kn = model_.kn, gn = model_.gamma_n;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double z = x_[i].z(), r = radius_[i];
+    if (z - r < backstop_low_) {
+      if (z < backstop_low_) fail(EngineError::Kind::escaped, "grain " + std::to_string(id_[i]) + " passed through the bottom plate");
+      f_[i].z() += kn * (backstop_low_ - (z - r)) - gn * mass_[i] * v_[i].z();
+    } else if (z + r > backstop_high_) {
+      if (z > backstop_high_) fail(EngineError::Kind::escaped, "grain " + std::to_string(id_[i]) + " passed through the top plate");
+      f_[i].z() += -kn * (z + r - backstop_high_) - gn * mass_[i] * v_[i].z();
+    }
+  }
+}
+
+void Engine::compute_forces(bool advance_history) {
+  ScopedTimer timer(timers_.forces);
+  std::fill(f_.begin(), f_.end(), Vec3::Zero());
+  if (model_.mu > 0) {
+    std::fill(torque_.begin(), torque_.end(), Vec3::Zero());
+    if (advance_history) {
+      pair_forces<true>(model_);
+    } else {
+      // A set-up evaluation (new engine) computes the forces of the stored
+      // springs without touching them.
+      const std::vector<Vec3> stored = neighbors_.tangential();
+      ModelParams frozen = model_;
+      frozen.dt = 0;
+      pair_forces<true>(frozen);
+      neighbors_.tangential() = stored;
+    }
+  } else {
+    pair_forces<false>(model_);
+  }
+  if (damping_ > 0)
+    for (std::size_t i = 0; i < n_; ++i) f_[i] -= damping_ * mass_[i] * v_[i];
+  wall_forces();
+  plate_force_.setZero();
+  for (std::size_t k = first_top_; k < x_.size(); ++k) plate_force_ += f_[k];
+  if (max_overlap_ > options_.max_overlap) {
+    std::ostringstream os;
+    std::size_t owner = 0;
+    while (neighbors_.end(owner) <= worst_pair_) ++owner;
+    const std::uint32_t other = neighbors_.partner(worst_pair_);
+    os << "overlap " << max_overlap_ << " D between grain " << id_[owner] << " and "
+       << (other < n_ ? "grain " + std::to_string(id_[other]) : "plate grain " + std::to_string(other - n_))
+       << " exceeds " << options_.max_overlap
+       << " D (the stiffness cannot hold this stress: lower sigma or phi, or raise kn)";
+    fail(EngineError::Kind::overlap, os.str());
+  }
+}
+
+void Engine::step() {
+  const double dt = model_.dt, half = 0.5 * dt;
+  const bool friction = model_.mu > 0;
+  double max_disp2 = 0;
+  {
+    ScopedTimer timer(timers_.integrate);
+    // First half: kick to t + dt/2, drift to t + dt.
+    for (std::size_t i = 0; i < n_; ++i) {
+      v_[i] += (half * inv_mass_[i]) * f_[i];
+      x_[i] += dt * v_[i];
+      max_disp2 = std::max(max_disp2, (x_[i] - x_at_build_[i]).squaredNorm());
+    }
+    if (friction)
+      for (std::size_t i = 0; i < n_; ++i) omega_[i] += (half * inv_inertia_[i]) * torque_[i];
+    if (nt_ > 0 && !top_frozen_) {
+      const Vec2 drive = sigma_ * (model_.kn * box_.area());
+      plate_v_ += (half / plate_mass_) * (plate_force_.head<2>() + drive);
+      plate_x_ += dt * plate_v_;
+      const Vec3 dx(dt * plate_v_.x(), dt * plate_v_.y(), 0), vp(plate_v_.x(), plate_v_.y(), 0);
+      for (std::size_t k = first_top_; k < x_.size(); ++k) {
+        x_[k] += dx;
+        v_[k] = vp;
+      }
+    }
+  }
+  const double plate_disp = (plate_x_ - plate_x_at_build_).norm();
+  const double moved = std::max(std::sqrt(max_disp2), plate_disp);
+  // Two particles approach by at most twice the largest displacement; inflation
+  // eats into the skin too.
+  if (rebuild_requested_ || 2.0 * moved + (contact_range_ - contact_range_at_build_) > options_.skin)
+    rebuild_neighbors();
+  compute_forces(/*advance_history=*/true);
+  double max_v2 = 0;
+  {
+    ScopedTimer timer(timers_.integrate);
+    // Second half: kick to t + dt with the new forces.
+    for (std::size_t i = 0; i < n_; ++i) {
+      v_[i] += (half * inv_mass_[i]) * f_[i];
+      max_v2 = std::max(max_v2, v_[i].squaredNorm());
+    }
+    if (friction)
+      for (std::size_t i = 0; i < n_; ++i) omega_[i] += (half * inv_inertia_[i]) * torque_[i];
+    if (nt_ > 0 && !top_frozen_) {
+      const Vec2 drive = sigma_ * (model_.kn * box_.area());
+      plate_v_ += (half / plate_mass_) * (plate_force_.head<2>() + drive);
+      const Vec3 vp(plate_v_.x(), plate_v_.y(), 0);
+      for (std::size_t k = first_top_; k < x_.size(); ++k) v_[k] = vp;
+    }
+  }
+  ++step_;
+  time_ += dt;
+  ++timers_.steps;
+  const double vmax = options_.max_step_displacement / dt;
+  if (!(max_v2 <= vmax * vmax)) {  // also catches NaN
+    std::size_t worst = 0;
+    for (std::size_t i = 0; i < n_; ++i)
+      if (!(v_[i].squaredNorm() <= vmax * vmax)) { worst = i; break; }
+    std::ostringstream os;
+    const Vec3& w = v_[worst];
+    if (!std::isfinite(w.squaredNorm())) {
+      os << "grain " << id_[worst] << " has a non-finite velocity (" << w.transpose() << ")";
+      fail(EngineError::Kind::not_finite, os.str());
+    }
+    os << "grain " << id_[worst] << " moves at " << w.norm() << " D/tau, " << w.norm() * dt
+       << " D per step (limit " << options_.max_step_displacement << "): dt no longer resolves its collisions";
+    fail(EngineError::Kind::too_fast, os.str());
+  }
+  if (!std::isfinite(plate_v_.squaredNorm()) || !std::isfinite(plate_force_.squaredNorm()))
+    fail(EngineError::Kind::not_finite, "the top plate has a non-finite velocity or force");
+  if (plate_v_.norm() > vmax) {
+    std::ostringstream os;
+    os << "the top plate moves at " << plate_v_.norm() << " D/tau (" << plate_v_.norm() * dt
+       << " D per step, limit " << options_.max_step_displacement
+       << "): it has decoupled from the packing and runs away";
+    fail(EngineError::Kind::plate_runaway, os.str());
+  }
+}
+
+void Engine::run(std::int64_t steps) {
+  for (std::int64_t s = 0; s < steps; ++s) step();
+}
+
+double Engine::kinetic_energy() const {
+  double k = 0;
+  for (std::size_t i = 0; i < n_; ++i) k += 0.5 * mass_[i] * v_[i].squaredNorm();
+  return k;
+}
+
+Observables Engine::observables() const {
+  Observables o;
+  o.time = time_;
+  o.step = step_;
+  o.plate_displacement = plate_x_;
+  o.plate_velocity = plate_v_;
+  for (std::size_t i = 0; i < n_; ++i) {
+    o.kinetic_translational += 0.5 * mass_[i] * v_[i].squaredNorm();
+    o.kinetic_rotational += 0.5 / inv_inertia_[i] * omega_[i].squaredNorm();
+  }
+  std::array<Vec3, 27> shift;
+  for (int c = 0; c < 27; ++c) shift[c] = image_shift(box_, c);
+  const auto& state = neighbors_.state();
+  const auto& u_t = neighbors_.tangential();
+  std::size_t grain_grain = 0, grain_plate = 0, sliding = 0;
+  for (std::size_t i = 0; i < n_; ++i)
+    for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
+      if (!(state[k] & NeighborList::kTouching)) continue;
+      const std::uint32_t j = neighbors_.partner(k);
+      const double delta = radius_[i] + radius_[j] - (x_[i] - x_[j] + shift[neighbors_.image(k)]).norm();
+      o.elastic_normal += 0.5 * model_.kn * delta * delta;
+      o.elastic_tangential += 0.5 * model_.kt * u_t[k].squaredNorm();
+      (j < n_ ? grain_grain : grain_plate) += 1;
+      if (state[k] & NeighborList::kSliding) ++sliding;
+    }
+  o.contacts = grain_grain + grain_plate;
+  o.contact_number = n_ ? static_cast<double>(2 * grain_grain + grain_plate) / static_cast<double>(n_) : 0.0;
+  o.sliding_fraction = o.contacts ? static_cast<double>(sliding) / static_cast<double>(o.contacts) : 0.0;
+  o.pressure = nt_ ? plate_force_.z() / (box_.area() * model_.kn) : 0.0;
+  o.max_overlap = max_overlap_;
+  return o;
+}
+
+Scene Engine::scene() const {
+  Scene s;
+  s.box = box_;
+  s.model = model_;
+  for (std::size_t id = 0; id < n_; ++id) {
+    const std::size_t i = slot_[id];
+    s.grains.add(box_.wrap(x_[i]), 2.0 * radius_[i], mass_[i]);
+    s.grains.v.back() = v_[i];
+    s.grains.omega.back() = omega_[i];
+  }
+  for (std::size_t k = 0; k < nb_; ++k) s.bottom.add(bottom_ref_[k], 2.0 * radius_[n_ + k], bottom_mass_[k]);
+  for (std::size_t k = 0; k < nt_; ++k) s.top.add(top_ref_[k], 2.0 * radius_[first_top_ + k], top_grain_mass_[k]);
+  s.top.displacement = plate_x_;
+  s.top.velocity = plate_v_;
+  for (const PairRecord& p : neighbors_.touching(id_))
+    if (p.u_t.squaredNorm() > 0) s.history.push_back({p.i, p.j, p.u_t});
+  s.time = time_;
+  s.step = step_;
+  return s;
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,134 @@
+#pragma once
+// The DEM engine: one system, advanced by velocity Verlet. It owns its particles,
+// contacts, neighbour list and timers and reads no global state, so any number of
+// engines run side by side (one per thread of the task farm).
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+#include "engine/engine_error.hpp"
+#include "engine/neighbor_list.hpp"
+#include "engine/observables.hpp"
+#include "engine/phase_timers.hpp"
+#include "engine/scene.hpp"
+
+namespace jamfarm {
+
+struct EngineOptions {
+  double skin = 0.4;  // neighbour-list skin, D (the list is rebuilt when anything has moved skin/2)
+  // Blow-up limits (EngineError):
+  double max_overlap = 0.25;           // overlap beyond this fraction of D
+  double max_step_displacement = 0.05;  // grain or plate moving more than this many D per step:
+                                        // a collision (~50 steps) then spans > 2.5 D of travel
+  // Reorder the grains in memory along the cells every this many rebuilds (0:
+  // never), so that neighbours in space are neighbours in the caches. This
+  // changes the order in which forces are summed, hence the trajectory at the
+  // level of round-off; the same options always give the same trajectory.
+  int sort_every = 1;
+};
+
+class Engine {
+ public:
+  explicit Engine(const Scene& scene, const EngineOptions& options = {});
+
+  // One velocity-Verlet step. On return positions, velocities, forces, contact
+  // history and time are all at t + dt. Throws EngineError on a blow-up.
+  void step();
+  void run(std::int64_t steps);
+
+  // --- controls -------------------------------------------------------------
+  // Applied shear stress on the top plate, in units of kn/D (x: the drive,
+  // y: a perturbation); the force is sigma * kn * lx * ly.
+  void set_applied_stress(const Vec2& sigma);
+  Vec2 applied_stress() const { return sigma_; }
+  // Friction coefficient; switching friction off erases the tangential history.
+  void set_mu(double mu);
+  // Viscous drag -gamma M v on every grain (preparation), gamma in 1/tau.
+  void set_viscous_damping(double gamma) { damping_ = gamma; }
+  // A frozen top plate is held in place and acts as infinitely massive.
+  void set_top_plate_frozen(bool frozen);
+  // Sets every grain's diameter (inflation); mass stays, I follows M D^2 / 10.
+  void set_grain_diameter(double d);
+
+  // --- state ------------------------------------------------------------------
+  Observables observables() const;
+  Scene scene() const;  // a snapshot: positions wrapped into the box, history included
+  const ModelParams& model() const { return model_; }
+  const Box& box() const { return box_; }
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  std::size_t grain_count() const { return n_; }
+  Vec2 plate_displacement() const { return plate_x_; }
+  Vec2 plate_velocity() const { return plate_v_; }
+  double kinetic_energy() const;  // K_t of the grains, cheap
+  const PhaseTimers& timers() const { return timers_; }
+  const EngineOptions& options() const { return options_; }
+  // Grain state by the grain's index in the scene (positions unwrapped since
+  // the last neighbour rebuild).
+  const Vec3& position(std::size_t id) const { return x_[slot_[id]]; }
+  const Vec3& velocity(std::size_t id) const { return v_[slot_[id]]; }
+  const Vec3& angular_velocity(std::size_t id) const { return omega_[slot_[id]]; }
+  const Vec3& force(std::size_t id) const { return f_[slot_[id]]; }
+  double pressure_force_z() const { return plate_force_.z(); }
+
+  void force_neighbor_rebuild() { rebuild_requested_ = true; }
+  std::size_t neighbor_pairs() const { return neighbors_.pairs(); }
+
+  // Exact binary checkpoint of everything that determines the future trajectory.
+  void save_checkpoint(std::ostream& out) const;
+  static Engine load_checkpoint(std::istream& in);
+
+ private:
+  Engine() = default;
+  void rebuild_neighbors(const std::vector<PairRecord>* initial_contacts = nullptr);
+  void reorder_grains(const std::vector<std::uint32_t>& order);
+  void compute_forces(bool advance_history);
+  template <bool Friction> void pair_forces(const ModelParams& model);
+  void wall_forces();
+  void update_plate_masses();
+  void update_contact_range();
+  [[noreturn]] void fail(EngineError::Kind k, const std::string& what) const;
+
+  Box box_;
+  ModelParams model_;
+  EngineOptions options_;
+  std::size_t n_ = 0, nb_ = 0, nt_ = 0;  // grains, bottom-plate and top-plate grains
+  std::size_t first_top_ = 0;
+
+  // All particles: grains 0..n-1, bottom plate, then top plate.
+  std::vector<Vec3> x_, v_, omega_, f_, torque_;
+  std::vector<double> radius_, inv_contact_mass_;
+  // Grains only.
+  std::vector<double> mass_, inv_mass_, inv_inertia_;
+  // Grains sit in memory in spatial order: slot -> scene index and back.
+  std::vector<std::uint32_t> id_, slot_, identity_;
+  CellList sort_cells_;
+
+  std::vector<Vec3> bottom_ref_, top_ref_;  // plate grains at zero displacement
+  std::vector<double> top_grain_mass_, bottom_mass_;
+  double plate_mass_ = 0;
+  Vec2 plate_x_ = Vec2::Zero(), plate_v_ = Vec2::Zero();
+  Vec3 plate_force_ = Vec3::Zero();  // force of the grains on the top plate
+  bool top_frozen_ = false;
+  Vec2 sigma_ = Vec2::Zero();
+  double damping_ = 0;
+  // Frictionless safety planes behind the plates (z of the plane): a grain
+  // touches one only while squeezing through a hole of its plate.
+  double backstop_low_ = 0, backstop_high_ = 0;
+
+  NeighborList neighbors_;
+  std::vector<Vec3> x_at_build_;
+  Vec2 plate_x_at_build_ = Vec2::Zero();
+  double contact_range_at_build_ = 0;
+  double contact_range_ = 0;  // largest R_i + R_j
+  bool rebuild_requested_ = true;
+  double max_overlap_ = 0;
+  std::uint32_t worst_pair_ = 0;
+  std::vector<std::uint32_t> touching_;  // scratch of pair_forces
+
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  PhaseTimers timers_;
+};
+
+}  // namespace jamfarm

@@ -1,0 +1,37 @@
+#include "engine/model.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace jamfarm {
+
+ModelParams paper_model(double mu) {
+  ModelParams m;
+  m.mu = mu;
+  return m;
+}
+
+static double damped_frequency(const ModelParams& m, double m_eff) {
+  const double w2 = m.kn / m_eff - 0.25 * m.gamma_n * m.gamma_n;
+  if (w2 <= 0) throw std::invalid_argument("model: gamma_n overdamps the contact (kn/m_eff <= gamma_n^2/4)");
+  return std::sqrt(w2);
+}
+
+double collision_time(const ModelParams& m, double m_eff) {
+  return std::numbers::pi / damped_frequency(m, m_eff);
+}
+
+double restitution_coefficient(const ModelParams& m, double m_eff) {
+  return std::exp(-0.5 * m.gamma_n * collision_time(m, m_eff));
+}
+
+double gamma_n_for_restitution(double kn, double m_eff, double e) {
+  if (!(e > 0 && e <= 1)) throw std::invalid_argument("restitution must be in (0, 1]");
+  // ln e = -gamma pi / (2 omega), omega^2 = kn/m - gamma^2/4  =>  solve for gamma.
+  const double l = -std::log(e);
+  const double pi = std::numbers::pi;
+  return 2.0 * l * std::sqrt(kn / m_eff) / std::sqrt(pi * pi + l * l);
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,56 @@
+#pragma once
+// The preparation protocol (SI "Preparation protocol", shared/physics.md):
+// place N grains at random with small radii, inflate them to D quickly with
+// friction off and a small viscous damping, relax until the kinetic energy
+// vanishes, then switch friction on. Variant "friction": friction on during
+// inflation, at the same inflation rate.
+#include <cstdint>
+#include <string>
+
+#include "engine/engine.hpp"
+#include "engine/plates.hpp"
+#include "engine/scene.hpp"
+
+namespace jamfarm {
+
+struct PreparationSpec {
+  enum class Variant { no_friction, friction };
+  Variant variant = Variant::no_friction;
+  double initial_diameter = 0.5;  // D, of the random placement (no two grains touch)
+  double inflation_time = 2.0;    // tau, linear growth to D (the reference harness: 20000 steps)
+  double damping = 1.0;           // viscous drag rate during inflation and relaxation, 1/tau
+  double kinetic_threshold = 1e-10;  // relaxed when K_t per grain falls below this, M D^2/tau^2
+  double max_relax_time = 60.0;      // tau; a packing still moving then is an error
+  // A relaxed packing whose largest overlap exceeds this is not "N grains in the
+  // box" but a compressed solid: the requested phi cannot be reached.
+  double max_final_overlap = 0.05;  // D
+  PlateSpec plates;
+};
+
+const char* to_string(PreparationSpec::Variant v);
+PreparationSpec::Variant preparation_variant_from_string(const std::string& s);  // throws on unknown
+
+// Number of grains of diameter D giving nominal volume fraction phi = N v0 / V,
+// V = lx ly lz - dV (dV: the plates' protrusion from the phi calibration).
+std::size_t grains_for_phi(const Box& box, double phi, double dV = 0.0);
+double phi_of_grains(const Box& box, std::size_t n, double dV = 0.0);
+
+// Grains of diameter d0 placed uniformly at random between the plates with no
+// two particles touching. Throws std::invalid_argument when they do not fit.
+Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates, double d0,
+                   std::uint64_t seed);
+
+struct PreparedPacking {
+  Scene scene;              // at rest, friction set to model.mu, plates at zero displacement
+  std::int64_t steps = 0;   // engine steps the preparation took
+  double relax_time = 0;    // tau spent relaxing after inflation
+  double pressure = 0;      // on the top plate after relaxation, kn/D (0 when unjammed)
+  double max_overlap = 0;   // D
+  double contact_number = 0;
+};
+
+// Throws std::invalid_argument (phi cannot be reached) or EngineError.
+PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams& model, const PreparationSpec& spec,
+                                std::uint64_t seed, const EngineOptions& options = {});
+
+}  // namespace jamfarm

@@ -1,0 +1,33 @@
+#pragma once
+// A deterministic random stream: the same seed gives the same numbers on every
+// platform and standard library (std::mt19937_64's output is fixed by the
+// standard; the distributions of <random> are not, so the conversions are ours).
+#include <cstdint>
+#include <random>
+
+namespace jamfarm {
+
+class Random {
+ public:
+  explicit Random(std::uint64_t seed) : gen_(seed) {}
+  // Uniform in [0, 1), 53 random bits.
+  double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+ private:
+  std::mt19937_64 gen_;
+};
+
+// Mixes several integers into one well-spread 64-bit seed (splitmix64 steps), so
+// that seeds derived from (campaign, task, purpose) never collide by accident.
+inline std::uint64_t mix_seed(std::uint64_t a, std::uint64_t b = 0, std::uint64_t c = 0) {
+  auto step = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ull;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  };
+  return step(step(step(a) ^ b) ^ c);
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,59 @@
+// The preparation protocol.
+#include <gtest/gtest.h>
+
+#include "engine/engine.hpp"
+#include "engine/preparation.hpp"
+
+namespace jamfarm {
+namespace {
+
+TEST(Preparation, ReachesThePhiAtRest) {
+  const Box box{6, 6, 4, false};
+  const double phi = 0.58;
+  const std::size_t n = grains_for_phi(box, phi);
+  const PreparedPacking p = prepare_packing(box, n, paper_model(0.1), {}, 42);
+  EXPECT_EQ(p.scene.grains.size(), n);
+  EXPECT_NEAR(p.scene.nominal_phi(), phi, 0.5 / (box.volume() / (3.14159 / 6)));  // N is an integer
+  double k = 0;
+  for (const auto& v : p.scene.grains.v) k += 0.5 * v.squaredNorm();
+  EXPECT_LT(k / n, 1e-10);  // the kinetic energy vanished
+  for (double d : p.scene.grains.diameter) EXPECT_EQ(d, 1.0);
+  EXPECT_EQ(p.scene.model.mu, 0.1);  // friction on afterwards
+  EXPECT_TRUE(p.scene.history.empty());  // and no frictional contact yet
+  EXPECT_LT(p.max_overlap, 0.01);
+}
+
+TEST(Preparation, SameSeedSamePacking) {
+  const Box box{6, 6, 4, false};
+  PreparationSpec quick;
+  quick.inflation_time = 0.5;
+  quick.kinetic_threshold = 10;  // determinism, not rest, is tested here
+  const auto a = prepare_packing(box, 100, paper_model(0.1), quick, 9);
+  const auto b = prepare_packing(box, 100, paper_model(0.1), quick, 9);
+  const auto c = prepare_packing(box, 100, paper_model(0.1), quick, 10);
+  EXPECT_EQ(a.scene.grains.x, b.scene.grains.x);
+  EXPECT_NE(a.scene.grains.x, c.scene.grains.x);
+}
+
+TEST(Preparation, FrictionVariantKeepsItsSprings) {
+  const Box box{6, 6, 4, false};
+  PreparationSpec spec;
+  spec.variant = PreparationSpec::Variant::friction;
+  const auto p = prepare_packing(box, grains_for_phi(box, 0.62), paper_model(0.5), spec, 4);
+  EXPECT_EQ(p.scene.model.mu, 0.5);
+  EXPECT_GT(p.contact_number, 0.0);
+}
+
+TEST(Preparation, UnreachablePhiIsAClearError) {
+  const Box box{6, 6, 4, false};
+  try {
+    prepare_packing(box, grains_for_phi(box, 0.80), paper_model(0.1), {}, 1);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("above the densest packing"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(preparation_variant_from_string("shake"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace jamfarm
