@@ -18,6 +18,8 @@ if(JAMFARM_NATIVE)
 endif()
 # Same numbers on every build of one source: no fused multiply-add contraction.
 add_compile_options(-ffp-contract=off)
+# sqrt without errno, so loops over it vectorise; results are unchanged.
+add_compile_options(-fno-math-errno)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.9 REQUIRED)

@@ -1,6 +1,7 @@
 jamfarm_library(jamfarm_engine
   cell_list.cpp
   checkpoint.cpp
+  contact_batch.cpp
   engine.cpp
   gap_profile.cpp
   model.cpp

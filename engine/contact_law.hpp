@@ -1,13 +1,88 @@
 #pragma once
 // The Silbert et al. (PRE 64, 051302, 2001) spring-dashpot contact with
-// tangential history, as a pure function of one pair's kinematics: testable on
-// two grains with nothing else alive; the engine's pair loop calls it inline.
+// tangential history, written once:
+//   touching_contact()  the law for one touching pair, on plain numbers: the
+//                       engine calls it element by element over batches of
+//                       contacts (engine/contact_batch.hpp), where the
+//                       compiler vectorises it;
+//   contact_force()     the same law as a pure function of one pair's
+//                       kinematics, separation included: testable on two
+//                       grains with nothing else alive.
 #include <cmath>
 
 #include "engine/model.hpp"
 #include "engine/vec.hpp"
 
 namespace jamfarm {
+
+// One evaluation of the law for a pair in contact (|r_ij| < R_i + R_j),
+// advancing the stored elastic tangential displacement u (the pair's
+// history) by one step of length p.dt.
+//   normal:      F_n = kn delta n - gamma_n m_eff (v_ij . n) n,  n = r_ij/|r_ij|
+//   tangential:  u += v_slip dt, with v_slip = v_ij - (v_ij.n) n - w x n the
+//                relative velocity of the two surfaces at the contact point
+//                (w = R_i omega_i + R_j omega_j); u is projected back into the
+//                current tangent plane as the contact rolls (as LAMMPS does: the
+//                length this loses per step is O((omega dt)^2), ~1e-5, and a
+//                sliding contact's spring is reset by the cap anyway);
+//                trial F_t = -kt u - gamma_t m_eff v_slip; if |F_t| > mu |F_n|
+//                the force is capped to mu |F_n| and u is rescaled to the
+//                spring that gives the capped force (sliding).
+//   torques:     tau_i = -R_i n x F_t, tau_j = -R_j n x F_t (the lever arm of
+//                the slip velocity, so the contact does no spurious work; it
+//                equals -(1/2) r_ij x F_t up to O(delta/D)); returned as n x F_t.
+// Branch-free, so that a loop over it vectorises. With Friction = false
+// (mu = 0) the tangential part is not computed and u is not touched.
+template <bool Friction>
+[[gnu::always_inline]] inline void touching_contact(const ModelParams& p, double dx, double dy, double dz, double vx,
+                                                    double vy, double vz, double wx, double wy, double wz, double rsum,
+                                                    double m_eff, double& ux, double& uy, double& uz, double& fx,
+                                                    double& fy, double& fz, double& nx_ftx, double& nx_fty,
+                                                    double& nx_ftz, double& overlap, double& sliding) {
+  const double r = std::sqrt(dx * dx + dy * dy + dz * dz), inv_r = 1.0 / r;
+  const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
+  const double vn = vx * nx + vy * ny + vz * nz;
+  const double fn = p.kn * (rsum - r) - p.gamma_n * m_eff * vn;
+  overlap = rsum - r;
+  fx = fn * nx;
+  fy = fn * ny;
+  fz = fn * nz;
+  if constexpr (Friction) {
+    const double sx = vx - vn * nx - (wy * nz - wz * ny);
+    const double sy = vy - vn * ny - (wz * nx - wx * nz);
+    const double sz = vz - vn * nz - (wx * ny - wy * nx);
+    // Increment the spring by the slip, then bring it back into the tangent plane.
+    double qx = ux + sx * p.dt, qy = uy + sy * p.dt, qz = uz + sz * p.dt;
+    const double qn = qx * nx + qy * ny + qz * nz;
+    qx -= qn * nx;
+    qy -= qn * ny;
+    qz -= qn * nz;
+    // Trial force, then the Coulomb cap |F_t| <= mu |F_n|.
+    const double gm = p.gamma_t * m_eff;
+    double tx = -p.kt * qx - gm * sx, ty = -p.kt * qy - gm * sy, tz = -p.kt * qz - gm * sz;
+    const double ft = std::sqrt(tx * tx + ty * ty + tz * tz);
+    const double cap = p.mu * std::abs(fn);
+    const bool slides = ft > cap;
+    const double scale = slides ? cap / ft : 1.0;
+    tx *= scale;
+    ty *= scale;
+    tz *= scale;
+    // When sliding, the stored spring is the one that gives the capped force.
+    ux = slides ? -(tx + gm * sx) / p.kt : qx;
+    uy = slides ? -(ty + gm * sy) / p.kt : qy;
+    uz = slides ? -(tz + gm * sz) / p.kt : qz;
+    sliding = slides ? 1.0 : 0.0;
+    fx += tx;
+    fy += ty;
+    fz += tz;
+    nx_ftx = ny * tz - nz * ty;
+    nx_fty = nz * tx - nx * tz;
+    nx_ftz = nx * ty - ny * tx;
+  } else {
+    nx_ftx = nx_fty = nx_ftz = 0;
+    sliding = 0;
+  }
+}
 
 struct PairKinematics {
   Vec3 r_ij;             // r_i - r_j (nearest image), from j to i
@@ -18,101 +93,32 @@ struct PairKinematics {
 };
 
 struct ContactForce {
-  // Plain components, not Eigen vectors: this is returned from the innermost
-  // loop, and mixing scalar writes with packed reads stalls store forwarding.
   double f[3] = {0, 0, 0};           // force on i; j receives the opposite (Newton's third law)
   double n_cross_ft[3] = {0, 0, 0};  // n x F_t: the torque on i is -R_i n x F_t, on j -R_j n x F_t
-  double overlap = 0;     // delta = R_i + R_j - |r_ij| (> 0 in contact)
-  double normal_force = 0;  // signed magnitude of F_n along n (> 0 repulsive)
+  double overlap = 0;                // delta = R_i + R_j - |r_ij| (> 0 in contact)
   bool in_contact = false;
-  bool sliding = false;   // the Coulomb cap was enforced this step
+  bool sliding = false;  // the Coulomb cap was enforced this step
 
   Vec3 force_on_i() const { return {f[0], f[1], f[2]}; }
   Vec3 torque_on(double radius) const { return -radius * Vec3(n_cross_ft[0], n_cross_ft[1], n_cross_ft[2]); }
 };
 
-// One evaluation of the contact law, advancing the stored elastic tangential
-// displacement `u_t` (the pair's history) by one step of length dt.
-//   normal:      F_n = kn delta n - gamma_n m_eff (v_ij . n) n
-//   tangential:  u_t += v_slip dt, with v_slip the relative velocity of the two
-//                surfaces at the contact point; u_t is projected back into the
-//                current tangent plane as the contact rolls (as LAMMPS does: the
-//                length this loses per step is O((omega dt)^2), ~1e-5, and a
-//                sliding contact's spring is reset by the cap anyway); trial F_t = -kt u_t - gamma_t m_eff v_slip; if
-//                |F_t| > mu |F_n| the force is capped to mu |F_n| and u_t is
-//                rescaled to the spring that gives the capped force (sliding).
-//   torques:     tau_i = -R_i n x F_t, tau_j = -R_j n x F_t (the lever arm of
-//                the slip velocity, so the contact does no spurious work; it equals
-//                -(1/2) r_ij x F_t up to O(delta/D)).
-//   separation:  u_t is erased.
-// With Friction = false (mu = 0) no tangential term, torque or history is touched.
+// The law for one pair, touching or not: on separation u_t is erased.
 template <bool Friction>
-[[gnu::always_inline]] inline ContactForce contact_force(const PairKinematics& k, const ModelParams& p, Vec3& u_t) {
-  // Written out in components: this is the engine's innermost loop, and Eigen's
-  // packet code for unaligned 3-vectors costs about twice the instructions.
+inline ContactForce contact_force(const PairKinematics& k, const ModelParams& p, Vec3& u_t) {
   ContactForce out;
-  const double dx = k.r_ij.x(), dy = k.r_ij.y(), dz = k.r_ij.z();
-  const double r2 = dx * dx + dy * dy + dz * dz;
   const double rsum = k.radius_i + k.radius_j;
-  if (r2 >= rsum * rsum) {
+  if (k.r_ij.squaredNorm() >= rsum * rsum) {
     if constexpr (Friction) u_t.setZero();
     return out;
   }
-  const double r = std::sqrt(r2), inv_r = 1.0 / r;
-  const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
-  const double vx = k.v_ij.x(), vy = k.v_ij.y(), vz = k.v_ij.z();
-  const double vn = vx * nx + vy * ny + vz * nz;
-  const double fn = p.kn * (rsum - r) - p.gamma_n * k.m_eff * vn;
+  const Vec3 w = k.radius_i * k.omega_i + k.radius_j * k.omega_j;
+  double sliding = 0;
+  touching_contact<Friction>(p, k.r_ij.x(), k.r_ij.y(), k.r_ij.z(), k.v_ij.x(), k.v_ij.y(), k.v_ij.z(), w.x(), w.y(),
+                             w.z(), rsum, k.m_eff, u_t.x(), u_t.y(), u_t.z(), out.f[0], out.f[1], out.f[2],
+                             out.n_cross_ft[0], out.n_cross_ft[1], out.n_cross_ft[2], out.overlap, sliding);
   out.in_contact = true;
-  out.overlap = rsum - r;
-  out.normal_force = fn;
-  double fx = fn * nx, fy = fn * ny, fz = fn * nz;
-  if constexpr (Friction) {
-    // Slip velocity of the surfaces at the contact point:
-    // v_ij - (v_ij.n) n - (R_i omega_i + R_j omega_j) x n.
-    const double wx = k.radius_i * k.omega_i.x() + k.radius_j * k.omega_j.x();
-    const double wy = k.radius_i * k.omega_i.y() + k.radius_j * k.omega_j.y();
-    const double wz = k.radius_i * k.omega_i.z() + k.radius_j * k.omega_j.z();
-    const double sx = vx - vn * nx - (wy * nz - wz * ny);
-    const double sy = vy - vn * ny - (wz * nx - wx * nz);
-    const double sz = vz - vn * nz - (wx * ny - wy * nx);
-    // Increment the spring by the slip, then bring it back into the current
-    // tangent plane.
-    double ux = u_t.x() + sx * p.dt, uy = u_t.y() + sy * p.dt, uz = u_t.z() + sz * p.dt;
-    const double un = ux * nx + uy * ny + uz * nz;
-    ux -= un * nx;
-    uy -= un * ny;
-    uz -= un * nz;
-    // Trial force, then the Coulomb cap |F_t| <= mu |F_n|.
-    const double gm = p.gamma_t * k.m_eff;
-    double tx = -p.kt * ux - gm * sx, ty = -p.kt * uy - gm * sy, tz = -p.kt * uz - gm * sz;
-    const double ft2 = tx * tx + ty * ty + tz * tz;
-    const double cap = p.mu * std::abs(fn);
-    if (ft2 > cap * cap) {
-      const double scale = cap / std::sqrt(ft2);
-      tx *= scale;
-      ty *= scale;
-      tz *= scale;
-      // The spring that gives the capped force (sliding).
-      const double inv_kt = 1.0 / p.kt;
-      ux = -(tx + gm * sx) * inv_kt;
-      uy = -(ty + gm * sy) * inv_kt;
-      uz = -(tz + gm * sz) * inv_kt;
-      out.sliding = true;
-    }
-    u_t.x() = ux;
-    u_t.y() = uy;
-    u_t.z() = uz;
-    fx += tx;
-    fy += ty;
-    fz += tz;
-    out.n_cross_ft[0] = ny * tz - nz * ty;
-    out.n_cross_ft[1] = nz * tx - nx * tz;
-    out.n_cross_ft[2] = nx * ty - ny * tx;
-  }
-  out.f[0] = fx;
-  out.f[1] = fy;
-  out.f[2] = fz;
+  out.sliding = sliding != 0;
   return out;
 }
 

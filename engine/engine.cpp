@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "engine/contact_law.hpp"
+#include "engine/contact_batch.hpp"
 
 namespace jamfarm {
 
@@ -171,8 +171,7 @@ void Engine::reorder_grains(const std::vector<std::uint32_t>& order) {
 }
 
 template <bool Friction>
-void Engine::pair_forces(const ModelParams& model_in) {
-  const ModelParams model = model_in;  // a local copy: the force stores cannot alias it
+void Engine::pair_forces(const ModelParams& model) {
   std::array<Vec3, 27> shift;
   for (int c = 0; c < 27; ++c) shift[c] = image_shift(box_, c);
   // Local pointers: the byte-sized state writes may alias anything, and would
@@ -188,69 +187,82 @@ void Engine::pair_forces(const ModelParams& model_in) {
   std::uint8_t* const state = neighbors_.state().data();
   const std::uint32_t* const start = neighbors_.raw_start().data();
   const std::uint32_t* const partner = neighbors_.raw_partner().data();
-  const std::size_t n = n_;
-  touching_.resize(neighbors_.longest_list());
-  std::uint32_t* const touching = touching_.data();
+  ContactBatch& b = *batch_;
   double max_overlap = 0;
   std::uint32_t worst = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+
+  // Evaluate the batch: gather the kinematics, run the law, scatter forces,
+  // torques and springs back (in batch order: the sums are deterministic).
+  auto flush = [&] {
+    const int n = b.size;
+    for (int c = 0; c < n; ++c) {
+      const std::uint32_t i = b.i[c], j = b.j[c];
+      const Vec3 dv = v[i] - v[j];
+      b.vx[c] = dv.x();
+      b.vy[c] = dv.y();
+      b.vz[c] = dv.z();
+      b.m_eff[c] = 1.0 / (inv_m[i] + inv_m[j]);
+      if constexpr (Friction) {
+        const Vec3 w = radius[i] * omega[i] + radius[j] * omega[j];
+        b.wx[c] = w.x();
+        b.wy[c] = w.y();
+        b.wz[c] = w.z();
+        const Vec3& u = u_t[b.k[c]];
+        b.ux[c] = u.x();
+        b.uy[c] = u.y();
+        b.uz[c] = u.z();
+      }
+    }
+    b.evaluate<Friction>(model);
+    for (int c = 0; c < n; ++c) {
+      const std::uint32_t i = b.i[c], j = b.j[c], k = b.k[c];
+      const Vec3 fc(b.fx[c], b.fy[c], b.fz[c]);
+      f[i] += fc;
+      f[j] -= fc;
+      if constexpr (Friction) {
+        const Vec3 nxf(b.cx[c], b.cy[c], b.cz[c]);
+        torque[i] -= radius[i] * nxf;
+        torque[j] -= radius[j] * nxf;
+        u_t[k] = Vec3(b.ux[c], b.uy[c], b.uz[c]);
+      }
+      state[k] = static_cast<std::uint8_t>(NeighborList::kTouching | (b.sliding[c] != 0 ? NeighborList::kSliding : 0));
+      if (b.overlap[c] > max_overlap) {
+        max_overlap = b.overlap[c];
+        worst = k;
+      }
+    }
+    b.size = 0;
+  };
+
+  b.size = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
     const Vec3 xi = x[i];
     const double ri = radius[i];
-    // Pass 1, lean: which listed pairs touch (most do not).
-    std::uint32_t nt = 0;
     const std::uint32_t end = start[i + 1];
     for (std::uint32_t k = start[i]; k < end; ++k) {
       const std::uint32_t j = partner[k] & NeighborList::kIndexMask;
       const Vec3 d = xi - x[j] + shift[partner[k] >> NeighborList::kImageShift];
       const double rsum = ri + radius[j];
       const bool touches = d.squaredNorm() < rsum * rsum;
-      touching[nt] = k;
-      nt += touches;  // no branch: a quarter of the listed pairs touch, unpredictably
+      // Append unconditionally and keep it only if the pair touches: no
+      // branch, as a quarter of the listed pairs touch, unpredictably.
+      const int c = b.size;
+      b.i[c] = static_cast<std::uint32_t>(i);
+      b.j[c] = j;
+      b.k[c] = k;
+      b.dx[c] = d.x();
+      b.dy[c] = d.y();
+      b.dz[c] = d.z();
+      b.rsum[c] = rsum;
+      b.size += touches;
       if (!touches && state[k]) {  // the contact opened: erase its history
         state[k] = 0;
         if constexpr (Friction) u_t[k].setZero();
       }
-    }
-    // Pass 2: the contact law on the touching pairs (scalar accumulation, see ContactForce).
-    double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-    for (std::uint32_t c = 0; c < nt; ++c) {
-      const std::uint32_t k = touching[c];
-      const std::uint32_t j = partner[k] & NeighborList::kIndexMask;
-      const Vec3 d = xi - x[j] + shift[partner[k] >> NeighborList::kImageShift];
-      const double rj = radius[j];
-      const PairKinematics kin{d, v[i] - v[j], omega[i], omega[j], ri, rj, 1.0 / (inv_m[i] + inv_m[j])};
-      const ContactForce cf = contact_force<Friction>(kin, model, u_t[k]);
-      state[k] = static_cast<std::uint8_t>(NeighborList::kTouching | (cf.sliding ? NeighborList::kSliding : 0));
-      fx += cf.f[0];
-      fy += cf.f[1];
-      fz += cf.f[2];
-      Vec3& fj = f[j];
-      fj.x() -= cf.f[0];
-      fj.y() -= cf.f[1];
-      fj.z() -= cf.f[2];
-      if constexpr (Friction) {
-        tx -= ri * cf.n_cross_ft[0];
-        ty -= ri * cf.n_cross_ft[1];
-        tz -= ri * cf.n_cross_ft[2];
-        Vec3& tj = torque[j];
-        tj.x() -= rj * cf.n_cross_ft[0];
-        tj.y() -= rj * cf.n_cross_ft[1];
-        tj.z() -= rj * cf.n_cross_ft[2];
-      }
-      if (cf.overlap > max_overlap) {
-        max_overlap = cf.overlap;
-        worst = k;
-      }
-    }
-    f[i].x() += fx;
-    f[i].y() += fy;
-    f[i].z() += fz;
-    if constexpr (Friction) {
-      torque[i].x() += tx;
-      torque[i].y() += ty;
-      torque[i].z() += tz;
+      if (b.full()) flush();
     }
   }
+  flush();
   max_overlap_ = max_overlap;
   worst_pair_ = worst;
 }

@@ -4,8 +4,10 @@
 // engines run side by side (one per thread of the task farm).
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <vector>
 
+#include "engine/contact_batch.hpp"
 #include "engine/engine_error.hpp"
 #include "engine/neighbor_list.hpp"
 #include "engine/observables.hpp"
@@ -124,7 +126,7 @@ class Engine {
   bool rebuild_requested_ = true;
   double max_overlap_ = 0;
   std::uint32_t worst_pair_ = 0;
-  std::vector<std::uint32_t> touching_;  // scratch of pair_forces
+  std::unique_ptr<ContactBatch> batch_ = std::make_unique<ContactBatch>();  // scratch of pair_forces
 
   double time_ = 0;
   std::int64_t step_ = 0;

@@ -25,7 +25,8 @@ const Scene& sheared_packing() {
 
 double max_difference(const Engine& a, const Engine& b) {
   double d = 0;
-  for (std::size_t i = 0; i < a.grain_count(); ++i) d = std::max(d, (a.position(i) - b.position(i)).norm());
+  for (std::size_t i = 0; i < a.grain_count(); ++i)  // positions are wrapped at different rebuilds
+    d = std::max(d, a.box().nearest_image(a.position(i) - b.position(i)).norm());
   return d;
 }
 

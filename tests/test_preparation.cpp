@@ -35,13 +35,23 @@ TEST(Preparation, SameSeedSamePacking) {
   EXPECT_NE(a.scene.grains.x, c.scene.grains.x);
 }
 
-TEST(Preparation, FrictionVariantKeepsItsSprings) {
+TEST(Preparation, FrictionDuringInflationJamsLooserPackings) {
+  // Friction during inflation blocks rearrangements: the same grains jam
+  // (finite pressure, contacts) where the frictionless protocol leaves them
+  // loose. This is why phi_J3 depends on the protocol.
   const Box box{6, 6, 4, false};
-  PreparationSpec spec;
-  spec.variant = PreparationSpec::Variant::friction;
-  const auto p = prepare_packing(box, grains_for_phi(box, 0.62), paper_model(0.5), spec, 4);
-  EXPECT_EQ(p.scene.model.mu, 0.5);
-  EXPECT_GT(p.contact_number, 0.0);
+  const std::size_t n = grains_for_phi(box, 0.60);
+  PreparationSpec frictional;
+  frictional.variant = PreparationSpec::Variant::friction;
+  frictional.max_final_overlap = 0.1;
+  const auto with = prepare_packing(box, n, paper_model(0.5), frictional, 4);
+  const auto without = prepare_packing(box, n, paper_model(0.5), {}, 4);
+  EXPECT_EQ(with.scene.model.mu, 0.5);
+  EXPECT_GT(with.pressure, 0.0);
+  EXPECT_GT(with.contact_number, 1.0);
+  EXPECT_FALSE(with.scene.history.empty());  // its frictional springs are kept
+  EXPECT_EQ(without.pressure, 0.0);
+  EXPECT_TRUE(without.scene.history.empty());
 }
 
 TEST(Preparation, UnreachablePhiIsAClearError) {

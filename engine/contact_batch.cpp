@@ -1,0 +1,29 @@
+#include "engine/contact_batch.hpp"
+
+namespace jamfarm {
+
+namespace {
+template <bool Friction>
+[[gnu::always_inline]] inline void evaluate_batch(ContactBatch& b, const ModelParams& model) {
+  const ModelParams p = model;  // a local copy: the array stores cannot alias it
+  const int n = b.size;
+#pragma GCC ivdep
+  for (int c = 0; c < n; ++c)
+    touching_contact<Friction>(p, b.dx[c], b.dy[c], b.dz[c], b.vx[c], b.vy[c], b.vz[c], b.wx[c], b.wy[c], b.wz[c],
+                               b.rsum[c], b.m_eff[c], b.ux[c], b.uy[c], b.uz[c], b.fx[c], b.fy[c], b.fz[c], b.cx[c],
+                               b.cy[c], b.cz[c], b.overlap[c], b.sliding[c]);
+}
+}  // namespace
+
+// AVX-512 does eight pairs per instruction where the CPU has it, AVX2 four, SSE2 two.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void evaluate_with_friction(ContactBatch& b,
+                                                                               const ModelParams& model) {
+  evaluate_batch<true>(b, model);
+}
+
+__attribute__((target_clones("avx512f", "avx2", "default"))) void evaluate_frictionless(ContactBatch& b,
+                                                                              const ModelParams& model) {
+  evaluate_batch<false>(b, model);
+}
+
+}  // namespace jamfarm
