@@ -1,6 +1,7 @@
 // jamfarm bench: the engine's figure of merit, particle-steps per second on the
 // reference scene (16 x 16 x 8, the paper's parameters), one thread.
 #include <chrono>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -17,7 +18,8 @@ struct BenchArgs {
   double phi = 0.60, sigma = 2e-3, mu = 0.1, skin = 0.4;
   long steps = 20000;
   unsigned long seed = 1;
-  std::string scene_file, save_scene;
+  std::string scene_file, save_scene, series;
+  long every = 100;
   bool json = false, lammps_plate_mass = false, profile = false;
 };
 
@@ -42,9 +44,29 @@ void run_bench(const BenchArgs& a) {
   Engine e(scene, opt);
   e.set_applied_stress({a.sigma, 0});
   const PhaseTimers before = e.timers();
-  const auto t0 = std::chrono::steady_clock::now();
-  e.run(a.steps);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double seconds = 0;
+  if (a.series.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    e.run(a.steps);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else {  // sampled: the observables' cost is kept out of the timing
+    std::ofstream out(a.series);
+    if (!out) throw std::runtime_error(a.series + ": cannot open for writing");
+    out << "t,x,v,K_t,K_r,U_n,U_t,Z,P,sliding\n";
+    out.precision(10);
+    for (long done = 0; done < a.steps;) {
+      const long chunk = std::min(a.every, a.steps - done);
+      const auto t0 = std::chrono::steady_clock::now();
+      e.run(chunk);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      done += chunk;
+      const Observables o = e.observables();
+      out << o.time << ',' << o.plate_displacement.x() << ',' << o.plate_velocity.x() << ','
+          << o.kinetic_translational << ',' << o.kinetic_rotational << ',' << o.elastic_normal << ','
+          << o.elastic_tangential << ',' << o.contact_number << ',' << o.pressure << ',' << o.sliding_fraction
+          << '\n';
+    }
+  }
   const PhaseTimers& t = e.timers();
   const auto particles = static_cast<double>(scene.particle_count());
   const double rate = particles * static_cast<double>(a.steps) / seconds;
@@ -104,6 +126,8 @@ void add_bench_command(CLI::App& app) {
   c->add_option("--save-scene", a->save_scene, "write the starting packing here (JSON)");
   c->add_flag("--lammps-plate-mass", a->lammps_plate_mass,
               "top-plate contacts use m_eff = M/2, as the LAMMPS harness does");
+  c->add_option("--series", a->series, "write the observables every --every steps to this CSV file");
+  c->add_option("--every", a->every, "sampling interval of --series, steps")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_flag("--json", a->json, "print one JSON object");
   c->add_flag("--profile", a->profile, "also print the density and velocity profiles across the gap");
   c->callback([a] { run_bench(*a); });
