@@ -36,6 +36,7 @@ function(jamfarm_library name)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(protocols)
 add_subdirectory(app)
 
 include(CTest)

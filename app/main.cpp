@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", JAMFARM_VERSION);
   jamfarm::app::add_bench_command(app);
+  jamfarm::app::add_run_one_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,3 +15,12 @@ jamfarm_test(test_neighbors jamfarm_engine)
 jamfarm_test(test_scene_io jamfarm_engine)
 jamfarm_test(test_blowup jamfarm_engine)
 jamfarm_test(test_preparation jamfarm_engine)
+jamfarm_test(test_protocols jamfarm_protocols)
+jamfarm_test(test_protocol_tools jamfarm_protocols)
+
+# The command line: bad arguments give a clear error and a non-zero exit.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main)
+target_compile_definitions(test_cli PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>")
+add_dependencies(test_cli jamfarm)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,155 @@
+// jamfarm run-one: one run of one protocol from the command line.
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "app/commands.hpp"
+#include "engine/preparation.hpp"
+#include "engine/scene_io.hpp"
+#include "protocols/creep.hpp"
+#include "protocols/outcome_json.hpp"
+#include "protocols/phi_calibration.hpp"
+#include "protocols/shear_modulus.hpp"
+#include "protocols/stress_cycle.hpp"
+
+namespace jamfarm::app {
+
+namespace {
+struct RunOneArgs {
+  double phi = 0.60, sigma = 2e-3, mu = 0.1;
+  unsigned long seed = 1;
+  std::string protocol = "creep", prep = "no-friction", scene_file, series_file;
+  double t_max = 100, ramp = 0.5, rate = 1e-4, skin = 0.4;
+  double lx = 16, ly = 16, lz = 8;
+  double dv = 0;
+  bool dv_given = false, nominal = false, watch = false, json = false;
+};
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument(what); }
+
+void validate(const RunOneArgs& a) {
+  if (!(a.phi > 0 && a.phi < 0.7405))
+    bad("--phi " + std::to_string(a.phi) + ": expected a volume fraction in (0, 0.74) (0.74 is the densest packing)");
+  if (!(a.sigma >= 0)) bad("--sigma: the shear stress must be >= 0 (units of kn/D)");
+  if (a.protocol != "cycle" && !(a.sigma > 0)) bad("--sigma: creep and modulus need sigma > 0");
+  if (!(a.mu >= 0)) bad("--mu: the friction coefficient must be >= 0");
+  if (!(a.t_max > 0)) bad("--T: the run length must be > 0 tau");
+  if (!(a.ramp >= 0)) bad("--ramp: must be >= 0 tau");
+  if (!(a.rate > 0)) bad("--rate: must be > 0 (kn/D per tau)");
+}
+
+void run_one(const RunOneArgs& a) {
+  validate(a);
+  const ModelParams model = paper_model(a.mu);
+  EngineOptions options;
+  options.skin = a.skin;
+  Scene packing;
+  nlohmann::json info;
+  if (!a.scene_file.empty()) {
+    packing = read_scene_file(a.scene_file, model);
+    packing.model.mu = a.mu;
+    info["scene"] = a.scene_file;
+  } else {
+    const Box box{a.lx, a.ly, a.lz, false};
+    PreparationSpec prep;
+    prep.variant = preparation_variant_from_string(a.prep);
+    double dv = a.dv;
+    if (!a.dv_given && !a.nominal) {
+      std::cerr << "jamfarm: calibrating phi for a " << a.lx << " x " << a.ly << " x " << a.lz
+                << " gap (SI Eq. S1); pass --dv to skip this next time\n";
+      const Calibration c = calibrate_phi(box, model, prep, {}, options);
+      dv = c.dV;
+      std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), --dv " << dv << "\n";
+    }
+    const std::size_t n = grains_for_phi(box, a.phi, dv);
+    info["grains"] = n;
+    info["dV"] = dv;
+    info["phi"] = phi_of_grains(box, n, dv);
+    info["phi_nominal"] = phi_of_grains(box, n);
+    packing = prepare_packing(box, n, model, prep, a.seed, options).scene;
+  }
+  RunOutcome out;
+  if (a.protocol == "creep") {
+    CreepSpec spec;
+    spec.sigma = a.sigma;
+    spec.ramp_time = a.ramp;
+    spec.stop.t_max = a.t_max;
+    spec.stop.watch_for_jam = a.watch;
+    out = run_creep(packing, spec, options);
+  } else if (a.protocol == "cycle") {
+    CycleSpec spec;
+    spec.sigma = a.sigma;
+    spec.rate = a.rate;
+    out = run_stress_cycle(packing, spec, options);
+  } else {
+    ModulusSpec spec;
+    spec.creep.sigma = a.sigma;
+    spec.creep.ramp_time = a.ramp;
+    spec.creep.stop.t_max = a.t_max;
+    out = run_shear_modulus(packing, spec, options);
+  }
+  if (!a.series_file.empty()) {
+    std::ofstream s(a.series_file);
+    if (!s) throw std::runtime_error(a.series_file + ": cannot open for writing");
+    write_series_csv(out, s);
+  }
+  nlohmann::json j = outcome_to_json(out);
+  j.update(info);
+  if (a.json) {
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  auto show = [&](const char* key) { return j[key].is_null() ? std::string("-") : j[key].dump(); };
+  std::cout << "protocol " << out.protocol << ", regime " << to_string(out.regime) << " (" << out.stop_reason
+            << " after " << out.sim_time << " tau, " << out.steps << " steps, " << out.wall_seconds << " s)\n";
+  if (info.contains("phi")) std::cout << "phi " << show("phi") << " (nominal " << show("phi_nominal") << ", " << show("grains") << " grains)\n";
+  std::cout << "v_s " << show("v_s") << " +- " << show("v_s_err") << " D/tau, eta " << show("eta") << " +- "
+            << show("eta_err") << "\n"
+            << "t_jam " << (out.censored ? "censored at " + std::to_string(out.t_end) : show("t_jam")) << " tau, displacement "
+            << show("displacement") << " D (strain " << show("strain") << ")";
+  if (out.residual) std::cout << ", residual after unloading " << *out.residual << " D";
+  std::cout << "\n";
+  if (out.slip) std::cout << "slip Delta L " << *out.slip << " D\n";
+  if (out.G) std::cout << "G " << *out.G << " +- " << show("G_err") << " kn/D\n";
+  std::cout << "Z " << out.averages.Z << ", P " << out.averages.P << " kn/D, K_t " << out.averages.K_t << ", K_r "
+            << out.averages.K_r << ", U_n " << out.averages.U_n << ", U_t " << out.averages.U_t << ", sliding "
+            << out.averages.sliding << "\n"
+            << "Q6 " << out.q6 << " (max " << out.q6_max << (out.ordered ? ", ORDERED" : "") << "), wall slip "
+            << out.profile.wall_slip() << "\n";
+}
+}  // namespace
+
+void add_run_one_command(CLI::App& app) {
+  auto a = std::make_shared<RunOneArgs>();
+  auto* c = app.add_subcommand("run-one", "Prepare one packing and run one protocol on it");
+  c->add_option("--phi", a->phi, "volume fraction (calibrated, SI Eq. S1, unless --nominal)")->capture_default_str();
+  c->add_option("--sigma", a->sigma, "applied shear stress, kn/D")->capture_default_str();
+  c->add_option("--mu", a->mu, "friction coefficient")->capture_default_str();
+  c->add_option("--seed", a->seed, "preparation seed")->capture_default_str();
+  c->add_option("--protocol", a->protocol, "creep, cycle or modulus")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"creep", "cycle", "modulus"}));
+  c->add_option("--T", a->t_max, "longest run, tau")->capture_default_str();
+  c->add_option("--ramp", a->ramp, "creep: load ramp time, tau (0: step)")->capture_default_str();
+  c->add_option("--rate", a->rate, "cycle: stress rate, kn/D per tau")->capture_default_str();
+  c->add_flag("--watch", a->watch, "creep: keep running to T watching for a jam");
+  c->add_option("--lx", a->lx, "box x, D")->capture_default_str();
+  c->add_option("--ly", a->ly, "box y, D")->capture_default_str();
+  c->add_option("--lz", a->lz, "gap, D")->capture_default_str();
+  c->add_option("--prep", a->prep, "preparation: no-friction or friction")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"no-friction", "friction"}));
+  c->add_option("--scene", a->scene_file, "start from this packing (jamfarm JSON or LAMMPS data) instead");
+  auto* dv = c->add_option("--dv", a->dv, "plate protrusion dV of the phi calibration, D^3 (skips calibrating)");
+  c->add_flag("--nominal", a->nominal, "phi is the nominal N v0 / (lx ly lz) (no calibration)")->excludes(dv);
+  c->add_option("--skin", a->skin, "neighbour skin, D")->capture_default_str();
+  c->add_option("--series", a->series_file, "write the decimated time series to this CSV file");
+  c->add_flag("--json", a->json, "print one JSON object");
+  c->callback([a, dv] {
+    a->dv_given = dv->count() > 0;
+    run_one(*a);
+  });
+}
+
+}  // namespace jamfarm::app

@@ -1,0 +1,91 @@
+#include "protocols/outcome_json.hpp"
+
+namespace jamfarm {
+
+namespace {
+template <class T>
+nlohmann::json opt(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+nlohmann::json averages_json(const Averages& a) {
+  return {{"t_begin", a.t_begin}, {"t_end", a.t_end}, {"Z", a.Z}, {"P", a.P}, {"K_t", a.K_t}, {"K_r", a.K_r},
+          {"U_n", a.U_n}, {"U_t", a.U_t}, {"sliding", a.sliding}, {"samples", a.samples}};
+}
+}  // namespace
+
+nlohmann::json outcome_to_json(const RunOutcome& o, bool with_series) {
+  nlohmann::json j;
+  j["protocol"] = o.protocol;
+  j["regime"] = to_string(o.regime);
+  j["stop_reason"] = o.stop_reason;
+  j["sigma"] = o.sigma;
+  j["h"] = o.h;
+  j["v_s"] = opt(o.v_s);
+  j["v_s_err"] = opt(o.v_s_err);
+  j["eta"] = opt(o.eta);
+  j["eta_err"] = opt(o.eta_err);
+  j["steady_from"] = opt(o.steady_from);
+  j["steady_to"] = opt(o.steady_to);
+  j["t_jam"] = opt(o.t_jam);
+  j["censored"] = o.censored;
+  j["t_end"] = o.t_end;
+  j["displacement"] = opt(o.displacement);
+  j["strain"] = o.displacement && o.h > 0 ? nlohmann::json(*o.displacement / o.h) : nlohmann::json(nullptr);
+  j["residual"] = opt(o.residual);
+  j["runaway_time"] = opt(o.runaway_time);
+  j["slip"] = opt(o.slip);
+  j["G"] = opt(o.G);
+  j["G_err"] = opt(o.G_err);
+  if (!o.theta.empty()) {
+    j["theta"] = o.theta;
+    j["xi"] = o.xi;
+    j["G_theta"] = o.G_theta;
+    nlohmann::json r = nlohmann::json::array();
+    for (const auto& [dx, dy] : o.response) r.push_back({dx, dy});
+    j["response"] = r;
+  }
+  const Averages& a = o.averages;
+  j["Z"] = a.Z;
+  j["P"] = a.P;
+  j["K_t"] = a.K_t;
+  j["K_r"] = a.K_r;
+  j["U_n"] = a.U_n;
+  j["U_t"] = a.U_t;
+  j["sliding_fraction"] = a.sliding;
+  j["averages"] = averages_json(a);
+  j["flowing"] = o.flowing ? averages_json(*o.flowing) : nlohmann::json(nullptr);
+  j["q6"] = o.q6;
+  j["q6_max"] = o.q6_max;
+  j["ordered"] = o.ordered;
+  j["profile"] = {{"z", o.profile.z},
+                  {"packing", o.profile.packing},
+                  {"velocity_x", o.profile.velocity_x},
+                  {"top_velocity_x", o.profile.top_velocity_x},
+                  {"wall_slip", o.profile.wall_slip()}};
+  j["steps"] = o.steps;
+  j["sim_time"] = o.sim_time;
+  j["wall_seconds"] = o.wall_seconds;
+  if (!o.cycle_curve.empty()) {
+    nlohmann::json c = nlohmann::json::array();
+    for (const auto& [s, x] : o.cycle_curve) c.push_back({s, x});
+    j["cycle_curve"] = c;
+  }
+  if (with_series) {
+    nlohmann::json s = nlohmann::json::array();
+    for (const Sample& x : o.series)
+      s.push_back({x.t, x.sigma, x.x, x.v, x.K_t, x.K_r, x.U_n, x.U_t, x.Z, x.P, x.sliding});
+    j["series_columns"] = {"t", "sigma", "x", "v", "K_t", "K_r", "U_n", "U_t", "Z", "P", "sliding"};
+    j["series"] = s;
+  }
+  return j;
+}
+
+void write_series_csv(const RunOutcome& o, std::ostream& out) {
+  out << "t,sigma,x,v,K_t,K_r,U_n,U_t,Z,P,sliding\n";
+  out.precision(10);
+  for (const Sample& x : o.series)
+    out << x.t << ',' << x.sigma << ',' << x.x << ',' << x.v << ',' << x.K_t << ',' << x.K_r << ',' << x.U_n << ','
+        << x.U_t << ',' << x.Z << ',' << x.P << ',' << x.sliding << '\n';
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,102 @@
+// The statistics and structure tools the protocols use.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "engine/preparation.hpp"
+#include "engine/random.hpp"
+#include "protocols/block_average.hpp"
+#include "protocols/bond_order.hpp"
+#include "protocols/phi_calibration.hpp"
+#include "protocols/time_series.hpp"
+
+namespace jamfarm {
+namespace {
+
+std::vector<double> ar1(std::size_t n, double rho, std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<double> x(n);
+  double v = 0;
+  for (auto& s : x) {
+    // Sum of uniforms: roughly Gaussian, unit variance.
+    double g = 0;
+    for (int k = 0; k < 12; ++k) g += rng.uniform();
+    v = rho * v + std::sqrt(1 - rho * rho) * (g - 6.0);
+    s = v;
+  }
+  return x;
+}
+
+TEST(BlockAverage, UncorrelatedSamplesGiveTheNaiveError) {
+  const auto x = ar1(1 << 14, 0.0, 1);
+  const BlockAverage b = block_average(x);
+  const double naive = 1.0 / std::sqrt(static_cast<double>(x.size()));
+  EXPECT_TRUE(b.reliable);
+  EXPECT_NEAR(b.error, naive, 0.3 * naive);
+  EXPECT_LT(std::abs(b.mean), 4 * naive);
+}
+
+TEST(BlockAverage, CorrelatedSamplesGiveTheLargerTrueError) {
+  // AR(1) with rho: the error of the mean grows by sqrt((1 + rho) / (1 - rho)).
+  const double rho = 0.9;
+  const auto x = ar1(1 << 15, rho, 2);
+  const BlockAverage b = block_average(x);
+  const double truth = std::sqrt((1 + rho) / (1 - rho) / static_cast<double>(x.size()));
+  EXPECT_NEAR(b.error, truth, 0.35 * truth);
+}
+
+TEST(BlockAverage, MeanVelocityIsTheNetDisplacementOverTime) {
+  std::vector<double> x;
+  for (int k = 0; k <= 100; ++k) x.push_back(2.0 * k * 0.01 + 0.001 * std::sin(k));
+  const BlockAverage v = mean_velocity(x, 0.01);
+  EXPECT_NEAR(v.mean, (x.back() - x.front()) / 1.0, 1e-12);
+}
+
+TEST(Decimated, KeepsABoundedEvenlySpacedSeries) {
+  Decimated<int> d(64);
+  for (int k = 0; k < 100000; ++k) d.push(k);
+  EXPECT_LE(d.samples().size(), 64u);
+  EXPECT_GE(d.samples().size(), 32u);
+  for (std::size_t k = 0; k < d.samples().size(); ++k)
+    EXPECT_EQ(d.samples()[k], static_cast<int>(k * d.stride()));
+}
+
+TEST(BondOrder, CrystalAndDisorder) {
+  // FCC with nearest-neighbour distance 1: Q6 = 0.575.
+  Scene fcc;
+  const int cells = 4;
+  const double a = std::sqrt(2.0);
+  fcc.box = Box{cells * a, cells * a, cells * a, true};
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j)
+      for (int k = 0; k < cells; ++k)
+        for (const Vec3& b : {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)})
+          fcc.grains.add((Vec3(i, j, k) + b) * a);
+  const BondOrder o = bond_order_q6(fcc);
+  EXPECT_EQ(o.bonds, fcc.grains.size() * 6);  // 12 neighbours, each bond once
+  EXPECT_NEAR(o.q6, 0.5745, 1e-3);
+  // A prepared (disordered) packing is far from it.
+  const Box box{6, 6, 4, false};
+  const Scene p = prepare_packing(box, grains_for_phi(box, 0.6), paper_model(0.1), {}, 2).scene;
+  EXPECT_LT(bond_order_q6(p).q6, 0.2);
+}
+
+TEST(PhiCalibration, FindsTheLargestUnjammedPackingAndSolvesForDv) {
+  const Box box{5, 5, 3, false};
+  CalibrationSpec spec;
+  spec.seeds = {1};
+  const Calibration c = calibrate_phi(box, paper_model(0.1), {}, spec);
+  // phi(N_max) = phi_rcp by construction (SI Eq. S1).
+  EXPECT_NEAR(phi_of_grains(box, c.n_max, c.dV), spec.phi_rcp, 1e-12);
+  bool saw_max_unjammed = false, saw_next_jammed = false;
+  for (const auto& p : c.probes) {
+    if (p.n == c.n_max && !p.jammed) saw_max_unjammed = true;
+    if (p.n == c.n_max + 1 && p.jammed) saw_next_jammed = true;
+  }
+  EXPECT_TRUE(saw_max_unjammed);
+  EXPECT_TRUE(saw_next_jammed);
+  EXPECT_GT(c.phi_nominal_max, 0.58);
+}
+
+}  // namespace
+}  // namespace jamfarm
