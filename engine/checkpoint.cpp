@@ -5,6 +5,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "engine/binary_io.hpp"
 #include "engine/engine.hpp"
 
 namespace jamfarm {
@@ -12,38 +13,6 @@ namespace jamfarm {
 namespace {
 constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '1'};
 
-class Writer {
- public:
-  explicit Writer(std::ostream& o) : out_(o) {}
-  template <class T> void pod(const T& v) { out_.write(reinterpret_cast<const char*>(&v), sizeof(T)); }
-  template <class T> void vec(const std::vector<T>& v) {
-    pod<std::uint64_t>(v.size());
-    out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
-  }
-
- private:
-  std::ostream& out_;
-};
-
-class Reader {
- public:
-  explicit Reader(std::istream& i) : in_(i) {}
-  template <class T> void pod(T& v) {
-    in_.read(reinterpret_cast<char*>(&v), sizeof(T));
-    if (!in_) throw std::runtime_error("checkpoint: truncated");
-  }
-  template <class T> void vec(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    pod(n);
-    if (n > (1ull << 32)) throw std::runtime_error("checkpoint: corrupt array length");
-    v.resize(n);
-    in_.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
-    if (!in_) throw std::runtime_error("checkpoint: truncated");
-  }
-
- private:
-  std::istream& in_;
-};
 }  // namespace
 
 // One list of the members, used by both directions, so save and load cannot drift apart.
@@ -93,7 +62,7 @@ class Reader {
 
 void Engine::save_checkpoint(std::ostream& out) const {
   out.write(kMagic, sizeof kMagic);
-  Writer w(out);
+  BinaryWriter w(out);
   JAMFARM_CHECKPOINT_FIELDS(w, (*this))
   w.vec(neighbors_.raw_start());
   w.vec(neighbors_.raw_partner());
@@ -107,7 +76,7 @@ Engine Engine::load_checkpoint(std::istream& in) {
   in.read(magic, sizeof magic);
   if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error("checkpoint: not a jamfarm engine checkpoint");
   Engine e;
-  Reader r(in);
+  BinaryReader r(in);
   JAMFARM_CHECKPOINT_FIELDS(r, e)
   std::vector<std::uint32_t> start, partner;
   std::vector<Vec3> u_t;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "engine/binary_io.hpp"
 #include "protocols/block_average.hpp"
 #include "protocols/bond_order.hpp"
 #include "protocols/sampling.hpp"
@@ -22,11 +23,13 @@ class Track {
   std::vector<double> window(double t0, double t1) const {
     const auto& x = x_.samples();
     const double s = spacing();
-    const auto a = static_cast<std::size_t>(std::ceil(t0 / s - 1e-9));
+    const auto a = static_cast<std::size_t>(std::ceil(std::max(0.0, t0) / s - 1e-9));
     const auto b = std::min(x.size() - 1, static_cast<std::size_t>(std::floor(t1 / s + 1e-9)));
     if (a >= b) return {};
     return {x.begin() + static_cast<std::ptrdiff_t>(a), x.begin() + static_cast<std::ptrdiff_t>(b) + 1};
   }
+  Decimated<double>& data() { return x_; }
+  const Decimated<double>& data() const { return x_; }
 
  private:
   double dt_;
@@ -47,7 +50,227 @@ void set_steady_flow(RunOutcome& out, const Track& track, double t0, double t1) 
   }
 }
 
+enum class Stop : int { running, jammed, converged, t_max, runaway };
+const char* stop_text(Stop s) {
+  switch (s) {
+    case Stop::running: return "running";
+    case Stop::jammed: return "jammed";
+    case Stop::converged: return "v_s converged";
+    case Stop::t_max: return "t_max";
+    case Stop::runaway: return "runaway";
+  }
+  return "?";
+}
+
 }  // namespace
+
+struct CreepRun::State {
+  State(const CreepSpec& spec, double sample_dt, double grain_count)
+      : series(static_cast<std::size_t>(spec.series_points)), track(sample_dt), rest(spec.stop, grain_count) {}
+  Decimated<Sample> series;
+  Track track;
+  RestDetector rest;
+  double t0 = 0, x0 = 0, ds = 0, grains = 0;
+  std::int64_t steps0 = 0, sps = 0, k = 0;
+  double t = 0, next_check = 0, next_order = 0, dwell_start = -1, dwell_x = 0;
+  double q6_max = 0, runaway_time = 0, wall = 0;
+  Stop stop = Stop::running;
+  std::chrono::steady_clock::time_point wall_mark = std::chrono::steady_clock::now();
+};
+
+CreepRun::CreepRun(Engine& e, const CreepSpec& spec) : e_(e), spec_(spec) {
+  const double dt = e.model().dt;
+  const std::int64_t sps = steps_in(spec.sample_interval, dt);
+  const double ds = static_cast<double>(sps) * dt;
+  s_ = std::make_unique<State>(spec, ds, static_cast<double>(e.grain_count()));
+  s_->sps = sps;
+  s_->ds = ds;
+  s_->grains = static_cast<double>(e.grain_count());
+  s_->t0 = e.time();
+  s_->x0 = e.plate_displacement().x();
+  s_->steps0 = e.step_count();
+  s_->next_check = spec.ramp_time + spec.stop.min_flow_time;
+  s_->next_order = spec.order_check_interval;
+  Sample first = take_sample(e);
+  first.t = 0;
+  first.x = 0;
+  s_->series.push(first);
+  s_->track.push(0);
+}
+
+CreepRun::~CreepRun() = default;
+
+double CreepRun::time() const { return s_->t; }
+
+bool CreepRun::advance(std::int64_t samples) {
+  State& s = *s_;
+  const StopRules& stop = spec_.stop;
+  auto sigma_at = [&](double t) {
+    return spec_.ramp_time > 0 && t < spec_.ramp_time ? spec_.sigma * t / spec_.ramp_time : spec_.sigma;
+  };
+  for (std::int64_t n = 0; n < samples && s.stop == Stop::running; ++n) {
+    e_.set_applied_stress({sigma_at((static_cast<double>(s.k) + 0.5) * s.ds), 0});
+    try {
+      e_.run(s.sps);
+    } catch (const EngineError& err) {
+      if (err.kind != EngineError::Kind::plate_runaway) throw;
+      s.runaway_time = err.time - s.t0;
+      s.t = s.runaway_time;
+      s.stop = Stop::runaway;
+      break;
+    }
+    ++s.k;
+    s.t = static_cast<double>(s.k) * s.ds;
+    Sample smp = take_sample(e_);
+    smp.t -= s.t0;
+    smp.x -= s.x0;
+    s.series.push(smp);
+    s.track.push(smp.x);
+    // Rest counts only once the full stress is on.
+    if (s.rest.feed(s.t, smp.x, smp.K_t) && s.rest.since() >= spec_.ramp_time - 1e-9) {
+      s.dwell_start = s.rest.since();
+      s.dwell_x = s.rest.x_since();
+      s.stop = Stop::jammed;
+      break;
+    }
+    if (s.t >= s.next_order - 1e-9) {
+      s.q6_max = std::max(s.q6_max, bond_order_q6(e_.scene()).q6);
+      s.next_order += spec_.order_check_interval;
+    }
+    if (s.t >= stop.t_max - 1e-9) {
+      s.stop = Stop::t_max;
+      break;
+    }
+    if (!stop.watch_for_jam && s.t >= s.next_check - 1e-9) {
+      s.next_check += 1.0;  // once per tau
+      const double from = spec_.ramp_time + spec_.transient_fraction * (s.t - spec_.ramp_time);
+      const BlockAverage v = mean_velocity(s.track.window(from, s.t), s.track.spacing());
+      if (v.reliable && v.mean > 0 && v.error < stop.v_rel_error * v.mean) {
+        s.stop = Stop::converged;
+        break;
+      }
+    }
+  }
+  return s.stop != Stop::running;
+}
+
+RunOutcome CreepRun::finish() {
+  State& s = *s_;
+  const StopRules& stop = spec_.stop;
+  RunOutcome out;
+  out.protocol = "creep";
+  out.sigma = spec_.sigma;
+  out.h = e_.box().lz;
+  out.stop_reason = stop_text(s.stop);
+  out.t_end = s.t;
+  out.profile = gap_profile(e_, spec_.profile_slabs);
+  const double x_end = e_.plate_displacement().x() - s.x0;
+  const bool jammed = s.stop == Stop::jammed;
+  if (s.stop == Stop::runaway) {
+    out.regime = Regime::runaway;
+    out.runaway_time = s.runaway_time;
+    out.displacement = x_end;
+    out.censored = true;
+    out.averages = average(s.series.samples(), 0, s.t);
+  } else if (jammed) {
+    out.t_jam = s.dwell_start;
+    out.displacement = s.dwell_x;
+    out.averages = average(s.series.samples(), s.dwell_start, s.t);
+    // Flowed steadily before jamming? Over the steady part of the time
+    // before t_jam, the plate moved at a velocity well resolved above zero
+    // (3 standard errors) and by at least flow_min_strain.
+    const double flow_end = s.dwell_start;
+    const double from = spec_.ramp_time + spec_.transient_fraction * (flow_end - spec_.ramp_time);
+    set_steady_flow(out, s.track, from, flow_end);
+    const bool steady = out.v_s && *out.v_s > 3 * *out.v_s_err && out.steady_to &&
+                        *out.v_s * (*out.steady_to - *out.steady_from) / out.h >= spec_.flow_min_strain;
+    if (steady) {
+      out.regime = Regime::flow_then_jam;
+      out.flowing = average(s.series.samples(), from, flow_end);
+    } else {
+      out.v_s = out.v_s_err = out.eta = out.eta_err = out.steady_from = out.steady_to = std::nullopt;
+      out.regime = s.dwell_x > spec_.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
+    }
+  } else {
+    out.regime = Regime::flow;
+    out.censored = true;
+    out.displacement = x_end;
+    const double from = spec_.ramp_time + spec_.transient_fraction * (s.t - spec_.ramp_time);
+    set_steady_flow(out, s.track, from, s.t);
+    out.averages = average(s.series.samples(), from, s.t);
+  }
+  out.q6 = bond_order_q6(e_.scene()).q6;
+  out.q6_max = std::max(s.q6_max, out.q6);
+  out.ordered = out.q6_max > spec_.order_threshold;
+
+  auto sample = [&] {
+    Sample smp = take_sample(e_);
+    smp.t -= s.t0;
+    smp.x -= s.x0;
+    s.series.push(smp);
+    return smp;
+  };
+  // Slip or elastic? Unload a packing that jammed without flowing and see
+  // whether the plate comes back.
+  if (jammed && out.regime != Regime::flow_then_jam && spec_.unload_test) {
+    const auto ku = steps_in(spec_.unload_time, s.ds);
+    for (std::int64_t k = 0; k < ku; ++k) {
+      e_.set_applied_stress({spec_.sigma * (1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(ku)), 0});
+      e_.run(s.sps);
+      sample();
+    }
+    e_.set_applied_stress({0, 0});
+    RestDetector unloaded(stop, s.grains);
+    for (double tr = 0; tr < stop.t_max; tr += s.ds) {
+      e_.run(s.sps);
+      const Sample smp = sample();
+      if (unloaded.feed(tr, smp.x, smp.K_t)) break;
+    }
+    out.residual = e_.plate_displacement().x() - s.x0;
+    out.regime = std::abs(*out.residual) > spec_.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
+  }
+  out.series = s.series.samples();
+  out.steps = e_.step_count() - s.steps0;
+  out.sim_time = e_.time() - s.t0;
+  const auto now = std::chrono::steady_clock::now();
+  out.wall_seconds = s.wall + std::chrono::duration<double>(now - s.wall_mark).count();
+  return out;
+}
+
+void CreepRun::save(std::ostream& os) const {
+  const State& s = *s_;
+  BinaryWriter w(os);
+  s.series.save(w);
+  s.track.data().save(w);
+  s.rest.save(w);
+  for (double v : {s.t0, s.x0, s.ds, s.grains, s.t, s.next_check, s.next_order, s.dwell_start, s.dwell_x, s.q6_max,
+                   s.runaway_time})
+    w.pod(v);
+  w.pod(s.steps0);
+  w.pod(s.sps);
+  w.pod(s.k);
+  w.pod(static_cast<int>(s.stop));
+  w.pod(s.wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_mark).count());
+}
+
+void CreepRun::load(std::istream& is) {
+  State& s = *s_;
+  BinaryReader r(is);
+  s.series.load(r);
+  s.track.data().load(r);
+  s.rest.load(r);
+  for (double* v : {&s.t0, &s.x0, &s.ds, &s.grains, &s.t, &s.next_check, &s.next_order, &s.dwell_start, &s.dwell_x,
+                    &s.q6_max, &s.runaway_time})
+    r.pod(*v);
+  r.pod(s.steps0);
+  r.pod(s.sps);
+  r.pod(s.k);
+  int stop = 0;
+  r.pod(stop);
+  s.stop = static_cast<Stop>(stop);
+  r.pod(s.wall);
+  s.wall_mark = std::chrono::steady_clock::now();
+}
 
 RunOutcome run_creep(const Scene& packing, const CreepSpec& spec, const EngineOptions& options) {
   Engine e(packing, options);
@@ -55,140 +278,10 @@ RunOutcome run_creep(const Scene& packing, const CreepSpec& spec, const EngineOp
 }
 
 RunOutcome run_creep(Engine& e, const CreepSpec& spec) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  RunOutcome out;
-  out.protocol = "creep";
-  out.sigma = spec.sigma;
-  out.h = e.box().lz;
-  const StopRules& stop = spec.stop;
-  const double dt = e.model().dt;
-  const std::int64_t sps = steps_in(spec.sample_interval, dt);
-  const double ds = static_cast<double>(sps) * dt;
-  const double t0 = e.time(), x0 = e.plate_displacement().x();
-  const auto steps0 = e.step_count();
-  const double n = static_cast<double>(e.grain_count());
-  Decimated<Sample> series(static_cast<std::size_t>(spec.series_points));
-  Track track(ds);
-  auto sample = [&] {
-    Sample s = take_sample(e);
-    s.t -= t0;
-    s.x -= x0;
-    series.push(s);
-    return s;
-  };
-  track.push(sample().x);
-  auto sigma_at = [&](double t) {
-    return spec.ramp_time > 0 && t < spec.ramp_time ? spec.sigma * t / spec.ramp_time : spec.sigma;
-  };
-  RestDetector rest(stop, n);
-  double dwell_start = -1, dwell_x = 0, t = 0;
-  double next_check = spec.ramp_time + stop.min_flow_time, next_order = spec.order_check_interval;
-  bool jammed = false;
-  for (std::int64_t k = 0;; ++k) {
-    e.set_applied_stress({sigma_at((static_cast<double>(k) + 0.5) * ds), 0});
-    try {
-      e.run(sps);
-    } catch (const EngineError& err) {
-      if (err.kind != EngineError::Kind::plate_runaway) throw;
-      out.regime = Regime::runaway;
-      out.runaway_time = err.time - t0;
-      out.stop_reason = "runaway";
-      t = err.time - t0;
-      break;
-    }
-    t = static_cast<double>(k + 1) * ds;
-    const Sample s = sample();
-    track.push(s.x);
-    // Rest counts only once the full stress is on.
-    if (rest.feed(t, s.x, s.K_t) && rest.since() >= spec.ramp_time - 1e-9) {
-      dwell_start = rest.since();
-      dwell_x = rest.x_since();
-      jammed = true;
-      out.stop_reason = "jammed";
-      break;
-    }
-    if (t >= next_order - 1e-9) {
-      out.q6_max = std::max(out.q6_max, bond_order_q6(e.scene()).q6);
-      next_order += spec.order_check_interval;
-    }
-    if (t >= stop.t_max - 1e-9) {
-      out.stop_reason = "t_max";
-      break;
-    }
-    if (!stop.watch_for_jam && t >= next_check - 1e-9) {
-      next_check += 1.0;  // once per tau
-      const double from = spec.ramp_time + spec.transient_fraction * (t - spec.ramp_time);
-      const BlockAverage v = mean_velocity(track.window(from, t), track.spacing());
-      if (v.reliable && v.mean > 0 && v.error < stop.v_rel_error * v.mean) {
-        out.stop_reason = "v_s converged";
-        break;
-      }
-    }
+  CreepRun run(e, spec);
+  while (!run.advance(1 << 20)) {
   }
-  out.t_end = t;
-  out.profile = gap_profile(e, spec.profile_slabs);
-  const double x_end = e.plate_displacement().x() - x0;
-  if (out.regime != Regime::runaway) {
-    if (jammed) {
-      out.t_jam = dwell_start;
-      out.displacement = dwell_x;
-      out.averages = average(series.samples(), dwell_start, t);
-      // Flowed steadily before jamming? Over the steady part of the time
-      // before t_jam, the plate moved at a velocity well resolved above zero
-      // (3 standard errors) and by at least flow_min_strain.
-      const double flow_end = dwell_start;
-      const double from = spec.ramp_time + spec.transient_fraction * (flow_end - spec.ramp_time);
-      set_steady_flow(out, track, from, flow_end);
-      const bool steady = out.v_s && *out.v_s > 3 * *out.v_s_err && out.steady_to &&
-                          *out.v_s * (*out.steady_to - *out.steady_from) / out.h >= spec.flow_min_strain;
-      if (steady) {
-        out.regime = Regime::flow_then_jam;
-        out.flowing = average(series.samples(), from, flow_end);
-      } else {
-        out.v_s = out.v_s_err = out.eta = out.eta_err = out.steady_from = out.steady_to = std::nullopt;
-        out.regime = dwell_x > spec.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
-      }
-    } else {
-      out.regime = Regime::flow;
-      out.censored = true;
-      out.displacement = x_end;
-      const double from = spec.ramp_time + spec.transient_fraction * (t - spec.ramp_time);
-      set_steady_flow(out, track, from, t);
-      out.averages = average(series.samples(), from, t);
-    }
-  } else {
-    out.displacement = x_end;
-    out.censored = true;
-    out.averages = average(series.samples(), 0, t);
-  }
-  out.q6 = bond_order_q6(e.scene()).q6;
-  out.q6_max = std::max(out.q6_max, out.q6);
-  out.ordered = out.q6_max > spec.order_threshold;
-
-  // Slip or elastic? Unload a packing that jammed without flowing and see
-  // whether the plate comes back.
-  if (jammed && out.regime != Regime::flow_then_jam && spec.unload_test) {
-    const auto ku = steps_in(spec.unload_time, ds);
-    for (std::int64_t k = 0; k < ku; ++k) {
-      e.set_applied_stress({spec.sigma * (1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(ku)), 0});
-      e.run(sps);
-      sample();
-    }
-    e.set_applied_stress({0, 0});
-    RestDetector unloaded(stop, n);
-    for (double tr = 0; tr < stop.t_max; tr += ds) {
-      e.run(sps);
-      const Sample s = sample();
-      if (unloaded.feed(tr, s.x, s.K_t)) break;
-    }
-    out.residual = e.plate_displacement().x() - x0;
-    out.regime = std::abs(*out.residual) > spec.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
-  }
-  out.series = series.samples();
-  out.steps = e.step_count() - steps0;
-  out.sim_time = e.time() - t0;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return out;
+  return run.finish();
 }
 
 }  // namespace jamfarm

@@ -59,6 +59,19 @@ class RestDetector {
   double since() const { return window_.front().first; }
   double x_since() const { return window_.front().second; }
 
+  template <class Writer>
+  void save(Writer& w) const {
+    w.pod(hot_);
+    w.vec(std::vector<std::pair<double, double>>(window_.begin(), window_.end()));
+  }
+  template <class Reader>
+  void load(Reader& r) {
+    r.pod(hot_);
+    std::vector<std::pair<double, double>> v;
+    r.vec(v);
+    window_.assign(v.begin(), v.end());
+  }
+
  private:
   StopRules rules_;
   double grains_;

@@ -33,6 +33,22 @@ class Decimated {
   const std::vector<T>& samples() const { return data_; }
   std::size_t stride() const { return stride_; }  // in pushes
 
+  // Exact state, for checkpoints (T trivially copyable).
+  template <class Writer>
+  void save(Writer& w) const {
+    w.pod(max_);
+    w.pod(stride_);
+    w.pod(count_);
+    w.vec(data_);
+  }
+  template <class Reader>
+  void load(Reader& r) {
+    r.pod(max_);
+    r.pod(stride_);
+    r.pod(count_);
+    r.vec(data_);
+  }
+
  private:
   std::size_t max_, stride_ = 1, count_ = 0;
   std::vector<T> data_;
