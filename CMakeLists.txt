@@ -37,6 +37,8 @@ endfunction()
 
 add_subdirectory(engine)
 add_subdirectory(protocols)
+add_subdirectory(catalog)
+add_subdirectory(scheduler)
 add_subdirectory(app)
 
 include(CTest)

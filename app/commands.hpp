@@ -8,5 +8,6 @@ namespace jamfarm::app {
 
 void add_bench_command(CLI::App& app);
 void add_run_one_command(CLI::App& app);
+void add_campaign_commands(CLI::App& app);
 
 }  // namespace jamfarm::app

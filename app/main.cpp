@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", JAMFARM_VERSION);
   jamfarm::app::add_bench_command(app);
   jamfarm::app::add_run_one_command(app);
+  jamfarm::app::add_campaign_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -12,7 +12,7 @@ struct StopRules {
   // instantaneous velocity: a jammed packing keeps ringing elastically, its
   // tangential springs being undamped, gamma_t = 0.)
   double jam_velocity = 1e-3;   // D/tau
-  double jam_kinetic = 1e-4;    // M D^2/tau^2 (v_rms ~ 0.014 D/tau; flows have 1e-2 to 1e3)
+  double jam_kinetic = 1e-3;    // M D^2/tau^2 per grain (v_rms ~ 0.045 D/tau; flows have 1e-1 to 1e3)
   double jam_dwell = 1.0;       // tau
   // A flowing run stops once v_s is known to v_rel_error (relative standard
   // error), after at least min_flow_time of flow, unless watch_for_jam.

@@ -1,0 +1,268 @@
+// jamfarm plan / run / resume / status / query: campaigns and their catalog.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "catalog/catalog.hpp"
+#include "scheduler/farm.hpp"
+#include "scheduler/tasks.hpp"
+
+namespace jamfarm::app {
+
+namespace {
+
+// The one piece of process-wide state: a signal asked the farm to stop.
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+void install_signal_handlers() {
+  struct sigaction sa;
+  std::memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string hostname() {
+  char buf[256] = {0};
+  gethostname(buf, sizeof buf - 1);
+  return buf;
+}
+
+// Engine throughput assumed by `plan` (particle-steps per second per core,
+// measured on the reference scene: bench/README.md).
+constexpr double kRate = 8e6;
+
+void plan(const std::string& file) {
+  const CampaignSpec spec = read_campaign(file);
+  const TaskPlan p = plan_tasks(spec, spec.phi_mode == CampaignSpec::PhiMode::fixed ? spec.dV : 0.0);
+  double cost = 0;
+  std::map<std::string, int> by_protocol;
+  for (const auto& t : p.tasks) {
+    cost += task_cost(parse_campaign(nlohmann::json::parse(t.params), "task"));
+    ++by_protocol[t.protocol];
+  }
+  const double grains = 0.64 * spec.geometry.volume() / 0.5236;
+  const double prep = static_cast<double>(p.packings.size()) * grains * 1.2e5;  // ~1.2e5 steps each
+  std::cout << "campaign \"" << spec.name << "\" (" << file << ")\n"
+            << "  " << spec.points().size() << " points (phi x sigma x mu" << (spec.zip ? ", zipped" : "") << ") x "
+            << spec.seeds.size() << " seeds\n"
+            << "  " << p.tasks.size() << " tasks:";
+  for (const auto& [k, v] : by_protocol) std::cout << " " << v << " " << k;
+  std::cout << "\n  " << p.packings.size() << " prepared packings (shared by the sigma and mu of a phi and seed)\n";
+  if (spec.phi_mode == CampaignSpec::PhiMode::calibrate)
+    std::cout << "  plus the phi calibration (once per geometry: ~10 preparations x " << spec.calibration.seeds.size()
+              << " seeds)\n";
+  std::cout << std::setprecision(3) << "  cost: at most " << cost + prep << " particle-steps, ~"
+            << (cost + prep) / kRate / 3600 << " core-hours at " << kRate
+            << " particle-steps/s (runs that jam or converge stop earlier)\n";
+}
+
+void run(const std::string& file, const std::string& db, int threads, bool retry_failed) {
+  const CampaignSpec spec = read_campaign(file);  // validated before anything is opened
+  Catalog catalog(db, Catalog::Access::read_write);
+  install_signal_handlers();
+  FarmOptions o;
+  o.threads = threads;
+  o.retry_failed = retry_failed;
+  o.progress = true;
+  o.host = hostname();
+  o.code_version = JAMFARM_VERSION;
+  o.stop = &g_stop;
+  const FarmReport r = run_campaign(spec, catalog, o);
+  std::cerr << "jamfarm: " << r.new_tasks << " new tasks; ran " << r.total << ": " << r.done << " done, " << r.failed
+            << " failed";
+  if (r.interrupted || r.skipped) std::cerr << ", " << r.interrupted << " checkpointed, " << r.skipped << " not started";
+  std::cerr << "\n";
+  if (r.stopped) {
+    std::cerr << "jamfarm: stopped on request; everything finished is stored. Resume with:\n  jamfarm resume --db "
+              << db << "\n";
+    throw std::runtime_error("interrupted");
+  }
+  if (r.failed) std::cerr << "jamfarm: see the failures with: jamfarm status --db " << db << "\n";
+}
+
+void resume(const std::string& db, int threads, bool retry_failed) {
+  std::string spec_text;
+  {
+    Catalog catalog(db, Catalog::Access::read_only);
+    auto s = catalog.latest_spec();
+    if (!s) throw std::runtime_error(db + ": holds no campaign yet: run one with jamfarm run SPEC --db " + db);
+    spec_text = *s;
+  }
+  const CampaignSpec spec = parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)");
+  Catalog catalog(db, Catalog::Access::read_write);
+  install_signal_handlers();
+  FarmOptions o;
+  o.threads = threads;
+  o.retry_failed = retry_failed;
+  o.progress = true;
+  o.host = hostname();
+  o.code_version = JAMFARM_VERSION;
+  o.stop = &g_stop;
+  const FarmReport r = run_campaign(spec, catalog, o);
+  std::cerr << "jamfarm: ran " << r.total << ": " << r.done << " done, " << r.failed << " failed\n";
+  if (r.stopped) throw std::runtime_error("interrupted; resume again with: jamfarm resume --db " + db);
+}
+
+void status(const std::string& db) {
+  Catalog catalog(db, Catalog::Access::read_only);
+  const auto name = catalog.campaign_name();
+  std::cout << db << ": campaign \"" << name.value_or("?") << "\"\n";
+  std::map<std::string, std::int64_t> total;
+  std::cout << "  sigma       mu      pending running done failed\n";
+  std::map<std::pair<double, double>, std::map<std::string, std::int64_t>> rows;
+  for (const auto& c : catalog.status_counts()) {
+    rows[{c.sigma, c.mu}][c.status] += c.count;
+    total[c.status] += c.count;
+  }
+  for (const auto& [k, m] : rows) {
+    auto g = [&](const char* s) { return m.count(s) ? m.at(s) : 0; };
+    std::cout << "  " << std::setw(10) << k.first << "  " << std::setw(6) << k.second << "  " << std::setw(7)
+              << g("pending") << " " << std::setw(7) << g("running") << " " << std::setw(4) << g("done") << " "
+              << std::setw(6) << g("failed") << "\n";
+  }
+  std::cout << "  total: " << total["pending"] << " pending, " << total["running"] << " running, " << total["done"]
+            << " done, " << total["failed"] << " failed\n";
+  bool header = false;
+  for (const auto& t : catalog.tasks())
+    if (t.status == "failed") {
+      if (!header) std::cout << "failures:\n";
+      header = true;
+      std::cout << "  task " << t.id << " (" << t.protocol << ", phi " << t.phi << ", sigma " << t.sigma << ", mu "
+                << t.mu << ", seed " << t.seed << ", attempts " << t.attempts << "): " << t.error << "\n";
+    }
+}
+
+std::string csv_escape(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+void query(const std::string& db, const std::string& where, const std::vector<std::string>& columns,
+           const std::string& format) {
+  Catalog catalog(db, Catalog::Access::read_only);
+  std::string cols = "task, protocol, phi, sigma, mu, seed, regime, v_s, v_s_err, eta, t_jam, censored, displacement, "
+                     "slip, G, Z, P, ordered, stop_reason";
+  if (!columns.empty()) {
+    cols.clear();
+    for (const auto& c : columns) {
+      for (char ch : c)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'))
+          throw std::invalid_argument("--columns: \"" + c + "\" is not a column name (see docs/catalog.md)");
+      cols += (cols.empty() ? "" : ", ") + c;
+    }
+  }
+  const std::string sqltext = "SELECT " + cols + " FROM results" + (where.empty() ? "" : " WHERE " + where) +
+                              " ORDER BY sigma, mu, phi, protocol, seed";
+  sql::Statement q(catalog.db(), sqltext);
+  std::vector<std::vector<std::string>> rows;
+  nlohmann::json js = nlohmann::json::array();
+  std::vector<std::string> names;
+  for (int i = 0; i < q.columns(); ++i) names.push_back(q.column_name(i));
+  while (q.step()) {
+    std::vector<std::string> row;
+    nlohmann::json obj;
+    for (int i = 0; i < q.columns(); ++i) {
+      std::string v;
+      switch (q.column_type(i)) {
+        case SQLITE_NULL: v = ""; obj[names[i]] = nullptr; break;
+        case SQLITE_INTEGER: v = std::to_string(q.integer(i)); obj[names[i]] = q.integer(i); break;
+        case SQLITE_FLOAT: {
+          std::ostringstream os;
+          os << std::setprecision(6) << q.real(i);
+          v = os.str();
+          obj[names[i]] = q.real(i);
+          break;
+        }
+        default: v = q.text(i); obj[names[i]] = v;
+      }
+      row.push_back(v);
+    }
+    rows.push_back(row);
+    js.push_back(obj);
+  }
+  if (format == "json") {
+    std::cout << js.dump(1) << "\n";
+  } else if (format == "csv") {
+    for (std::size_t i = 0; i < names.size(); ++i) std::cout << (i ? "," : "") << csv_escape(names[i]);
+    std::cout << "\n";
+    for (const auto& r : rows) {
+      for (std::size_t i = 0; i < r.size(); ++i) std::cout << (i ? "," : "") << csv_escape(r[i]);
+      std::cout << "\n";
+    }
+  } else {
+    std::vector<std::size_t> w(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) w[i] = names[i].size();
+    for (const auto& r : rows)
+      for (std::size_t i = 0; i < r.size(); ++i) w[i] = std::max(w[i], r[i].size());
+    for (std::size_t i = 0; i < names.size(); ++i) std::cout << std::left << std::setw(static_cast<int>(w[i]) + 2) << names[i];
+    std::cout << "\n";
+    for (const auto& r : rows) {
+      for (std::size_t i = 0; i < r.size(); ++i) std::cout << std::left << std::setw(static_cast<int>(w[i]) + 2) << r[i];
+      std::cout << "\n";
+    }
+    std::cout << rows.size() << " rows\n";
+  }
+}
+
+}  // namespace
+
+void add_campaign_commands(CLI::App& app) {
+  {
+    auto file = std::make_shared<std::string>();
+    auto* c = app.add_subcommand("plan", "Validate a campaign spec and print its tasks and cost, running nothing");
+    c->add_option("spec", *file, "campaign spec (JSON)")->required();
+    c->callback([file] { plan(*file); });
+  }
+  {
+    auto file = std::make_shared<std::string>();
+    auto db = std::make_shared<std::string>();
+    auto threads = std::make_shared<int>(0);
+    auto retry = std::make_shared<bool>(false);
+    auto* c = app.add_subcommand("run", "Run a campaign into a catalog (resuming what it already holds)");
+    c->add_option("spec", *file, "campaign spec (JSON)")->required();
+    c->add_option("--db", *db, "catalog file (SQLite; created if missing)")->required();
+    c->add_option("--threads", *threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    c->add_flag("--retry-failed", *retry, "run the failed tasks again too");
+    c->callback([=] { run(*file, *db, *threads, *retry); });
+  }
+  {
+    auto db = std::make_shared<std::string>();
+    auto threads = std::make_shared<int>(0);
+    auto retry = std::make_shared<bool>(false);
+    auto* c = app.add_subcommand("resume", "Continue the campaign a catalog holds");
+    c->add_option("--db", *db, "catalog file")->required()->check(CLI::ExistingFile);
+    c->add_option("--threads", *threads, "OpenMP threads")->check(CLI::NonNegativeNumber);
+    c->add_flag("--retry-failed", *retry, "run the failed tasks again too");
+    c->callback([=] { resume(*db, *threads, *retry); });
+  }
+  {
+    auto db = std::make_shared<std::string>();
+    auto* c = app.add_subcommand("status", "Task counts by status and by (sigma, mu), failures with reasons");
+    c->add_option("--db", *db, "catalog file")->required()->check(CLI::ExistingFile);
+    c->callback([db] { status(*db); });
+  }
+  {
+    auto db = std::make_shared<std::string>();
+    auto where = std::make_shared<std::string>();
+    auto columns = std::make_shared<std::vector<std::string>>();
+    auto format = std::make_shared<std::string>("table");
+    auto* c = app.add_subcommand("query", "Outcomes joined with their parameters (the results view, docs/catalog.md)");
+    c->add_option("--db", *db, "catalog file")->required()->check(CLI::ExistingFile);
+    c->add_option("--where", *where, "SQL condition on the results view, e.g. \"phi > 0.62 AND regime = 'flow'\"");
+    c->add_option("--columns", *columns, "columns to show")->delimiter(',');
+    c->add_option("--format", *format, "table, csv or json")->check(CLI::IsMember({"table", "csv", "json"}));
+    c->callback([=] { query(*db, *where, *columns, *format); });
+  }
+}
+
+}  // namespace jamfarm::app

@@ -1,0 +1,303 @@
+#include "catalog/catalog.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+
+namespace jamfarm {
+
+namespace {
+std::string now_utc() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return buf;
+}
+
+// Columns of `outcomes` copied from the outcome JSON (the rest stays in json).
+const char* const kOutcomeColumns[] = {"regime", "v_s", "v_s_err", "eta", "eta_err", "t_jam", "censored", "t_end",
+                                       "displacement", "strain", "residual", "runaway_time", "slip", "G", "G_err",
+                                       "Z", "P", "K_t", "K_r", "U_n", "U_t", "sliding_fraction", "q6", "q6_max",
+                                       "ordered", "steps", "sim_time", "stop_reason"};
+
+void bind_json(sql::Statement& s, int i, const nlohmann::json& v) {
+  if (v.is_null()) s.bind_null(i);
+  else if (v.is_boolean()) s.bind(i, static_cast<std::int64_t>(v.get<bool>()));
+  else if (v.is_number_integer()) s.bind(i, v.get<std::int64_t>());
+  else if (v.is_number()) s.bind(i, v.get<double>());
+  else if (v.is_string()) s.bind(i, v.get<std::string>());
+  else s.bind(i, v.dump());
+}
+
+TaskRecord read_task(sql::Statement& s) {
+  TaskRecord t;
+  t.id = s.integer(0);
+  t.hash = s.text(1);
+  t.params = s.text(2);
+  t.protocol = s.text(3);
+  t.packing_hash = s.text(4);
+  t.phi = s.real(5);
+  t.sigma = s.real(6);
+  t.mu = s.real(7);
+  t.seed = s.integer(8);
+  t.priority = s.real(9);
+  t.status = s.text(10);
+  t.attempts = static_cast<int>(s.integer(11));
+  t.error = s.text(12);
+  return t;
+}
+const char* const kTaskColumns =
+    "id, hash, params, protocol, packing_hash, phi, sigma, mu, seed, priority, status, attempts, coalesce(error, '')";
+}  // namespace
+
+Catalog::Catalog(const std::string& path, Access access)
+    : db_(path, access == Access::read_only ? sql::Db::Mode::read_only : sql::Db::Mode::create) {
+  // An empty file (just created) gets the schema; anything else must be ours.
+  auto pragma = [&](const char* q) {  // statements finished at once: no read transaction stays open
+    sql::Statement s(db_, q);
+    s.step();
+    return s.integer(0);
+  };
+  const auto id = pragma("PRAGMA application_id");
+  const auto version = pragma("PRAGMA user_version");
+  const bool empty = pragma("SELECT count(*) FROM sqlite_master") == 0;
+  if (empty && id == 0) {
+    if (access == Access::read_only) throw std::runtime_error(path + ": empty file, not a jamfarm catalog");
+    create_schema();
+    return;
+  }
+  if (id != kApplicationId)
+    throw std::runtime_error(path + ": not a jamfarm catalog (SQLite application_id " + std::to_string(id) + ")");
+  if (version > kSchemaVersion)
+    throw std::runtime_error(path + ": written by a newer jamfarm (catalog schema " + std::to_string(version) +
+                             ", this jamfarm reads up to " + std::to_string(kSchemaVersion) + ")");
+  if (access == Access::read_write) db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  db_.exec("PRAGMA foreign_keys=ON");
+}
+
+void Catalog::create_schema() {
+  db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+  sql::Transaction t(db_);
+  db_.exec(R"SQL(
+CREATE TABLE campaigns (
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  spec TEXT NOT NULL,                -- canonical spec, every default filled in
+  spec_hash TEXT NOT NULL UNIQUE,
+  code_version TEXT NOT NULL,
+  created TEXT NOT NULL
+);
+CREATE TABLE calibrations (
+  hash TEXT PRIMARY KEY,             -- of geometry, model, preparation, calibration spec
+  params TEXT NOT NULL,
+  result TEXT NOT NULL,              -- n_max, dV, phi_nominal_max, probes
+  created TEXT NOT NULL
+);
+CREATE TABLE packings (
+  hash TEXT PRIMARY KEY,             -- of geometry, model, preparation, dV, phi, seed
+  params TEXT NOT NULL,
+  scene TEXT NOT NULL,               -- jamfarm JSON scene (docs/scene-format.md)
+  grains INTEGER, phi REAL, phi_nominal REAL, pressure REAL, Z REAL, steps INTEGER,
+  created TEXT NOT NULL
+);
+CREATE TABLE tasks (
+  id INTEGER PRIMARY KEY,
+  hash TEXT NOT NULL UNIQUE,         -- of the canonical parameters: the run's identity
+  params TEXT NOT NULL,
+  protocol TEXT NOT NULL,
+  packing_hash TEXT NOT NULL,
+  phi REAL NOT NULL, sigma REAL NOT NULL, mu REAL NOT NULL, seed INTEGER NOT NULL,
+  priority REAL NOT NULL,
+  status TEXT NOT NULL DEFAULT 'pending' CHECK (status IN ('pending', 'running', 'done', 'failed')),
+  attempts INTEGER NOT NULL DEFAULT 0,
+  host TEXT, started TEXT, finished TEXT, wall_seconds REAL,
+  error TEXT,
+  checkpoint BLOB, checkpoint_time REAL
+);
+CREATE INDEX tasks_status ON tasks(status);
+CREATE INDEX tasks_point ON tasks(sigma, mu, phi);
+CREATE TABLE outcomes (
+  task_id INTEGER PRIMARY KEY REFERENCES tasks(id),   -- one outcome per task, by constraint
+  regime TEXT, v_s REAL, v_s_err REAL, eta REAL, eta_err REAL,
+  t_jam REAL, censored INTEGER, t_end REAL, displacement REAL, strain REAL, residual REAL, runaway_time REAL,
+  slip REAL, G REAL, G_err REAL,
+  Z REAL, P REAL, K_t REAL, K_r REAL, U_n REAL, U_t REAL, sliding_fraction REAL,
+  q6 REAL, q6_max REAL, ordered INTEGER,
+  steps INTEGER, sim_time REAL, stop_reason TEXT,
+  json TEXT NOT NULL                 -- the whole outcome (run-one --json)
+);
+CREATE TABLE series (
+  task_id INTEGER PRIMARY KEY REFERENCES tasks(id),
+  data TEXT NOT NULL                 -- {"columns": [...], "rows": [[...], ...]}, decimated
+);
+CREATE VIEW results AS
+  SELECT t.id AS task, t.protocol, t.phi, t.sigma, t.mu, t.seed, t.attempts, t.wall_seconds, o.*
+  FROM tasks t JOIN outcomes o ON o.task_id = t.id;
+)SQL");
+  db_.exec("PRAGMA application_id = " + std::to_string(kApplicationId) + "; PRAGMA user_version = " +
+           std::to_string(kSchemaVersion) + ";");
+  t.commit();
+}
+
+void Catalog::register_campaign(const std::string& name, const std::string& spec_json, const std::string& spec_hash,
+                                const std::string& code_version) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT DISTINCT name FROM campaigns");
+  while (q.step())
+    if (q.text(0) != name)
+      throw std::runtime_error(db_.path() + " holds campaign \"" + q.text(0) + "\", not \"" + name +
+                               "\": use another --db for a different campaign");
+  sql::Statement ins(db_,
+                     "INSERT OR IGNORE INTO campaigns(name, spec, spec_hash, code_version, created) "
+                     "VALUES (?, ?, ?, ?, ?)");
+  ins.bind(1, name).bind(2, spec_json).bind(3, spec_hash).bind(4, code_version).bind(5, now_utc()).run();
+}
+
+std::optional<std::string> Catalog::campaign_name() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT name FROM campaigns ORDER BY id LIMIT 1");
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+std::optional<std::string> Catalog::latest_spec() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT spec FROM campaigns ORDER BY id DESC LIMIT 1");
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+std::optional<nlohmann::json> Catalog::calibration(const std::string& hash) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT result FROM calibrations WHERE hash = ?");
+  q.bind(1, hash);
+  if (!q.step()) return std::nullopt;
+  return nlohmann::json::parse(q.text(0));
+}
+
+void Catalog::store_calibration(const std::string& hash, const std::string& params, const nlohmann::json& result) {
+  std::lock_guard lock(mutex_);
+  sql::Statement ins(db_, "INSERT OR IGNORE INTO calibrations(hash, params, result, created) VALUES (?, ?, ?, ?)");
+  ins.bind(1, hash).bind(2, params).bind(3, result.dump()).bind(4, now_utc()).run();
+}
+
+std::optional<std::string> Catalog::packing(const std::string& hash) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT scene FROM packings WHERE hash = ?");
+  q.bind(1, hash);
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
+void Catalog::store_packing(const std::string& hash, const std::string& params, const std::string& scene_json,
+                            const nlohmann::json& meta) {
+  std::lock_guard lock(mutex_);
+  sql::Statement ins(db_,
+                     "INSERT OR IGNORE INTO packings(hash, params, scene, grains, phi, phi_nominal, pressure, Z, "
+                     "steps, created) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  ins.bind(1, hash).bind(2, params).bind(3, scene_json);
+  bind_json(ins, 4, meta.value("grains", nlohmann::json()));
+  bind_json(ins, 5, meta.value("phi", nlohmann::json()));
+  bind_json(ins, 6, meta.value("phi_nominal", nlohmann::json()));
+  bind_json(ins, 7, meta.value("pressure", nlohmann::json()));
+  bind_json(ins, 8, meta.value("Z", nlohmann::json()));
+  bind_json(ins, 9, meta.value("steps", nlohmann::json()));
+  ins.bind(10, now_utc()).run();
+}
+
+int Catalog::add_tasks(const std::vector<TaskRecord>& tasks) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement ins(db_,
+                     "INSERT OR IGNORE INTO tasks(hash, params, protocol, packing_hash, phi, sigma, mu, seed, "
+                     "priority) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  int added = 0;
+  for (const TaskRecord& r : tasks) {
+    ins.bind(1, r.hash).bind(2, r.params).bind(3, r.protocol).bind(4, r.packing_hash).bind(5, r.phi);
+    ins.bind(6, r.sigma).bind(7, r.mu).bind(8, r.seed).bind(9, r.priority);
+    ins.run();
+    added += db_.changes();
+  }
+  t.commit();
+  return added;
+}
+
+std::vector<TaskRecord> Catalog::runnable(bool retry_failed) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, std::string("SELECT ") + kTaskColumns + " FROM tasks WHERE status IN ('pending', 'running'" +
+                            (retry_failed ? ", 'failed'" : "") + ") ORDER BY priority DESC, id");
+  std::vector<TaskRecord> out;
+  while (q.step()) out.push_back(read_task(q));
+  return out;
+}
+
+std::vector<TaskRecord> Catalog::tasks() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, std::string("SELECT ") + kTaskColumns + " FROM tasks ORDER BY id");
+  std::vector<TaskRecord> out;
+  while (q.step()) out.push_back(read_task(q));
+  return out;
+}
+
+void Catalog::start(std::int64_t task, const std::string& host) {
+  std::lock_guard lock(mutex_);
+  sql::Statement u(db_,
+                   "UPDATE tasks SET status = 'running', attempts = attempts + 1, host = ?, started = ?, "
+                   "error = NULL WHERE id = ?");
+  u.bind(1, host).bind(2, now_utc()).bind(3, task).run();
+}
+
+void Catalog::finish(std::int64_t task, const nlohmann::json& o, const nlohmann::json& series, double wall_seconds) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  std::string cols = "task_id", marks = "?";
+  for (const char* c : kOutcomeColumns) {
+    cols += std::string(", ") + c;
+    marks += ", ?";
+  }
+  sql::Statement ins(db_, "INSERT INTO outcomes(" + cols + ", json) VALUES (" + marks + ", ?)");
+  int i = 1;
+  ins.bind(i++, task);
+  for (const char* c : kOutcomeColumns) bind_json(ins, i++, o.value(c, nlohmann::json()));
+  ins.bind(i, o.dump());
+  ins.run();
+  sql::Statement s(db_, "INSERT INTO series(task_id, data) VALUES (?, ?)");
+  s.bind(1, task).bind(2, series.dump()).run();
+  sql::Statement u(db_,
+                   "UPDATE tasks SET status = 'done', finished = ?, wall_seconds = coalesce(wall_seconds, 0) + ?, "
+                   "checkpoint = NULL, checkpoint_time = NULL WHERE id = ?");
+  u.bind(1, now_utc()).bind(2, wall_seconds).bind(3, task).run();
+  t.commit();
+}
+
+void Catalog::fail(std::int64_t task, const std::string& error, double wall_seconds) {
+  std::lock_guard lock(mutex_);
+  sql::Statement u(db_,
+                   "UPDATE tasks SET status = 'failed', finished = ?, error = ?, "
+                   "wall_seconds = coalesce(wall_seconds, 0) + ? WHERE id = ?");
+  u.bind(1, now_utc()).bind(2, error).bind(3, wall_seconds).bind(4, task).run();
+}
+
+void Catalog::store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time) {
+  std::lock_guard lock(mutex_);
+  sql::Statement u(db_, "UPDATE tasks SET checkpoint = ?, checkpoint_time = ? WHERE id = ?");
+  u.bind_blob(1, bytes).bind(2, sim_time).bind(3, task).run();
+}
+
+std::optional<std::string> Catalog::checkpoint(std::int64_t task) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT checkpoint FROM tasks WHERE id = ? AND checkpoint IS NOT NULL");
+  q.bind(1, task);
+  if (!q.step()) return std::nullopt;
+  return q.blob(0);
+}
+
+std::vector<StatusCount> Catalog::status_counts() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT sigma, mu, status, count(*) FROM tasks GROUP BY sigma, mu, status ORDER BY sigma, mu");
+  std::vector<StatusCount> out;
+  while (q.step()) out.push_back({q.real(0), q.real(1), q.text(2), q.integer(3)});
+  return out;
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,86 @@
+#pragma once
+// The SQLite store of one campaign: its spec (every version), the phi
+// calibration, the prepared packings, the tasks with their status, and their
+// outcomes and time series. Schema: docs/catalog.md. One writer per file: a
+// Catalog serialises every call on its own mutex, so the threads of the farm
+// share one.
+#include <cstdint>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "catalog/sqlite.hpp"
+
+namespace jamfarm {
+
+struct TaskRecord {
+  std::int64_t id = 0;
+  std::string hash;          // of the canonical parameters: the run's identity
+  std::string params;        // canonical JSON
+  std::string protocol;      // creep, cycle, modulus
+  std::string packing_hash;  // the prepared packing it starts from
+  double phi = 0, sigma = 0, mu = 0;
+  std::int64_t seed = 0;
+  double priority = 0;       // expected cost: larger runs first
+  std::string status;        // pending, running, done, failed
+  int attempts = 0;
+  std::string error;
+};
+
+struct StatusCount {
+  double sigma, mu;
+  std::string status;
+  std::int64_t count;
+};
+
+class Catalog {
+ public:
+  static constexpr int kSchemaVersion = 1;
+  static constexpr int kApplicationId = 0x4a464d31;  // "JFM1"
+
+  enum class Access { read_only, read_write };
+  // Creates the file if it does not exist (read_write only). A file written
+  // by a newer schema, or not a jamfarm catalog, is a clear error.
+  Catalog(const std::string& path, Access access);
+
+  const std::string& path() const { return db_.path(); }
+
+  // The campaign this catalog holds: its name is fixed by the first spec run
+  // into it; later specs of the same name (extensions) are recorded too.
+  void register_campaign(const std::string& name, const std::string& spec_json, const std::string& spec_hash,
+                         const std::string& code_version);
+  std::optional<std::string> campaign_name();
+  std::optional<std::string> latest_spec();
+
+  std::optional<nlohmann::json> calibration(const std::string& hash);
+  void store_calibration(const std::string& hash, const std::string& params, const nlohmann::json& result);
+
+  std::optional<std::string> packing(const std::string& hash);  // scene JSON
+  void store_packing(const std::string& hash, const std::string& params, const std::string& scene_json,
+                     const nlohmann::json& meta);
+
+  // Inserts the tasks not yet known (by hash); returns how many were new.
+  int add_tasks(const std::vector<TaskRecord>& tasks);
+  // Tasks to run: pending, left running by a dead process, and failed ones when asked.
+  std::vector<TaskRecord> runnable(bool retry_failed);
+  std::vector<TaskRecord> tasks();
+  void start(std::int64_t task, const std::string& host);
+  void finish(std::int64_t task, const nlohmann::json& outcome, const nlohmann::json& series, double wall_seconds);
+  void fail(std::int64_t task, const std::string& error, double wall_seconds);
+  void store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time);
+  std::optional<std::string> checkpoint(std::int64_t task);
+
+  std::vector<StatusCount> status_counts();
+  // Raw SQL access for queries (read-only use).
+  sql::Db& db() { return db_; }
+  std::mutex& mutex() { return mutex_; }
+
+ private:
+  void create_schema();
+  sql::Db db_;
+  std::mutex mutex_;
+};
+
+}  // namespace jamfarm

@@ -1,0 +1,322 @@
+#include "scheduler/campaign_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "scheduler/spec_reader.hpp"
+
+namespace jamfarm {
+
+namespace {
+
+using nlohmann::json;
+constexpr double kBig = 1e300;
+
+// An axis: a number, a list, or {"from", "to", "step"} / {"from", "to", "count"}.
+std::vector<double> read_axis(const SpecReader& r, const json& j, const std::string& path, double lo, double hi,
+                              bool lo_open) {
+  std::vector<double> v;
+  if (j.is_number()) {
+    v.push_back(r.number(j, path, lo, hi, lo_open));
+  } else if (j.is_array()) {
+    for (std::size_t k = 0; k < j.size(); ++k) v.push_back(r.number(j[k], path + "[" + std::to_string(k) + "]", lo, hi, lo_open));
+  } else if (j.is_object()) {
+    r.only_keys(j, path, {"from", "to", "step", "count"});
+    if (!j.contains("from") || !j.contains("to")) r.fail(path, "a range needs \"from\" and \"to\"");
+    const double a = r.number(j["from"], path + ".from", lo, hi, lo_open);
+    const double b = r.number(j["to"], path + ".to", lo, hi, lo_open);
+    if (b < a) r.fail(path, "\"to\" must not be below \"from\"");
+    if (j.contains("step") == j.contains("count")) r.fail(path, "a range needs exactly one of \"step\" or \"count\"");
+    if (j.contains("step")) {
+      const double s = r.number(j["step"], path + ".step", 0, kBig, true);
+      const auto n = static_cast<long>(std::floor((b - a) / s + 1e-9));
+      if (n > 100000) r.fail(path + ".step", "gives more than 100000 values");
+      for (long k = 0; k <= n; ++k) v.push_back(a + static_cast<double>(k) * s);
+    } else {
+      const long n = r.integer(j["count"], path + ".count", 1, 100000);
+      for (long k = 0; k < n; ++k) v.push_back(n == 1 ? a : a + (b - a) * static_cast<double>(k) / static_cast<double>(n - 1));
+    }
+    // Round to 12 digits: 0.6 + 2 * 0.01 is 0.62, not 0.6200000000000001.
+    for (double& x : v) x = std::stod(std::to_string(std::round(x * 1e12) / 1e12));
+  } else {
+    r.fail(path, "expected a number, a list of numbers, or {\"from\", \"to\", \"step\" or \"count\"}");
+  }
+  if (v.empty()) r.fail(path, "the axis is empty");
+  std::vector<double> sorted = v;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k] == sorted[k - 1]) r.fail(path, "duplicate value " + json(sorted[k]).dump());
+  return v;
+}
+
+void read_stop(const SpecReader& r, const json& j, const std::string& p, StopRules& s) {
+  s.t_max = r.number(j, p, "T_max", s.t_max, 0, kBig, true);
+  s.jam_velocity = r.number(j, p, "jam_velocity", s.jam_velocity, 0, kBig, true);
+  s.jam_kinetic = r.number(j, p, "jam_kinetic", s.jam_kinetic, 0, kBig, true);
+  s.jam_dwell = r.number(j, p, "jam_dwell", s.jam_dwell, 0, kBig, true);
+  s.v_rel_error = r.number(j, p, "v_rel_error", s.v_rel_error, 0, 1, true);
+  s.min_flow_time = r.number(j, p, "min_flow_time", s.min_flow_time, 0, kBig);
+  s.watch_for_jam = r.boolean(j, p, "watch_for_jam", s.watch_for_jam);
+}
+json stop_json(const StopRules& s) {
+  return {{"T_max", s.t_max}, {"jam_velocity", s.jam_velocity}, {"jam_kinetic", s.jam_kinetic},
+          {"jam_dwell", s.jam_dwell}, {"v_rel_error", s.v_rel_error}, {"min_flow_time", s.min_flow_time},
+          {"watch_for_jam", s.watch_for_jam}};
+}
+const std::set<std::string> kStopKeys{"T_max", "jam_velocity", "jam_kinetic", "jam_dwell", "v_rel_error",
+                                      "min_flow_time", "watch_for_jam"};
+std::set<std::string> with_stop(std::set<std::string> k) {
+  k.insert(kStopKeys.begin(), kStopKeys.end());
+  return k;
+}
+
+void read_creep(const SpecReader& r, const json& j, const std::string& p, CreepSpec& c) {
+  r.only_keys(j, p, with_stop({"ramp_time", "sample_interval", "transient_fraction", "flow_min_strain", "unload_test",
+                               "slip_tolerance", "unload_time", "order_threshold", "order_check_interval",
+                               "series_points", "profile_slabs"}));
+  c.ramp_time = r.number(j, p, "ramp_time", c.ramp_time, 0, kBig);
+  c.sample_interval = r.number(j, p, "sample_interval", c.sample_interval, 0, kBig, true);
+  c.transient_fraction = r.number(j, p, "transient_fraction", c.transient_fraction, 0, 0.9);
+  c.flow_min_strain = r.number(j, p, "flow_min_strain", c.flow_min_strain, 0, kBig);
+  c.unload_test = r.boolean(j, p, "unload_test", c.unload_test);
+  c.slip_tolerance = r.number(j, p, "slip_tolerance", c.slip_tolerance, 0, kBig);
+  c.unload_time = r.number(j, p, "unload_time", c.unload_time, 0, kBig, true);
+  c.order_threshold = r.number(j, p, "order_threshold", c.order_threshold, 0, 1);
+  c.order_check_interval = r.number(j, p, "order_check_interval", c.order_check_interval, 0, kBig, true);
+  c.series_points = static_cast<int>(r.integer(j, p, "series_points", c.series_points, 16, 1000000));
+  c.profile_slabs = static_cast<int>(r.integer(j, p, "profile_slabs", c.profile_slabs, 1, 10000));
+  read_stop(r, j, p, c.stop);
+}
+json creep_json(const CreepSpec& c) {
+  json j = stop_json(c.stop);
+  j.update({{"ramp_time", c.ramp_time}, {"sample_interval", c.sample_interval},
+            {"transient_fraction", c.transient_fraction}, {"flow_min_strain", c.flow_min_strain},
+            {"unload_test", c.unload_test}, {"slip_tolerance", c.slip_tolerance}, {"unload_time", c.unload_time},
+            {"order_threshold", c.order_threshold}, {"order_check_interval", c.order_check_interval},
+            {"series_points", c.series_points}, {"profile_slabs", c.profile_slabs}});
+  return j;
+}
+
+}  // namespace
+
+std::vector<CampaignSpec::Point> CampaignSpec::points() const {
+  std::vector<Point> out;
+  if (zip) {
+    for (std::size_t k = 0; k < phi.size(); ++k) out.push_back({phi[k], sigma[k], mu[k]});
+  } else {
+    for (double m : mu)
+      for (double s : sigma)
+        for (double p : phi) out.push_back({p, s, m});
+  }
+  return out;
+}
+
+CampaignSpec read_campaign(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SpecError(path + ": cannot open the campaign spec");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw SpecError(path + ": not valid JSON: " + e.what());
+  }
+  return parse_campaign(j, path);
+}
+
+CampaignSpec parse_campaign(const json& j, const std::string& file) {
+  const SpecReader r(file);
+  CampaignSpec c;
+  c.file = file;
+  r.only_keys(j, "$", {"name", "description", "geometry", "model", "preparation", "phi_calibration", "protocols",
+                       "axes", "combine", "engine", "checkpoint_minutes"});
+  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
+    r.fail("$.name", "expected a non-empty string naming the campaign");
+  c.name = j["name"];
+
+  if (const json* g = r.find(j, "geometry")) {
+    r.only_keys(*g, "$.geometry", {"lx", "ly", "lz"});
+    c.geometry.lx = r.number(*g, "$.geometry", "lx", c.geometry.lx, 3.0, 1e4);
+    c.geometry.ly = r.number(*g, "$.geometry", "ly", c.geometry.ly, 3.0, 1e4);
+    c.geometry.lz = r.number(*g, "$.geometry", "lz", c.geometry.lz, 1.0, 1e4);
+  }
+  if (const json* m = r.find(j, "model")) {
+    r.only_keys(*m, "$.model", {"kn", "kt", "gamma_n", "gamma_t", "dt", "top_plate_mass"});
+    c.model.kn = r.number(*m, "$.model", "kn", c.model.kn, 0, kBig, true);
+    c.model.kt = r.number(*m, "$.model", "kt", 2.0 / 7.0 * c.model.kn, 0, kBig, true);
+    c.model.gamma_n = r.number(*m, "$.model", "gamma_n", c.model.gamma_n, 0, kBig);
+    c.model.gamma_t = r.number(*m, "$.model", "gamma_t", c.model.gamma_t, 0, kBig);
+    c.model.dt = r.number(*m, "$.model", "dt", c.model.dt, 0, 1e-2, true);
+    c.model.top_plate_mass = r.choice(*m, "$.model", "top_plate_mass", "plate", {"plate", "grain"}) == "plate"
+                                 ? ModelParams::TopPlateMass::plate
+                                 : ModelParams::TopPlateMass::grain;
+  }
+  if (const json* p = r.find(j, "preparation")) {
+    const std::string pp = "$.preparation";
+    r.only_keys(*p, pp, {"variant", "initial_diameter", "inflation_time", "damping", "kinetic_threshold",
+                         "max_relax_time", "max_final_overlap", "plate_spacing", "plate_jitter_xy", "plate_jitter_z"});
+    auto& s = c.preparation;
+    s.variant = preparation_variant_from_string(r.choice(*p, pp, "variant", "no-friction", {"no-friction", "friction"}));
+    s.initial_diameter = r.number(*p, pp, "initial_diameter", s.initial_diameter, 0, 1, true);
+    s.inflation_time = r.number(*p, pp, "inflation_time", s.inflation_time, 0, kBig, true);
+    s.damping = r.number(*p, pp, "damping", s.damping, 0, kBig);
+    s.kinetic_threshold = r.number(*p, pp, "kinetic_threshold", s.kinetic_threshold, 0, kBig, true);
+    s.max_relax_time = r.number(*p, pp, "max_relax_time", s.max_relax_time, 0, kBig, true);
+    s.max_final_overlap = r.number(*p, pp, "max_final_overlap", s.max_final_overlap, 0, 0.5, true);
+    s.plates.spacing = r.number(*p, pp, "plate_spacing", s.plates.spacing, 0.5, 1.414, false);
+    s.plates.jitter_xy = r.number(*p, pp, "plate_jitter_xy", s.plates.jitter_xy, 0, 0.5);
+    s.plates.jitter_z = r.number(*p, pp, "plate_jitter_z", s.plates.jitter_z, 0, 0.5);
+  }
+  if (const json* p = r.find(j, "phi_calibration")) {
+    const std::string pp = "$.phi_calibration";
+    r.only_keys(*p, pp, {"mode", "dV", "seeds", "phi_rcp", "pressure_threshold"});
+    const std::string mode = r.choice(*p, pp, "mode", "calibrate", {"calibrate", "fixed", "nominal"});
+    c.phi_mode = mode == "calibrate" ? CampaignSpec::PhiMode::calibrate
+                 : mode == "fixed"   ? CampaignSpec::PhiMode::fixed
+                                     : CampaignSpec::PhiMode::nominal;
+    if (c.phi_mode == CampaignSpec::PhiMode::fixed) {
+      if (!p->contains("dV")) r.fail(pp, "mode \"fixed\" needs \"dV\" (D^3)");
+      c.dV = r.number((*p)["dV"], pp + ".dV", -c.geometry.volume(), c.geometry.volume());
+    } else if (p->contains("dV")) {
+      r.fail(pp + ".dV", "only with mode \"fixed\"");
+    }
+    if (const json* s = r.find(*p, "seeds")) {
+      if (!s->is_array() || s->empty()) r.fail(pp + ".seeds", "expected a non-empty list of integer seeds");
+      c.calibration.seeds.clear();
+      for (std::size_t k = 0; k < s->size(); ++k)
+        c.calibration.seeds.push_back(static_cast<std::uint64_t>(r.integer((*s)[k], pp + ".seeds[" + std::to_string(k) + "]", 0, 1L << 40)));
+    }
+    c.calibration.phi_rcp = r.number(*p, pp, "phi_rcp", c.calibration.phi_rcp, 0.5, 0.74);
+    c.calibration.pressure_threshold = r.number(*p, pp, "pressure_threshold", c.calibration.pressure_threshold, 0, 1, true);
+  }
+  if (!j.contains("protocols")) r.fail("$", "missing key \"protocols\" (one or more of creep, cycle, modulus)");
+  {
+    const json& p = j["protocols"];
+    r.only_keys(p, "$.protocols", {"creep", "cycle", "modulus"});
+    if (p.empty()) r.fail("$.protocols", "no protocol: give one or more of creep, cycle, modulus");
+    if (const json* cr = r.find(p, "creep")) {
+      c.creep = true;
+      read_creep(r, *cr, "$.protocols.creep", c.creep_spec);
+    }
+    if (const json* cy = r.find(p, "cycle")) {
+      c.cycle = true;
+      const std::string pp = "$.protocols.cycle";
+      r.only_keys(*cy, pp, with_stop({"rate", "sample_interval", "relax_max", "curve_points"}));
+      auto& s = c.cycle_spec;
+      s.rate = r.number(*cy, pp, "rate", s.rate, 0, kBig, true);
+      s.sample_interval = r.number(*cy, pp, "sample_interval", s.sample_interval, 0, kBig, true);
+      s.relax_max = r.number(*cy, pp, "relax_max", s.relax_max, 0, kBig, true);
+      s.curve_points = static_cast<int>(r.integer(*cy, pp, "curve_points", s.curve_points, 16, 1000000));
+      read_stop(r, *cy, pp, s.stop);
+    }
+    if (const json* mo = r.find(p, "modulus")) {
+      c.modulus = true;
+      const std::string pp = "$.protocols.modulus";
+      r.only_keys(*mo, pp, {"d_sigma_fraction", "n_theta", "settle_time", "average_time", "creep"});
+      auto& s = c.modulus_spec;
+      s.d_sigma_fraction = r.number(*mo, pp, "d_sigma_fraction", s.d_sigma_fraction, 0, 1e-3, true);
+      s.n_theta = static_cast<int>(r.integer(*mo, pp, "n_theta", s.n_theta, 3, 3600));
+      s.settle_time = r.number(*mo, pp, "settle_time", s.settle_time, 0, kBig, true);
+      s.average_time = r.number(*mo, pp, "average_time", s.average_time, 0, kBig, true);
+      s.creep = c.creep_spec;
+      if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep);
+    }
+  }
+  if (!j.contains("axes")) r.fail("$", "missing key \"axes\" (phi, sigma, mu, seeds)");
+  {
+    const json& a = j["axes"];
+    r.only_keys(a, "$.axes", {"phi", "sigma", "mu", "seeds"});
+    for (const char* k : {"phi", "sigma", "mu", "seeds"})
+      if (!a.contains(k)) r.fail("$.axes", std::string("missing axis \"") + k + "\"");
+    c.phi = read_axis(r, a["phi"], "$.axes.phi", 0, 0.7405, true);
+    const bool needs_stress = c.creep || c.modulus;
+    c.sigma = read_axis(r, a["sigma"], "$.axes.sigma", 0, 1.0, needs_stress);
+    c.mu = read_axis(r, a["mu"], "$.axes.mu", 0, 10.0, false);
+    const json& s = a["seeds"];
+    if (s.is_number_integer()) {
+      const long n = r.integer(s, "$.axes.seeds", 1, 100000);
+      for (long k = 1; k <= n; ++k) c.seeds.push_back(k);
+    } else if (s.is_array()) {
+      if (s.empty()) r.fail("$.axes.seeds", "the axis is empty");
+      std::set<long> seen;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const long v = r.integer(s[k], "$.axes.seeds[" + std::to_string(k) + "]", 0, 1L << 40);
+        if (!seen.insert(v).second) r.fail("$.axes.seeds", "duplicate seed " + std::to_string(v));
+        c.seeds.push_back(v);
+      }
+    } else {
+      r.fail("$.axes.seeds", "expected a count of seeds or a list of integer seeds");
+    }
+  }
+  c.zip = r.choice(j, "$", "combine", "product", {"product", "zip"}) == "zip";
+  if (c.zip) {
+    if (c.phi.size() != c.sigma.size() || c.phi.size() != c.mu.size())
+      r.fail("$.axes", "\"combine\": \"zip\" needs phi, sigma and mu of the same length (" +
+                           std::to_string(c.phi.size()) + ", " + std::to_string(c.sigma.size()) + ", " +
+                           std::to_string(c.mu.size()) + ")");
+    std::set<std::tuple<double, double, double>> seen;
+    for (const auto& p : c.points())
+      if (!seen.insert({p.phi, p.sigma, p.mu}).second)
+        r.fail("$.axes", "duplicate point (phi " + json(p.phi).dump() + ", sigma " + json(p.sigma).dump() + ", mu " +
+                             json(p.mu).dump() + ")");
+  }
+  if (const json* e = r.find(j, "engine")) {
+    r.only_keys(*e, "$.engine", {"skin", "max_overlap", "max_step_displacement", "sort_every"});
+    c.engine.skin = r.number(*e, "$.engine", "skin", c.engine.skin, 0, 2.0, true);
+    c.engine.max_overlap = r.number(*e, "$.engine", "max_overlap", c.engine.max_overlap, 0, 1.0, true);
+    c.engine.max_step_displacement =
+        r.number(*e, "$.engine", "max_step_displacement", c.engine.max_step_displacement, 0, 1.0, true);
+    c.engine.sort_every = static_cast<int>(r.integer(*e, "$.engine", "sort_every", c.engine.sort_every, 0, 1000000));
+  }
+  c.checkpoint_minutes = r.number(j, "$", "checkpoint_minutes", c.checkpoint_minutes, 0, kBig, true);
+
+  // The canonical spec: every field with its value or default.
+  const auto& m = c.model;
+  const auto& p = c.preparation;
+  json canon;
+  canon["name"] = c.name;
+  canon["geometry"] = {{"lx", c.geometry.lx}, {"ly", c.geometry.ly}, {"lz", c.geometry.lz}};
+  canon["model"] = {{"kn", m.kn}, {"kt", m.kt}, {"gamma_n", m.gamma_n}, {"gamma_t", m.gamma_t}, {"dt", m.dt},
+                    {"top_plate_mass", m.top_plate_mass == ModelParams::TopPlateMass::plate ? "plate" : "grain"}};
+  canon["preparation"] = {{"variant", to_string(p.variant)}, {"initial_diameter", p.initial_diameter},
+                          {"inflation_time", p.inflation_time}, {"damping", p.damping},
+                          {"kinetic_threshold", p.kinetic_threshold}, {"max_relax_time", p.max_relax_time},
+                          {"max_final_overlap", p.max_final_overlap}, {"plate_spacing", p.plates.spacing},
+                          {"plate_jitter_xy", p.plates.jitter_xy}, {"plate_jitter_z", p.plates.jitter_z}};
+  json calib{{"mode", c.phi_mode == CampaignSpec::PhiMode::calibrate ? "calibrate"
+                      : c.phi_mode == CampaignSpec::PhiMode::fixed   ? "fixed"
+                                                                      : "nominal"}};
+  if (c.phi_mode == CampaignSpec::PhiMode::fixed) calib["dV"] = c.dV;
+  if (c.phi_mode == CampaignSpec::PhiMode::calibrate) {
+    calib["seeds"] = c.calibration.seeds;
+    calib["phi_rcp"] = c.calibration.phi_rcp;
+    calib["pressure_threshold"] = c.calibration.pressure_threshold;
+  }
+  canon["phi_calibration"] = calib;
+  json protocols = json::object();
+  if (c.creep) protocols["creep"] = creep_json(c.creep_spec);
+  if (c.cycle) {
+    json cy = stop_json(c.cycle_spec.stop);
+    cy.update({{"rate", c.cycle_spec.rate}, {"sample_interval", c.cycle_spec.sample_interval},
+               {"relax_max", c.cycle_spec.relax_max}, {"curve_points", c.cycle_spec.curve_points}});
+    protocols["cycle"] = cy;
+  }
+  if (c.modulus)
+    protocols["modulus"] = {{"d_sigma_fraction", c.modulus_spec.d_sigma_fraction}, {"n_theta", c.modulus_spec.n_theta},
+                            {"settle_time", c.modulus_spec.settle_time}, {"average_time", c.modulus_spec.average_time},
+                            {"creep", creep_json(c.modulus_spec.creep)}};
+  canon["protocols"] = protocols;
+  canon["axes"] = {{"phi", c.phi}, {"sigma", c.sigma}, {"mu", c.mu}, {"seeds", c.seeds}};
+  canon["combine"] = c.zip ? "zip" : "product";
+  canon["engine"] = {{"skin", c.engine.skin}, {"max_overlap", c.engine.max_overlap},
+                     {"max_step_displacement", c.engine.max_step_displacement}, {"sort_every", c.engine.sort_every}};
+  canon["checkpoint_minutes"] = c.checkpoint_minutes;
+  c.canonical = canon;
+  return c;
+}
+
+}  // namespace jamfarm

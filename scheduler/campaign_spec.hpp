@@ -1,0 +1,46 @@
+#pragma once
+// A campaign: which (phi, sigma, mu) points and seeds to run, with which
+// protocols, in which geometry. Read from JSON and validated completely before
+// anything runs (docs/campaign-spec.md lists every field).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/engine.hpp"
+#include "engine/preparation.hpp"
+#include "protocols/phi_calibration.hpp"
+#include "protocols/protocol_spec.hpp"
+
+namespace jamfarm {
+
+struct CampaignSpec {
+  std::string name;
+  Box geometry{16, 16, 8, false};
+  ModelParams model;  // mu comes from the mu axis
+  PreparationSpec preparation;
+  enum class PhiMode { calibrate, fixed, nominal } phi_mode = PhiMode::calibrate;
+  double dV = 0;  // fixed mode
+  CalibrationSpec calibration;
+  bool creep = false, cycle = false, modulus = false;
+  CreepSpec creep_spec;
+  CycleSpec cycle_spec;
+  ModulusSpec modulus_spec;
+  std::vector<double> phi, sigma, mu;
+  std::vector<long> seeds;
+  bool zip = false;  // combine the axes element by element instead of the full product
+  EngineOptions engine;
+  double checkpoint_minutes = 5;  // wall time between checkpoints of a long run
+  nlohmann::json canonical;       // the whole spec with every default filled in
+  std::string file;
+
+  struct Point {
+    double phi, sigma, mu;
+  };
+  std::vector<Point> points() const;
+};
+
+// Throws SpecError (file: JSON path: what was expected).
+CampaignSpec read_campaign(const std::string& path);
+CampaignSpec parse_campaign(const nlohmann::json& j, const std::string& file);
+
+}  // namespace jamfarm

@@ -1,0 +1,113 @@
+#include "scheduler/tasks.hpp"
+
+#include <xxhash.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "engine/random.hpp"
+
+namespace jamfarm {
+
+using nlohmann::json;
+
+std::string content_hash(const std::string& text) {
+  const XXH128_hash_t h = XXH3_128bits(text.data(), text.size());
+  char buf[33];
+  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(h.high64),
+                static_cast<unsigned long long>(h.low64));
+  return buf;
+}
+
+std::uint64_t content_hash64(const std::string& text) { return XXH3_64bits(text.data(), text.size()); }
+
+json calibration_params(const CampaignSpec& spec) {
+  const json& c = spec.canonical;
+  json m = c["model"];
+  return {{"what", "phi_calibration"}, {"geometry", c["geometry"]}, {"model", m}, {"preparation", c["preparation"]},
+          {"calibration", c["phi_calibration"]}, {"engine", c["engine"]}};
+}
+
+namespace {
+json packing_params(const CampaignSpec& spec, double dV, double phi, double mu, long seed) {
+  const json& c = spec.canonical;
+  json p{{"what", "packing"}, {"geometry", c["geometry"]}, {"model", c["model"]}, {"preparation", c["preparation"]},
+         {"dV", dV}, {"phi", phi}, {"seed", seed}, {"engine", c["engine"]}};
+  // The frictional protocol inflates with friction on: the packing depends on mu.
+  if (spec.preparation.variant == PreparationSpec::Variant::friction) p["mu"] = mu;
+  return p;
+}
+}  // namespace
+
+double task_cost(const CampaignSpec& s) {
+  const double area_grains = s.geometry.lx * s.geometry.ly;
+  const double particles = 0.65 * s.geometry.volume() / 0.5236 + 2 * area_grains * 0.56;
+  const double dt = s.model.dt;
+  double t = 0;
+  if (s.creep) t += s.creep_spec.stop.t_max;
+  if (s.cycle) t += 2 * s.sigma.front() / s.cycle_spec.rate + s.cycle_spec.relax_max;
+  if (s.modulus) t += s.modulus_spec.creep.stop.t_max + 2 * (s.modulus_spec.n_theta + 1) *
+                                                            (s.modulus_spec.settle_time + s.modulus_spec.average_time);
+  return particles * t / dt;
+}
+
+TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
+  TaskPlan plan;
+  const json& c = spec.canonical;
+  for (const auto& pt : spec.points())
+    for (long seed : spec.seeds)
+      for (const char* protocol : {"creep", "cycle", "modulus"}) {
+        if (!c["protocols"].contains(protocol)) continue;
+        const json pk = packing_params(spec, dV, pt.phi, pt.mu, seed);
+        const std::string pk_hash = content_hash(pk.dump());
+        plan.packings[pk_hash] = pk;
+        // The task: a one-point campaign with the phi calibration fixed.
+        json t{{"name", "task"},
+               {"geometry", c["geometry"]},
+               {"model", c["model"]},
+               {"preparation", c["preparation"]},
+               {"phi_calibration", {{"mode", "fixed"}, {"dV", dV}}},
+               {"protocols", {{protocol, c["protocols"][protocol]}}},
+               {"axes", {{"phi", {pt.phi}}, {"sigma", {pt.sigma}}, {"mu", {pt.mu}}, {"seeds", {seed}}}},
+               {"engine", c["engine"]},
+               {"checkpoint_minutes", c["checkpoint_minutes"]}};
+        // checkpoint_minutes changes when, not what: it is no part of the identity.
+        json identity = t;
+        identity.erase("checkpoint_minutes");
+        TaskRecord r;
+        r.hash = content_hash(identity.dump());
+        r.params = t.dump();
+        r.protocol = protocol;
+        r.packing_hash = pk_hash;
+        r.phi = pt.phi;
+        r.sigma = pt.sigma;
+        r.mu = pt.mu;
+        r.seed = seed;
+        const CampaignSpec one = parse_campaign(t, "task");
+        // Near the expected transitions runs go to T_max: those first.
+        const double near = std::exp(-std::pow((pt.phi - 0.625) / 0.03, 2));
+        r.priority = task_cost(one) * (0.5 + near);
+        plan.tasks.push_back(r);
+      }
+  return plan;
+}
+
+PreparedPacking prepare_from_params(const json& p, const EngineOptions& options) {
+  // Re-read through the campaign parser: one place knows the fields.
+  json spec{{"name", "packing"},
+            {"geometry", p["geometry"]},
+            {"model", p["model"]},
+            {"preparation", p["preparation"]},
+            {"phi_calibration", {{"mode", "fixed"}, {"dV", p["dV"]}}},
+            {"protocols", {{"cycle", json::object()}}},
+            {"axes", {{"phi", {p["phi"]}}, {"sigma", {0.0}}, {"mu", {p.value("mu", 0.0)}}, {"seeds", {p["seed"]}}}},
+            {"engine", p["engine"]}};
+  const CampaignSpec s = parse_campaign(spec, "packing");
+  ModelParams model = s.model;
+  model.mu = p.value("mu", 0.0);
+  const std::size_t n = grains_for_phi(s.geometry, p["phi"].get<double>(), p["dV"].get<double>());
+  const std::uint64_t seed = mix_seed(p["seed"].get<std::uint64_t>(), content_hash64(p.dump()));
+  return prepare_packing(s.geometry, n, model, s.preparation, seed, options);
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,37 @@
+#pragma once
+// From a campaign to tasks: one task per (phi, sigma, mu) point, seed and
+// protocol, identified by the hash of its canonical parameters. A task's
+// parameters are themselves a one-point campaign spec, so a task can always be
+// re-read (parse_campaign) and run without the spec it came from.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "catalog/catalog.hpp"
+#include "scheduler/campaign_spec.hpp"
+
+namespace jamfarm {
+
+// 128-bit hash of a canonical text, as 32 hex digits.
+std::string content_hash(const std::string& text);
+std::uint64_t content_hash64(const std::string& text);
+
+// The canonical parameters of the phi calibration of a campaign's geometry.
+nlohmann::json calibration_params(const CampaignSpec& spec);
+
+struct TaskPlan {
+  std::vector<TaskRecord> tasks;
+  std::map<std::string, nlohmann::json> packings;  // packing hash -> its canonical parameters
+};
+TaskPlan plan_tasks(const CampaignSpec& spec, double dV);
+
+// The prepared packing of a packing's canonical parameters (deterministic:
+// the preparation seed derives from them).
+PreparedPacking prepare_from_params(const nlohmann::json& packing_params, const EngineOptions& options);
+
+// Rough cost of a task in particle-steps (the upper bound T_max / dt for a
+// creep run): the farm runs the expensive ones first, `plan` sums them.
+double task_cost(const CampaignSpec& one_point);
+
+}  // namespace jamfarm
