@@ -39,6 +39,7 @@ add_subdirectory(engine)
 add_subdirectory(protocols)
 add_subdirectory(catalog)
 add_subdirectory(scheduler)
+add_subdirectory(aggregator)
 add_subdirectory(app)
 
 include(CTest)

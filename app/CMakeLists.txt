@@ -1,7 +1,7 @@
 add_executable(jamfarm main.cpp bench_command.cpp campaign_commands.cpp run_one_command.cpp)
 target_compile_options(jamfarm PRIVATE ${JAMFARM_WARNINGS})
 target_compile_definitions(jamfarm PRIVATE JAMFARM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(jamfarm PRIVATE jamfarm_scheduler jamfarm_protocols jamfarm_engine nlohmann_json::nlohmann_json)
+target_link_libraries(jamfarm PRIVATE jamfarm_aggregator jamfarm_scheduler jamfarm_protocols jamfarm_engine nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(jamfarm PRIVATE CLI11::CLI11)
 endif()

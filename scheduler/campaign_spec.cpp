@@ -19,7 +19,7 @@ constexpr double kBig = 1e300;
 
 // An axis: a number, a list, or {"from", "to", "step"} / {"from", "to", "count"}.
 std::vector<double> read_axis(const SpecReader& r, const json& j, const std::string& path, double lo, double hi,
-                              bool lo_open) {
+                              bool lo_open, bool zip) {
   std::vector<double> v;
   if (j.is_number()) {
     v.push_back(r.number(j, path, lo, hi, lo_open));
@@ -47,6 +47,7 @@ std::vector<double> read_axis(const SpecReader& r, const json& j, const std::str
     r.fail(path, "expected a number, a list of numbers, or {\"from\", \"to\", \"step\" or \"count\"}");
   }
   if (v.empty()) r.fail(path, "the axis is empty");
+  if (zip) return v;  // zipped axes repeat values; their points are checked instead
   std::vector<double> sorted = v;
   std::sort(sorted.begin(), sorted.end());
   for (std::size_t k = 1; k < sorted.size(); ++k)
@@ -232,10 +233,11 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
     r.only_keys(a, "$.axes", {"phi", "sigma", "mu", "seeds"});
     for (const char* k : {"phi", "sigma", "mu", "seeds"})
       if (!a.contains(k)) r.fail("$.axes", std::string("missing axis \"") + k + "\"");
-    c.phi = read_axis(r, a["phi"], "$.axes.phi", 0, 0.7405, true);
+    c.zip = r.choice(j, "$", "combine", "product", {"product", "zip"}) == "zip";
+    c.phi = read_axis(r, a["phi"], "$.axes.phi", 0, 0.7405, true, c.zip);
     const bool needs_stress = c.creep || c.modulus;
-    c.sigma = read_axis(r, a["sigma"], "$.axes.sigma", 0, 1.0, needs_stress);
-    c.mu = read_axis(r, a["mu"], "$.axes.mu", 0, 10.0, false);
+    c.sigma = read_axis(r, a["sigma"], "$.axes.sigma", 0, 1.0, needs_stress, c.zip);
+    c.mu = read_axis(r, a["mu"], "$.axes.mu", 0, 10.0, false, c.zip);
     const json& s = a["seeds"];
     if (s.is_number_integer()) {
       const long n = r.integer(s, "$.axes.seeds", 1, 100000);
@@ -252,7 +254,6 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
       r.fail("$.axes.seeds", "expected a count of seeds or a list of integer seeds");
     }
   }
-  c.zip = r.choice(j, "$", "combine", "product", {"product", "zip"}) == "zip";
   if (c.zip) {
     if (c.phi.size() != c.sigma.size() || c.phi.size() != c.mu.size())
       r.fail("$.axes", "\"combine\": \"zip\" needs phi, sigma and mu of the same length (" +
@@ -261,7 +262,7 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
     std::set<std::tuple<double, double, double>> seen;
     for (const auto& p : c.points())
       if (!seen.insert({p.phi, p.sigma, p.mu}).second)
-        r.fail("$.axes", "duplicate point (phi " + json(p.phi).dump() + ", sigma " + json(p.sigma).dump() + ", mu " +
+ r.fail("$.axes", "duplicate point (phi " + json(p.phi).dump() + ", sigma " + json(p.sigma).dump() + ", mu " +
                              json(p.mu).dump() + ")");
   }
   if (const json* e = r.find(j, "engine")) {

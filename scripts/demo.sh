@@ -1,9 +1,13 @@
 #!/bin/sh
-# Installs what is missing, builds, and runs the main job: the reference scene
-# (16 x 16 x 8, the paper's parameters, nominal phi 0.60) prepared, sheared at
-# sigma = 2e-3, mu = 0.1 for 1 tau, with its outcome printed.
+# Installs what is missing, builds, and runs the main job: the demo campaign
+# (campaigns/demo.json) into a catalog, then the phase diagram exported from
+# it (tables and plots in out/demo/).
 set -eu
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 ./scripts/build.sh
-./build/app/jamfarm bench --phi 0.60 --sigma 2e-3 --mu 0.1 --steps 10000 --profile
+mkdir -p out
+./build/app/jamfarm plan campaigns/demo.json
+./build/app/jamfarm run campaigns/demo.json --db out/demo.db
+./build/app/jamfarm status --db out/demo.db
+./build/app/jamfarm export --db out/demo.db --out out/demo

@@ -1,0 +1,374 @@
+#include "aggregator/export.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "catalog/catalog.hpp"
+
+namespace jamfarm {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(8);
+  os << v;
+  return os.str();
+}
+std::string opt(const std::optional<Estimate>& e, bool error) {
+  return e ? num(error ? e->error : e->value) : "";
+}
+// "'file' <how>" for a gnuplot plot command (built in a stream: GCC 12 warns
+// falsely, -Wrestrict, on chains of std::string + const char*).
+std::string plot_item(const fs::path& file, const std::string& how) {
+  std::ostringstream os;
+  os << '\'' << file.string() << "' " << how;
+  return os.str();
+}
+
+std::string tag(double sigma, double mu) { return "sigma" + num(sigma) + "_mu" + num(mu); }
+
+json line_json(const LineFit& f) {
+  if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
+  return {{"ok", true}, {"method", f.method}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
+          {"exponent_err", f.exponent_err}, {"amplitude", f.amplitude}, {"amplitude_err", f.amplitude_err},
+          {"chi2_dof", f.chi2_dof}, {"points", f.points}, {"runs", f.runs}, {"bootstrap_ok", f.bootstrap_ok},
+          {"phi_used", f.phi_used}};
+}
+
+// What to do about a line that could not be located.
+std::string advice(const LineFit& f, double sigma, double mu) {
+  std::ostringstream os;
+  os << f.line << " at sigma " << sigma << ", mu " << mu << ": " << f.reason << ". ";
+  if (f.line == "phi_J1")
+    os << "It needs at least 4 phi in the Flow & Jam region (some runs flow, some jam) with jamming times: add seeds "
+          "there, and run creep with watch_for_jam and a longer T_max so that the flows have time to jam";
+  else if (f.line == "phi_J2")
+    os << "It needs steady flows (v_s resolved) at 4 or more phi below the jamming point: add phi below it, or seeds";
+  else
+    os << "It needs stress cycles at 4 or more phi with Delta L > 0 and one where Delta L vanishes (or 5 for the "
+          "inflection point): add the cycle protocol, or phi";
+  return os.str();
+}
+
+class Gnuplot {
+ public:
+  Gnuplot(const fs::path& dir, const std::string& name, ExportReport& r) : dir_(dir), name_(name), report_(r) {}
+  std::ostringstream& script() { return s_; }
+  void render() {
+    for (const char* term : {"png", "svg"}) {
+      const fs::path file = dir_ / (name_ + "." + term);
+      std::ofstream g(dir_ / (name_ + ".gp"));
+      // noenhanced: names such as phi_J1 and "Flow & Jam" are printed as written.
+      if (std::string(term) == "png") g << "set terminal pngcairo noenhanced size 900,650 font 'Sans,11'\n";
+      else g << "set terminal svg noenhanced size 900,650 font 'Sans,11'\n";
+      g << "set output '" << file.string() << "'\n" << s_.str();
+      g.close();
+      const std::string cmd = "gnuplot '" + (dir_ / (name_ + ".gp")).string() + "' 2> '" +
+                              (dir_ / (name_ + ".gnuplot.log")).string() + "'";
+      if (std::system(cmd.c_str()) != 0)
+        throw std::runtime_error("gnuplot failed on " + (dir_ / (name_ + ".gp")).string() + " (see " +
+                                 (dir_ / (name_ + ".gnuplot.log")).string() + "; is gnuplot installed?)");
+      report_.files.push_back(file.string());
+    }
+    fs::remove(dir_ / (name_ + ".gnuplot.log"));
+  }
+
+ private:
+  fs::path dir_;
+  std::string name_;
+  ExportReport& report_;
+  std::ostringstream s_;
+};
+
+void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts) {
+  std::ofstream f(file);
+  f << "sigma,mu,phi,region,creep_runs,flow,flow_then_jam,slip_then_jam,jam,runaway,ordered_left_out,jam_fraction,"
+       "t_jam,t_jam_err,t_jam_lower_bound,naive_t_jam,flowing_runs,v_s,v_s_err,eta,eta_err,cycle_runs,slip,slip_err,"
+       "Z_flowing,Z_flowing_err,P_flowing,P_flowing_err,Z_jammed,Z_jammed_err,P_jammed,P_jammed_err,G,G_err\n";
+  for (const auto& p : pts) {
+    f << num(p.sigma) << ',' << num(p.mu) << ',' << num(p.phi) << ",\"" << p.region << "\"," << p.creep_runs << ','
+      << p.flow << ',' << p.flow_then_jam << ',' << p.slip_then_jam << ',' << p.jam << ',' << p.runaway << ','
+      << p.ordered_left_out << ',' << num(p.jam_fraction) << ',' << opt(p.t_jam, false) << ',' << opt(p.t_jam, true)
+      << ',' << num(p.t_jam_lower_bound) << ',' << (p.t_jam ? num(p.naive_t_jam) : "") << ',' << p.flowing_runs << ','
+      << opt(p.v_s, false) << ',' << opt(p.v_s, true) << ',' << opt(p.eta, false) << ',' << opt(p.eta, true) << ','
+      << p.cycle_runs << ',' << opt(p.slip, false) << ',' << opt(p.slip, true);
+    for (const auto* e : {&p.Z_flowing, &p.P_flowing, &p.Z_jammed, &p.P_jammed, &p.G})
+      f << ',' << opt(*e, false) << ',' << opt(*e, true);
+    f << '\n';
+  }
+}
+
+void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, ExportReport& r) {
+  std::ofstream csv(dir / "phase_diagram.csv");
+  csv << "sigma,mu,phi_J1,phi_J1_err,alpha,alpha_err,phi_J2,phi_J2_err,gamma,gamma_err,phi_J3,phi_J3_err,beta,"
+         "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs\n";
+  json js = json::array();
+  for (const auto& l : lines) {
+    csv << num(l.sigma) << ',' << num(l.mu);
+    for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) {
+      if (f->ok && !(f->line == "phi_J3" && f->method == "inflection"))
+        csv << ',' << num(f->phi_c) << ',' << num(f->phi_c_err) << ',' << num(f->exponent) << ',' << num(f->exponent_err);
+      else if (f->ok)
+        csv << ',' << num(f->phi_c) << ',' << num(f->phi_c_err) << ",,";
+      else
+        csv << ",,,,";
+    }
+    csv << ',' << (l.j3.ok ? l.j3.method : "") << ',' << l.j1.points << ',' << l.j2.points << ',' << l.j3.points << ','
+        << l.j1.runs << ',' << l.j3.runs << '\n';
+    js.push_back({{"sigma", l.sigma}, {"mu", l.mu}, {"phi_J1", line_json(l.j1)}, {"phi_J2", line_json(l.j2)},
+                  {"phi_J3", line_json(l.j3)},
+                  {"laws", {{"phi_J1", "t_jam = A (phi - phi_J1)^-alpha"}, {"phi_J2", "eta = B (phi_J2 - phi)^-gamma"},
+                            {"phi_J3", "Delta L = C (phi_J3 - phi)^beta, or the inflection of Delta L(phi)"}}}});
+  }
+  std::ofstream(dir / "phase_diagram.json") << js.dump(2) << '\n';
+  r.files.push_back((dir / "phase_diagram.csv").string());
+  r.files.push_back((dir / "phase_diagram.json").string());
+}
+
+const char* kRegionStyle[][2] = {{"Flow", "pt 6 ps 1.6 lc rgb '#1f77b4'"},
+                                 {"Flow & Jam", "pt 8 ps 1.6 lc rgb '#2ca02c'"},
+                                 {"Slip & Jam", "pt 4 ps 1.6 lc rgb '#ff7f0e'"},
+                                 {"Jam", "pt 7 ps 1.4 lc rgb '#d62728'"}};
+
+void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pts, const std::vector<PhaseLines>& lines,
+                        double mu, ExportReport& r) {
+  const std::string name = "phase_diagram_mu" + num(mu);
+  std::set<double> sigmas;
+  std::vector<std::string> items;  // one plot item per non-empty series, each in its own file
+  for (int k = 0; k < 4; ++k) {
+    std::ostringstream rows;
+    for (const auto& p : pts)
+      if (p.mu == mu && p.region == kRegionStyle[k][0]) {
+        rows << 1.0 / p.phi << ' ' << p.sigma << '\n';
+        sigmas.insert(p.sigma);
+      }
+    if (rows.str().empty()) continue;
+    const fs::path f = dir / (name + "_region" + std::to_string(k) + ".dat");
+    std::ofstream(f) << rows.str();
+    items.push_back(plot_item(f, std::string("using 1:2 with points ") + kRegionStyle[k][1] + " title '" +
+                                     kRegionStyle[k][0] + "'"));
+  }
+  const char* lstyle[] = {"pt 5 ps 1.5 lc rgb 'red'", "pt 7 ps 1.5 lc rgb 'black'", "pt 13 ps 1.8 lc rgb 'blue'"};
+  const char* lname[] = {"phi_J1 (t_jam diverges)", "phi_J2 (eta diverges)", "phi_J3 (Delta L vanishes)"};
+  for (int k = 0; k < 3; ++k) {
+    std::ostringstream rows;
+    for (const auto& l : lines) {
+      if (l.mu != mu) continue;
+      const LineFit& f = k == 0 ? l.j1 : k == 1 ? l.j2 : l.j3;
+      if (f.ok) rows << 1.0 / f.phi_c << ' ' << l.sigma << ' ' << f.phi_c_err / (f.phi_c * f.phi_c) << '\n';
+    }
+    if (rows.str().empty()) continue;
+    const fs::path f = dir / (name + "_line" + std::to_string(k + 1) + ".dat");
+    std::ofstream(f) << rows.str();
+    items.push_back(plot_item(f, std::string("using 1:2:3 with xerrorlines ") + lstyle[k] + " lw 2 title '" + lname[k] + "'"));
+  }
+  Gnuplot g(dir, name, r);
+  auto& s = g.script();
+  s << "set title 'Jamming phase diagram, mu = " << mu << "'\nset xlabel '1/phi'\nset ylabel 'sigma (k_n/D)'\n"
+    << "set key outside right\nset grid\n";
+  if (sigmas.size() > 1) s << "set logscale y\n";
+  else if (!sigmas.empty()) {
+    const double sg = *sigmas.begin();
+    s << "set yrange [" << 0.5 * sg << ":" << 1.5 * sg << "]\n";
+  }
+  s << "plot ";
+  for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");
+  g.render();
+}
+
+void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, ExportReport& r) {
+  if (!f.ok || f.method != "power law") return;
+  const bool j1 = f.line == "phi_J1";
+  const std::string what = j1 ? "tjam" : f.line == "phi_J2" ? "eta" : "slip";
+  const std::string name = "fit_" + what + "_" + tag(sigma, mu);
+  std::ofstream d(dir / (name + ".dat"));
+  for (std::size_t i = 0; i < f.data.phi.size(); ++i)
+    d << std::abs(f.data.phi[i] - f.phi_c) << ' ' << f.data.y[i] << ' ' << f.data.err[i] << '\n';
+  d.close();
+  Gnuplot g(dir, name, r);
+  auto& s = g.script();
+  const std::string ylabel = j1 ? "mean t_jam (tau)" : f.line == "phi_J2" ? "eta (k_n tau / D^2)" : "Delta L (D)";
+  const std::string xlabel = j1 ? "phi - phi_J1" : f.line == "phi_J2" ? "phi_J2 - phi" : "phi_J3 - phi";
+  const double p = f.line == "phi_J3" ? f.exponent : -f.exponent;
+  s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << f.line << " = " << num(f.phi_c)
+    << " +- " << num(f.phi_c_err) << ", exponent " << num(f.exponent) << " +- " << num(f.exponent_err)
+    << ", chi2/dof " << num(f.chi2_dof) << "' font ',9'\n"
+    << "set logscale xy\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset grid\nset key top right\n"
+    << "f(x) = " << f.amplitude << " * x**(" << p << ")\n"
+    << "plot '" << (dir / (name + ".dat")).string() << "' using 1:2:3 with yerrorbars pt 7 title 'points (mean, error)', "
+    << "f(x) lw 2 title 'fit'\n";
+  g.render();
+}
+
+void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, const PhaseLines& l, ExportReport& r) {
+  const std::string name = "structure_" + tag(l.sigma, l.mu);
+  // One file per state; columns phi Z Zerr P Perr G Gerr (G = 0 when flowing).
+  std::string files[2];
+  for (int jammed = 0; jammed < 2; ++jammed) {
+    std::ostringstream rows;
+    for (const auto& p : pts) {
+      if (p.sigma != l.sigma || p.mu != l.mu) continue;
+      const auto& z = jammed ? p.Z_jammed : p.Z_flowing;
+      const auto& pr = jammed ? p.P_jammed : p.P_flowing;
+      if (!z || !pr) continue;
+      const double g = jammed ? (p.G ? p.G->value : NAN) : 0.0, ge = jammed && p.G ? p.G->error : 0.0;
+      rows << p.phi << ' ' << z->value << ' ' << z->error << ' ' << pr->value << ' ' << pr->error << ' ' << g << ' '
+           << ge << '\n';
+    }
+    if (rows.str().empty()) continue;
+    const fs::path f = dir / (name + (jammed ? "_jammed.dat" : "_flowing.dat"));
+    std::ofstream(f) << rows.str();
+    files[jammed] = f.string();
+  }
+  if (files[0].empty() && files[1].empty()) return;
+  Gnuplot g(dir, name, r);
+  auto& s = g.script();
+  s << "set multiplot layout 3,1 title 'Mechanical properties, sigma = " << l.sigma << ", mu = " << l.mu
+    << " (circles: flowing, diamonds: jammed; dashed phi_J1, dotted phi_J2, solid phi_J3)'\nset grid\nunset key\n"
+    << "set xlabel 'phi'\n";
+  for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) {
+    if (!f->ok) continue;
+    const char* dash = f == &l.j1 ? "dt 2" : f == &l.j2 ? "dt 3" : "dt 1";
+    s << "set arrow from " << f->phi_c << ", graph 0 to " << f->phi_c << ", graph 1 nohead " << dash << "\n";
+  }
+  for (const auto& [col, label] : std::vector<std::pair<int, std::string>>{{2, "Z"}, {4, "P (k_n/D)"}, {6, "G (k_n/D)"}}) {
+    s << "set ylabel '" << label << "'\nplot ";
+    bool first = true;
+    for (int k = 0; k < 2; ++k) {
+      if (files[k].empty()) continue;
+      s << (first ? "" : ", ") << "'" << files[k] << "' using 1:" << col << ":" << col + 1 << " with yerrorbars "
+        << (k ? "pt 12 ps 1.5" : "pt 6 ps 1.3");
+      first = false;
+    }
+    s << "\n";
+  }
+  s << "unset multiplot\n";
+  g.render();
+}
+
+void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines, double sigma, ExportReport& r) {
+  const std::string name = "lines_vs_mu_sigma" + num(sigma);
+  const char* style[] = {"pt 5 lc rgb 'red' title 'phi_J1'", "pt 7 lc rgb 'black' title 'phi_J2'",
+                         "pt 13 lc rgb 'blue' title 'phi_J3'"};
+  std::vector<std::string> items;
+  for (int k = 0; k < 3; ++k) {
+    std::ostringstream rows;
+    for (const auto& l : lines) {
+      if (l.sigma != sigma) continue;
+      const LineFit& f = k == 0 ? l.j1 : k == 1 ? l.j2 : l.j3;
+      if (f.ok) rows << l.mu << ' ' << f.phi_c << ' ' << f.phi_c_err << '\n';
+    }
+    if (rows.str().empty()) continue;
+    const fs::path f = dir / (name + "_J" + std::to_string(k + 1) + ".dat");
+    std::ofstream(f) << rows.str();
+    items.push_back(plot_item(f, std::string("using 1:2:3 with yerrorlines ") + style[k]));
+  }
+  Gnuplot g(dir, name, r);
+  auto& s = g.script();
+  s << "set title 'phi_J1, phi_J2, phi_J3 against mu, sigma = " << sigma << "'\nset xlabel 'mu'\nset ylabel 'phi'\n"
+    << "set grid\nset key bottom left\nplot ";
+  for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");
+  g.render();
+}
+
+// Fig. S2 / S11: the time course of one run per regime at (sigma, mu).
+void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, double mu, ExportReport& r) {
+  std::map<std::string, std::pair<double, json>> chosen;  // regime -> (phi, series)
+  {
+    std::lock_guard lock(catalog.mutex());
+    sql::Statement q(catalog.db(),
+                     "SELECT t.phi, o.regime, s.data FROM tasks t JOIN outcomes o ON o.task_id = t.id JOIN series s ON "
+                     "s.task_id = t.id WHERE t.protocol = 'creep' AND t.sigma = ? AND t.mu = ? AND o.ordered = 0 "
+                     "ORDER BY t.phi, t.seed");
+    q.bind(1, sigma).bind(2, mu);
+    while (q.step())
+      if (!chosen.count(q.text(1))) chosen[q.text(1)] = {q.real(0), json::parse(q.text(2))};
+  }
+  if (chosen.empty()) return;
+  const std::string name = "time_courses_" + tag(sigma, mu);
+  std::ofstream d(dir / (name + ".dat"));
+  std::vector<std::string> titles;
+  for (const auto& [regime, v] : chosen) {
+    d << "# " << regime << " phi " << v.first << "\n";
+    for (const auto& row : v.second["rows"]) d << row[0] << ' ' << row[2] << ' ' << row[3] << ' ' << row[4] << ' '
+                                               << row[5] << ' ' << row[6] << ' ' << row[7] << '\n';
+    d << "\n\n";
+    titles.push_back(regime + " (phi " + num(v.first) + ")");
+  }
+  d.close();
+  Gnuplot g(dir, name, r);
+  auto& s = g.script();
+  const std::string file = (dir / (name + ".dat")).string();
+  s << "set multiplot layout 3,1 title 'Time courses, sigma = " << sigma << ", mu = " << mu
+    << " (SI Fig. S2, S11)'\nset grid\nset key outside right\nset xlabel 't (tau)'\n";
+  for (const auto& [col, label, logy] :
+       std::vector<std::tuple<int, std::string, bool>>{{2, "plate x (D)", false}, {3, "plate v (D/tau)", false},
+                                                      {4, "K_t (M D^2/tau^2)", true}}) {
+    s << "set ylabel '" << label << "'\n" << (logy ? "set logscale y\nset format y '%.0e'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
+    for (std::size_t k = 0; k < titles.size(); ++k)
+      s << "'" << file << "' index " << k << " using 1:" << col << " with lines lw 1.5 title '" << titles[k] << "'"
+        << (k + 1 < titles.size() ? ", " : "\n");
+  }
+  s << "unset multiplot\n";
+  g.render();
+}
+
+}  // namespace
+
+ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, const ExportOptions& o) {
+  ExportReport r;
+  const std::vector<RunRecord> runs = read_runs(catalog);
+  if (runs.empty())
+    throw std::runtime_error(catalog.path() + ": no finished runs yet: run the campaign (jamfarm run SPEC --db " +
+                             catalog.path() + ") before exporting");
+  fs::create_directories(out_dir);
+  const fs::path dir(out_dir);
+  r.points = summarize_points(runs, o.lines.aggregate);
+  std::map<std::pair<double, double>, std::vector<RunRecord>> by;
+  for (const auto& run : runs) by[{run.sigma, run.mu}].push_back(run);
+  for (const auto& [k, v] : by) r.lines.push_back(fit_lines(v, o.lines));
+  write_lines(dir, r.lines, r);
+  write_points_csv(dir / "points.csv", r.points);
+  r.files.push_back((dir / "points.csv").string());
+  for (const auto& l : r.lines)
+    for (const LineFit* f : {&l.j1, &l.j2, &l.j3})
+      if (!f->ok) r.missing.push_back(advice(*f, l.sigma, l.mu));
+  std::set<double> mus, sigmas;
+  for (const auto& l : r.lines) {
+    mus.insert(l.mu);
+    sigmas.insert(l.sigma);
+  }
+  if (o.plots) {
+    for (double mu : mus) plot_phase_diagram(dir, r.points, r.lines, mu, r);
+    for (const auto& l : r.lines) {
+      for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) plot_fit(dir, *f, l.sigma, l.mu, r);
+      plot_structure(dir, r.points, l, r);
+      plot_time_courses(dir, catalog, l.sigma, l.mu, r);
+    }
+    for (double sg : sigmas) {
+      int with_lines = 0;
+      for (const auto& l : r.lines)
+        if (l.sigma == sg && (l.j1.ok || l.j2.ok || l.j3.ok)) ++with_lines;
+      if (with_lines >= 2) plot_lines_vs_mu(dir, r.lines, sg, r);
+      else
+        r.missing.push_back("phi_J against mu at sigma " + num(sg) + ": lines located at " +
+                            std::to_string(with_lines) + " mu (the plot needs 2 or more): add values to the mu axis");
+    }
+  }
+  std::ofstream m(dir / "missing.txt");
+  for (const auto& s : r.missing) m << s << "\n";
+  r.files.push_back((dir / "missing.txt").string());
+  return r;
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,187 @@
+#include "aggregator/lines.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "engine/random.hpp"
+
+namespace jamfarm {
+
+FitData j1_data(const std::vector<PointSummary>& points) {
+  FitData d;
+  for (const auto& p : points)
+    if (p.region == "Flow & Jam" && p.t_jam) {
+      d.phi.push_back(p.phi);
+      d.y.push_back(p.t_jam->value);
+      d.err.push_back(p.t_jam->error);
+    }
+  return d;
+}
+
+FitData j2_data(const std::vector<PointSummary>& points) {
+  FitData d;
+  for (const auto& p : points)
+    if (p.eta && p.eta->value > 0) {
+      d.phi.push_back(p.phi);
+      d.y.push_back(p.eta->value);
+      d.err.push_back(std::max(p.eta->error, 1e-3 * p.eta->value));
+    }
+  return d;
+}
+
+FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
+  FitData d;
+  vanished = false;
+  for (const auto& p : points) {
+    if (!p.slip) continue;
+    if (p.slip->value > tol) {
+      d.phi.push_back(p.phi);
+      d.y.push_back(p.slip->value);
+      d.err.push_back(std::max(p.slip->error, 1e-3 * p.slip->value));
+    } else {
+      vanished = true;
+    }
+  }
+  return d;
+}
+
+namespace {
+
+// The inflection of a weighted cubic fit of Delta L(phi): p'' = 0.
+PowerLaw inflection(const std::vector<PointSummary>& points) {
+  PowerLaw out;
+  std::vector<const PointSummary*> pts;
+  for (const auto& p : points)
+    if (p.slip) pts.push_back(&p);
+  out.points = static_cast<int>(pts.size());
+  if (pts.size() < 5) {
+    out.reason = "too few stress-cycle points for the inflection of Delta L: " + std::to_string(pts.size()) + " (need 5)";
+    return out;
+  }
+  double lo = pts.front()->phi, hi = pts.back()->phi;
+  const double mid = 0.5 * (lo + hi), scale = 0.5 * (hi - lo);
+  Eigen::MatrixXd A(pts.size(), 4);
+  Eigen::VectorXd b(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double u = (pts[i]->phi - mid) / scale, w = 1.0 / std::max(pts[i]->slip->error, 1e-6);
+    for (int k = 0; k < 4; ++k) A(static_cast<Eigen::Index>(i), k) = w * std::pow(u, k);
+    b[static_cast<Eigen::Index>(i)] = w * pts[i]->slip->value;
+  }
+  const Eigen::Vector4d c = A.colPivHouseholderQr().solve(b);
+  if (std::abs(c[3]) < 1e-300) {
+    out.reason = "Delta L(phi) has no inflection (cubic term zero)";
+    return out;
+  }
+  const double u = -c[2] / (3 * c[3]);  // p''(u) = 2 c2 + 6 c3 u
+  if (!(std::abs(u) <= 1)) {
+    out.reason = "the inflection of Delta L(phi) falls outside the data";
+    return out;
+  }
+  out.ok = true;
+  out.phi_c = mid + scale * u;
+  out.chi2_dof = (A * c - b).squaredNorm() / std::max<double>(1.0, static_cast<double>(pts.size()) - 4.0);
+  return out;
+}
+
+// method for phi_J3: -1 decide from the data (inflection when Delta L never
+// vanishes), 0 power law, 1 inflection (the bootstrap keeps the original's).
+LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, const LineOptions& o, int runs,
+                int method) {
+  LineFit f;
+  f.line = name;
+  f.method = "power law";
+  FitData d;
+  CriticalSide side = CriticalSide::above_data;
+  if (name == "phi_J1") {
+    d = j1_data(pts);
+    side = CriticalSide::below_data;
+  } else if (name == "phi_J2") {
+    d = j2_data(pts);
+  } else {
+    bool vanished = false;
+    d = j3_data(pts, o.slip_tolerance, vanished);
+    if (method < 0) method = vanished ? 0 : 1;
+  }
+  const bool use_inflection = name == "phi_J3" && method == 1;
+  f.data = d;
+  f.phi_used = d.phi;
+  f.points = static_cast<int>(d.phi.size());
+  f.runs = runs;
+  PowerLaw p;
+  if (use_inflection) {
+    f.method = "inflection";
+    p = inflection(pts);
+    f.points = p.points;
+  } else {
+    p = fit_power_law(d, side);
+  }
+  f.ok = p.ok;
+  f.reason = p.reason;
+  f.phi_c = p.phi_c;
+  f.exponent = name == "phi_J3" ? p.exponent : -p.exponent;  // alpha, gamma quoted positive
+  f.amplitude = p.amplitude;
+  f.chi2_dof = p.chi2_dof;
+  return f;
+}
+
+void spread(const std::vector<double>& v, double& err) {
+  if (v.size() < 2) return;
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  double s = 0;
+  for (double x : v) s += (x - m) * (x - m);
+  err = std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+}  // namespace
+
+PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
+  PhaseLines out;
+  if (runs.empty()) return out;
+  out.sigma = runs.front().sigma;
+  out.mu = runs.front().mu;
+  const std::vector<PointSummary> pts = summarize_points(runs, o.aggregate);
+  int creep = 0, cycles = 0;
+  for (const auto& r : runs) (r.protocol == "cycle" ? cycles : creep) += r.protocol != "modulus";
+  out.j1 = fit_one("phi_J1", pts, o, creep, -1);
+  out.j2 = fit_one("phi_J2", pts, o, creep, -1);
+  out.j3 = fit_one("phi_J3", pts, o, cycles, -1);
+  // Bootstrap over seeds: resample the runs of each (point, protocol) group.
+  std::map<std::pair<double, std::string>, std::vector<RunRecord>> groups;
+  for (const auto& r : runs) groups[{r.phi, r.protocol}].push_back(r);
+  Random rng(mix_seed(o.seed, static_cast<std::uint64_t>(out.sigma * 1e12), static_cast<std::uint64_t>(out.mu * 1e9)));
+  std::map<std::string, std::vector<double>> pc, ex, am;
+  for (int b = 0; b < o.bootstrap; ++b) {
+    std::vector<RunRecord> sample;
+    for (const auto& [k, g] : groups)
+      for (std::size_t n = 0; n < g.size(); ++n)
+        sample.push_back(g[std::min(g.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(g.size())))]);
+    const std::vector<PointSummary> bp = summarize_points(sample, o.aggregate);
+    for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
+      if (!f->ok) continue;
+      const LineFit r = fit_one(f->line, bp, o, 0, f->method == "inflection" ? 1 : 0);
+      if (!r.ok) continue;
+      pc[f->line].push_back(r.phi_c);
+      ex[f->line].push_back(r.exponent);
+      am[f->line].push_back(r.amplitude);
+    }
+  }
+  for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
+    if (!f->ok) continue;
+    f->bootstrap_ok = static_cast<int>(pc[f->line].size());
+    spread(pc[f->line], f->phi_c_err);
+    spread(ex[f->line], f->exponent_err);
+    spread(am[f->line], f->amplitude_err);
+    if (f->bootstrap_ok < o.bootstrap / 2) {
+      f->ok = false;
+      f->reason = "unstable: only " + std::to_string(f->bootstrap_ok) + " of " + std::to_string(o.bootstrap) +
+                  " bootstrap replicas converge; more seeds needed";
+    }
+  }
+  return out;
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,53 @@
+#pragma once
+// The three lines of the phase diagram at one (sigma, mu):
+//   phi_J1 from t_jam = A (phi - phi_J1)^-alpha   (points in the Flow & Jam region)
+//   phi_J2 from eta   = B (phi_J2 - phi)^-gamma   (points with steady flow)
+//   phi_J3 from Delta L = C (phi_J3 - phi)^beta   (cycles with Delta L > slip_tolerance,
+//          when Delta L vanishes within the data), or else, where plasticity
+//          keeps Delta L > 0, the inflection point of Delta L(phi) (a cubic fit).
+// Errors by bootstrap over seeds: the runs of every point are resampled with
+// replacement, the points summarised and the line fitted again.
+#include <string>
+#include <vector>
+
+#include "aggregator/points.hpp"
+#include "aggregator/power_law_fit.hpp"
+
+namespace jamfarm {
+
+struct LineOptions {
+  int bootstrap = 200;             // replicas
+  double slip_tolerance = 0.01;    // D: Delta L below this has vanished
+  std::uint64_t seed = 1;
+  AggregateOptions aggregate;
+};
+
+struct LineFit {
+  std::string line;       // phi_J1, phi_J2, phi_J3
+  std::string method;     // "power law" or "inflection"
+  bool ok = false;
+  std::string reason;     // what is missing, when !ok
+  double phi_c = 0, phi_c_err = 0;
+  double exponent = 0, exponent_err = 0;  // alpha, gamma (both > 0 as quoted) or beta
+  double amplitude = 0, amplitude_err = 0;
+  double chi2_dof = 0;
+  int points = 0, runs = 0;
+  int bootstrap_ok = 0;   // replicas that converged
+  std::vector<double> phi_used;
+  FitData data;           // what was fitted (for the plots)
+};
+
+struct PhaseLines {
+  double sigma = 0, mu = 0;
+  LineFit j1, j2, j3;
+};
+
+// All lines of the runs at one (sigma, mu).
+PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = {});
+
+// What a line is fitted to, from the point summaries.
+FitData j1_data(const std::vector<PointSummary>& points);
+FitData j2_data(const std::vector<PointSummary>& points);
+FitData j3_data(const std::vector<PointSummary>& points, double slip_tolerance, bool& vanished);
+
+}  // namespace jamfarm

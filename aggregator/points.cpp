@@ -1,0 +1,108 @@
+#include "aggregator/points.hpp"
+
+#include <cmath>
+#include <map>
+#include <tuple>
+
+namespace jamfarm {
+
+namespace {
+std::optional<Estimate> mean_error(const std::vector<double>& v) {
+  if (v.empty()) return std::nullopt;
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  double var = 0;
+  for (double x : v) var += (x - m) * (x - m);
+  const double n = static_cast<double>(v.size());
+  // One run: no spread to estimate; report it with an error as large as the value.
+  const double err = v.size() > 1 ? std::sqrt(var / (n - 1) / n) : std::abs(m);
+  return Estimate{m, err};
+}
+}  // namespace
+
+PointSummary summarize_point(const std::vector<RunRecord>& runs, const AggregateOptions& o) {
+  PointSummary p;
+  if (runs.empty()) return p;
+  p.phi = runs.front().phi;
+  p.sigma = runs.front().sigma;
+  p.mu = runs.front().mu;
+  double observed = 0, jammed_time = 0;
+  std::vector<double> vs, eta, slip, zf, pf, zj, pj, g;
+  for (const RunRecord& r : runs) {
+    if (r.ordered && !o.include_ordered) {
+      ++p.ordered_left_out;
+      continue;
+    }
+    if (r.protocol == "cycle") {
+      if (r.slip) slip.push_back(*r.slip);
+      ++p.cycle_runs;
+      continue;
+    }
+    if (r.protocol == "modulus") {
+      if (r.G) g.push_back(*r.G);
+      continue;
+    }
+    ++p.creep_runs;
+    if (r.regime == "runaway") {
+      ++p.runaway;
+      continue;
+    }
+    if (r.regime == "flow") ++p.flow;
+    if (r.regime == "flow_then_jam") ++p.flow_then_jam;
+    if (r.regime == "slip_then_jam") ++p.slip_then_jam;
+    if (r.regime == "jam") ++p.jam;
+    const bool jammed = r.t_jam.has_value();
+    observed += jammed ? *r.t_jam : r.t_end;
+    if (jammed) jammed_time += *r.t_jam;
+    if (r.v_s && r.eta && (r.regime == "flow" || r.regime == "flow_then_jam")) {
+      vs.push_back(*r.v_s);
+      eta.push_back(*r.eta);
+    }
+    if (r.regime == "flow") {
+      zf.push_back(r.Z);
+      pf.push_back(r.P);
+    } else if (jammed) {
+      zj.push_back(r.Z);
+      pj.push_back(r.P);
+      if (r.Z_flowing) zf.push_back(*r.Z_flowing);
+      if (r.P_flowing) pf.push_back(*r.P_flowing);
+    }
+  }
+  const int valid = p.creep_runs - p.runaway;
+  const int d = p.jammed();
+  p.jam_fraction = valid > 0 ? static_cast<double>(d) / valid : 0.0;
+  p.t_jam_lower_bound = observed;
+  if (d > 0) {
+    const double tau = observed / d;
+    p.t_jam = Estimate{tau, tau / std::sqrt(static_cast<double>(d))};
+    p.naive_t_jam = jammed_time / d;
+  }
+  p.flowing_runs = static_cast<int>(vs.size());
+  p.v_s = mean_error(vs);
+  p.eta = mean_error(eta);
+  p.slip = mean_error(slip);
+  p.Z_flowing = mean_error(zf);
+  p.P_flowing = mean_error(pf);
+  p.Z_jammed = mean_error(zj);
+  p.P_jammed = mean_error(pj);
+  p.G = mean_error(g);
+  // Regions (docs/regions.md).
+  if (valid > 0) {
+    if (d == 0) p.region = "Flow";
+    else if (p.flow + p.flow_then_jam > 0) p.region = "Flow & Jam";
+    else if (p.jam > p.slip_then_jam) p.region = "Jam";
+    else p.region = "Slip & Jam";
+  }
+  return p;
+}
+
+std::vector<PointSummary> summarize_points(const std::vector<RunRecord>& runs, const AggregateOptions& o) {
+  std::map<std::tuple<double, double, double>, std::vector<RunRecord>> by;
+  for (const auto& r : runs) by[{r.sigma, r.mu, r.phi}].push_back(r);
+  std::vector<PointSummary> out;
+  for (const auto& [k, v] : by) out.push_back(summarize_point(v, o));
+  return out;
+}
+
+}  // namespace jamfarm

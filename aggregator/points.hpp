@@ -1,0 +1,45 @@
+#pragma once
+// Per (phi, sigma, mu) point, over its seeds: jamming statistics with the
+// censored runs taken into account, flow, slip, structure, and the region
+// (docs/regions.md states the rules).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aggregator/runs.hpp"
+
+namespace jamfarm {
+
+struct AggregateOptions {
+  bool include_ordered = false;  // runs flagged ordered (Q6) are left out unless asked
+};
+
+struct Estimate {
+  double value = 0, error = 0;
+};
+
+struct PointSummary {
+  double phi = 0, sigma = 0, mu = 0;
+  int creep_runs = 0, flow = 0, flow_then_jam = 0, slip_then_jam = 0, jam = 0, runaway = 0;
+  int ordered_left_out = 0;
+  int jammed() const { return flow_then_jam + slip_then_jam + jam; }
+  double jam_fraction = 0;         // of the creep runs, jammed within their run
+  // Mean jamming time, exponential maximum likelihood with right censoring:
+  // tau_hat = (sum of t_jam of the jammed + sum of T of the censored) / jammed,
+  // error tau_hat / sqrt(jammed). With no jammed run only a lower bound.
+  std::optional<Estimate> t_jam;
+  double t_jam_lower_bound = 0;    // sum of the observed times (tau)
+  double naive_t_jam = 0;          // mean of the jammed runs' t_jam alone (biased low)
+  std::optional<Estimate> v_s, eta;  // over the runs with steady flow: mean and standard error
+  int flowing_runs = 0;
+  std::optional<Estimate> slip;    // Delta L over the stress cycles
+  int cycle_runs = 0;
+  std::optional<Estimate> Z_flowing, P_flowing, Z_jammed, P_jammed, G;
+  std::string region;              // Flow, Flow & Jam, Slip & Jam, Jam, or "" (no creep run)
+};
+
+// Groups the runs by point (exact phi, sigma, mu) and summarises each.
+std::vector<PointSummary> summarize_points(const std::vector<RunRecord>& runs, const AggregateOptions& o = {});
+PointSummary summarize_point(const std::vector<RunRecord>& runs_of_one_point, const AggregateOptions& o = {});
+
+}  // namespace jamfarm

@@ -1,0 +1,116 @@
+#include "aggregator/power_law_fit.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unsupported/Eigen/LevenbergMarquardt>
+#include <unsupported/Eigen/NumericalDiff>
+
+namespace jamfarm {
+
+namespace {
+
+struct Prepared {
+  std::vector<double> phi, logy, w;  // w = 1 / sigma_log
+  double edge;                        // the data point nearest phi_c
+  double sign;                        // +1: phi_c below the data, -1: above
+  double gap(double q) const { return std::exp(q); }
+  double phi_c(double q) const { return edge - sign * gap(q); }
+};
+
+// Residuals r_i = w_i (log y_i - a - p log|phi_i - phi_c|), x = (a, p, q).
+struct Residuals : Eigen::DenseFunctor<double> {
+  const Prepared& d;
+  explicit Residuals(const Prepared& data)
+      : Eigen::DenseFunctor<double>(3, static_cast<int>(data.phi.size())), d(data) {}
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& r) const {
+    const double pc = d.phi_c(x[2]);
+    for (std::size_t i = 0; i < d.phi.size(); ++i) {
+      const double g = std::abs(d.phi[i] - pc);
+      r[static_cast<Eigen::Index>(i)] = d.w[i] * (d.logy[i] - x[0] - x[1] * std::log(g));
+    }
+    return 0;
+  }
+};
+
+// Weighted linear fit of log y against log gap at a fixed phi_c.
+double linear_fit(const Prepared& d, double pc, double& a, double& p) {
+  Eigen::MatrixXd A(d.phi.size(), 2);
+  Eigen::VectorXd b(d.phi.size());
+  for (std::size_t i = 0; i < d.phi.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    A(r, 0) = d.w[i];
+    A(r, 1) = d.w[i] * std::log(std::abs(d.phi[i] - pc));
+    b[r] = d.w[i] * d.logy[i];
+  }
+  const Eigen::Vector2d s = A.colPivHouseholderQr().solve(b);
+  a = s[0];
+  p = s[1];
+  return (A * s - b).squaredNorm();
+}
+
+}  // namespace
+
+PowerLaw fit_power_law(const FitData& data, CriticalSide side) {
+  PowerLaw out;
+  out.points = static_cast<int>(data.phi.size());
+  if (data.phi.size() < 4) {
+    out.reason = "too few points: " + std::to_string(data.phi.size()) + " (a fit of phi_c, exponent and amplitude needs 4)";
+    return out;
+  }
+  Prepared d;
+  d.sign = side == CriticalSide::below_data ? 1.0 : -1.0;
+  d.edge = side == CriticalSide::below_data ? *std::min_element(data.phi.begin(), data.phi.end())
+                                            : *std::max_element(data.phi.begin(), data.phi.end());
+  for (std::size_t i = 0; i < data.phi.size(); ++i) {
+    if (!(data.y[i] > 0) || !(data.err[i] > 0)) {
+      out.reason = "a point has y <= 0 or no error";
+      return out;
+    }
+    d.phi.push_back(data.phi[i]);
+    d.logy.push_back(std::log(data.y[i]));
+    d.w.push_back(1.0 / std::max(data.err[i] / data.y[i], 1e-3));
+  }
+  // Start: the best linear fit over a grid of gaps from 1e-4 to 0.3.
+  double best = std::numeric_limits<double>::infinity(), q0 = 0, a0 = 0, p0 = 0;
+  for (int k = 0; k <= 80; ++k) {
+    const double q = std::log(1e-4) + (std::log(0.3) - std::log(1e-4)) * k / 80.0;
+    double a, p;
+    const double c2 = linear_fit(d, d.phi_c(q), a, p);
+    if (c2 < best) {
+      best = c2;
+      q0 = q;
+      a0 = a;
+      p0 = p;
+    }
+  }
+  Eigen::VectorXd x(3);
+  x << a0, p0, q0;
+  Residuals f(d);
+  Eigen::NumericalDiff<Residuals> nd(f);
+  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals>> lm(nd);
+  lm.setMaxfev(2000);
+  const auto status = lm.minimize(x);
+  if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
+      status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation || !x.allFinite()) {
+    out.reason = "the fit did not converge (Levenberg-Marquardt status " + std::to_string(static_cast<int>(status)) + ")";
+    return out;
+  }
+  if (d.gap(x[2]) > 0.5) {
+    out.reason = "the fit puts phi_c more than 0.5 away from the data: no divergence seen";
+    return out;
+  }
+  Eigen::VectorXd r(d.phi.size());
+  f(x, r);
+  out.ok = true;
+  out.amplitude = std::exp(x[0]);
+  out.exponent = x[1];
+  out.phi_c = d.phi_c(x[2]);
+  out.chi2_dof = r.squaredNorm() / std::max<double>(1.0, static_cast<double>(d.phi.size()) - 3.0);
+  return out;
+}
+
+double evaluate(const PowerLaw& f, double phi) { return f.amplitude * std::pow(std::abs(phi - f.phi_c), f.exponent); }
+
+}  // namespace jamfarm

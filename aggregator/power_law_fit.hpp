@@ -1,0 +1,34 @@
+#pragma once
+// y = A |phi - phi_c|^p by weighted nonlinear least squares (Eigen's
+// Levenberg-Marquardt), with phi_c, p and A all free, in log space:
+//   log y_i = log A + p log|phi_i - phi_c| , weights y_i / err_i.
+// phi_c is kept on its side of the data (below it for t_jam's divergence at
+// phi_J1, above it for eta at phi_J2 and Delta L at phi_J3) by fitting
+// log(gap), the distance from the nearest data point. A grid over the gap
+// with linear fits gives the starting point.
+#include <string>
+#include <vector>
+
+namespace jamfarm {
+
+struct FitData {
+  std::vector<double> phi, y, err;  // y > 0, err > 0
+};
+
+enum class CriticalSide {
+  below_data,  // phi_c < every phi (t_jam ~ (phi - phi_J1)^-alpha)
+  above_data,  // phi_c > every phi (eta ~ (phi_J2 - phi)^-gamma, Delta L ~ (phi_J3 - phi)^beta)
+};
+
+struct PowerLaw {
+  bool ok = false;
+  std::string reason;      // why not, when !ok
+  double phi_c = 0, exponent = 0, amplitude = 0;
+  double chi2_dof = 0;     // goodness of fit
+  int points = 0;
+};
+
+PowerLaw fit_power_law(const FitData& data, CriticalSide side);
+double evaluate(const PowerLaw& f, double phi);
+
+}  // namespace jamfarm

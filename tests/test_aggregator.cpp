@@ -1,0 +1,246 @@
+// The aggregator on synthetic runs with known answers, and on a real catalog.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "aggregator/export.hpp"
+#include "aggregator/lines.hpp"
+#include "catalog/catalog.hpp"
+#include "engine/random.hpp"
+#include "scheduler/farm.hpp"
+
+namespace jamfarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+double gaussian(Random& r) {
+  double g = 0;
+  for (int k = 0; k < 12; ++k) g += r.uniform();
+  return g - 6.0;
+}
+
+RunRecord creep_run(double phi, long seed) {
+  RunRecord r;
+  r.protocol = "creep";
+  r.phi = phi;
+  r.sigma = 2e-3;
+  r.mu = 0.1;
+  r.seed = seed;
+  return r;
+}
+
+TEST(CensoredJammingTime, MaximumLikelihoodIsUnbiasedWhereTheNaiveMeanIsNot) {
+  // Exponential jamming times of mean 10, runs cut at T = 10: most runs are
+  // censored, and the jammed ones are the short ones.
+  Random rng(3);
+  double mle = 0, naive = 0;
+  const int draws = 400;
+  for (int d = 0; d < draws; ++d) {
+    std::vector<RunRecord> runs;
+    for (int s = 0; s < 50; ++s) {
+      RunRecord r = creep_run(0.62, s);
+      const double t = -10.0 * std::log(1.0 - rng.uniform());
+      if (t < 10.0) {
+        r.regime = "flow_then_jam";
+        r.t_jam = t;
+      } else {
+        r.regime = "flow";
+        r.censored = true;
+        r.t_end = 10.0;
+      }
+      runs.push_back(r);
+    }
+    const PointSummary p = summarize_point(runs);
+    ASSERT_TRUE(p.t_jam);
+    mle += p.t_jam->value / draws;
+    naive += p.naive_t_jam / draws;
+  }
+  EXPECT_NEAR(mle, 10.0, 0.4);   // unbiased (to the 1/d bias of the estimator, ~2% here)
+  EXPECT_LT(naive, 5.0);         // the naive mean of the jammed runs: ~4.2
+}
+
+TEST(Regions, RulesOnHandMadePoints) {
+  auto point = [](std::vector<std::string> regimes) {
+    std::vector<RunRecord> runs;
+    long s = 0;
+    for (const auto& g : regimes) {
+      RunRecord r = creep_run(0.62, ++s);
+      r.regime = g;
+      if (g != "flow") r.t_jam = 1.0;
+      else r.t_end = 10;
+      runs.push_back(r);
+    }
+    return summarize_point(runs).region;
+  };
+  EXPECT_EQ(point({"flow", "flow", "flow"}), "Flow");
+  EXPECT_EQ(point({"flow", "flow_then_jam", "flow"}), "Flow & Jam");
+  EXPECT_EQ(point({"flow_then_jam", "flow_then_jam"}), "Flow & Jam");
+  EXPECT_EQ(point({"flow", "slip_then_jam"}), "Flow & Jam");  // flows at this point, and jams too
+  EXPECT_EQ(point({"slip_then_jam", "slip_then_jam", "jam"}), "Slip & Jam");
+  EXPECT_EQ(point({"jam", "jam", "slip_then_jam"}), "Jam");
+  EXPECT_EQ(point({"runaway", "flow"}), "Flow");  // runaways are left out
+  // Ordered runs are left out unless asked.
+  std::vector<RunRecord> runs{creep_run(0.6, 1), creep_run(0.6, 2)};
+  runs[0].regime = "flow";
+  runs[1].regime = "jam";
+  runs[1].t_jam = 1;
+  runs[1].ordered = true;
+  EXPECT_EQ(summarize_point(runs).region, "Flow");
+  EXPECT_EQ(summarize_point(runs).ordered_left_out, 1);
+  AggregateOptions keep;
+  keep.include_ordered = true;
+  EXPECT_EQ(summarize_point(runs, keep).region, "Flow & Jam");
+}
+
+TEST(PowerLawFit, RecoversAnExactLaw) {
+  FitData d;
+  for (double phi : {0.58, 0.59, 0.6, 0.61, 0.615, 0.62}) {
+    d.phi.push_back(phi);
+    d.y.push_back(3e-4 * std::pow(0.625 - phi, -0.75));
+    d.err.push_back(0.01 * d.y.back());
+  }
+  const PowerLaw f = fit_power_law(d, CriticalSide::above_data);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.phi_c, 0.625, 1e-6);
+  EXPECT_NEAR(f.exponent, -0.75, 1e-4);
+  EXPECT_NEAR(f.amplitude, 3e-4, 1e-7);
+  FitData few = d;
+  few.phi.resize(3);
+  few.y.resize(3);
+  few.err.resize(3);
+  EXPECT_FALSE(fit_power_law(few, CriticalSide::above_data).ok);
+}
+
+// Synthetic catalogs from known laws, with noise between seeds: over many
+// draws the fitted values fall within their reported (bootstrap) errors about
+// as often as a standard error promises.
+TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
+  const double phi_J2 = 0.625, gamma = 0.75, B = 2e-4;
+  const double phi_J1 = 0.60, alpha = 1.75, A = 0.05;
+  int covered2 = 0, covered1 = 0, fits2 = 0, fits1 = 0, covered_g = 0;
+  const int draws = 30;
+  LineOptions o;
+  o.bootstrap = 60;
+  for (int d = 0; d < draws; ++d) {
+    Random rng(mix_seed(11, static_cast<std::uint64_t>(d)));
+    std::vector<RunRecord> runs, jams;
+    // eta: steady flows below phi_J2, 10% scatter between seeds.
+    for (double phi : {0.57, 0.58, 0.59, 0.60, 0.605, 0.61, 0.615, 0.62})
+      for (long s = 1; s <= 8; ++s) {
+        RunRecord r = creep_run(phi, s);
+        r.regime = "flow";
+        r.eta = B * std::pow(phi_J2 - phi, -gamma) * std::exp(0.1 * gaussian(rng));
+        r.v_s = r.sigma * 8 / *r.eta;
+        r.t_end = 1e9;
+        r.censored = true;
+        runs.push_back(r);
+      }
+    // t_jam: exponential, mean A (phi - phi_J1)^-alpha, above phi_J1, censored at T.
+    for (double phi : {0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
+      for (long s = 1; s <= 30; ++s) {
+        RunRecord r = creep_run(phi, 100 + s);
+        r.sigma = 3e-3;  // its own (sigma, mu): the flows above run forever
+        const double tau = A * std::pow(phi - phi_J1, -alpha);
+        const double t = -tau * std::log(1.0 - rng.uniform()), T = 3 * tau;
+        if (t < T) {
+          r.regime = "flow_then_jam";
+          r.t_jam = t;
+        } else {
+          r.regime = "flow";
+          r.censored = true;
+          r.t_end = T;
+        }
+        jams.push_back(r);
+      }
+    const PhaseLines l = fit_lines(runs, o);
+    const PhaseLines lj = fit_lines(jams, o);
+    if (l.j2.ok) {
+      ++fits2;
+      covered2 += std::abs(l.j2.phi_c - phi_J2) <= 2 * l.j2.phi_c_err;
+      covered_g += std::abs(l.j2.exponent - gamma) <= 2 * l.j2.exponent_err;
+    }
+    if (lj.j1.ok) {
+      ++fits1;
+      covered1 += std::abs(lj.j1.phi_c - phi_J1) <= 2 * lj.j1.phi_c_err;
+    }
+  }
+  EXPECT_GE(fits2, draws - 2);
+  EXPECT_GE(fits1, draws - 4);
+  // Two standard errors cover ~95%; allow for the bootstrap's own scatter.
+  EXPECT_GE(covered2, 0.8 * fits2);
+  EXPECT_GE(covered_g, 0.8 * fits2);
+  EXPECT_GE(covered1, 0.8 * fits1);
+}
+
+TEST(Lines, TooFewPointsAreReportedNotFitted) {
+  std::vector<RunRecord> runs;
+  for (double phi : {0.6, 0.61}) {
+    RunRecord r = creep_run(phi, 1);
+    r.regime = "flow";
+    r.eta = 1e-3;
+    r.v_s = 1;
+    runs.push_back(r);
+  }
+  const PhaseLines l = fit_lines(runs);
+  EXPECT_FALSE(l.j1.ok);
+  EXPECT_FALSE(l.j2.ok);
+  EXPECT_NE(l.j2.reason.find("too few points: 2"), std::string::npos) << l.j2.reason;
+  EXPECT_FALSE(l.j3.ok);
+}
+
+TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_export_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db = (dir / "c.db").string();
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    const auto spec = parse_campaign(nlohmann::json::parse(R"({
+      "name": "tiny-export", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+      "phi_calibration": {"mode": "fixed", "dV": -3.0},
+      "protocols": {"creep": {"T_max": 3, "min_flow_time": 1}, "cycle": {"rate": 2e-3, "relax_max": 2}},
+      "axes": {"phi": [0.56, 0.6, 0.64, 0.68], "sigma": [2e-3], "mu": [0.1], "seeds": 2}})"), "spec");
+    FarmOptions o;
+    o.code_version = "test";
+    ASSERT_EQ(run_campaign(spec, c, o).failed, 0);
+  }
+  Catalog c(db, Catalog::Access::read_only);
+  ExportOptions o;
+  o.lines.bootstrap = 20;
+  const ExportReport r = export_phase_diagram(c, (dir / "out").string(), o);
+  for (const char* f : {"phase_diagram.csv", "phase_diagram.json", "points.csv", "missing.txt",
+                        "phase_diagram_mu0.1.png", "phase_diagram_mu0.1.svg", "structure_sigma0.002_mu0.1.png",
+                        "time_courses_sigma0.002_mu0.1.png", "time_courses_sigma0.002_mu0.1.svg"}) {
+    const fs::path p = dir / "out" / f;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_GT(fs::file_size(p), 100u) << p;
+  }
+  std::ifstream png(dir / "out" / "phase_diagram_mu0.1.png", std::ios::binary);
+  char magic[8];
+  png.read(magic, 8);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  // Four points cannot locate phi_J1: the export says so instead of drawing it.
+  EXPECT_FALSE(r.missing.empty());
+  EXPECT_EQ(r.points.size(), 4u);
+}
+
+TEST(Export, EmptyCatalogSaysWhatIsMissing) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_empty_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db = (dir / "e.db").string();
+  { Catalog c(db, Catalog::Access::read_write); }
+  Catalog c(db, Catalog::Access::read_only);
+  try {
+    export_phase_diagram(c, (dir / "out").string());
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no finished runs"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace jamfarm

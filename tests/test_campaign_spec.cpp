@@ -1,0 +1,147 @@
+// Campaign specs are validated completely before anything runs; each error
+// names the file, the JSON path and what was expected.
+#include <gtest/gtest.h>
+
+#include "scheduler/campaign_spec.hpp"
+#include "scheduler/spec_reader.hpp"
+#include "scheduler/tasks.hpp"
+
+namespace jamfarm {
+namespace {
+
+using nlohmann::json;
+
+json valid() {
+  return json::parse(R"({
+    "name": "t", "geometry": {"lx": 6, "ly": 6, "lz": 4},
+    "phi_calibration": {"mode": "nominal"},
+    "protocols": {"creep": {"T_max": 5}, "cycle": {}},
+    "axes": {"phi": [0.58, 0.6], "sigma": [2e-3], "mu": [0.1, 0.3], "seeds": 3}
+  })");
+}
+
+std::string error_of(const json& j) {
+  try {
+    parse_campaign(j, "spec.json");
+  } catch (const SpecError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_error(const json& j, const std::string& fragment) {
+  const std::string e = error_of(j);
+  EXPECT_NE(e.find("spec.json: "), std::string::npos) << e;
+  EXPECT_NE(e.find(fragment), std::string::npos) << "expected \"" << fragment << "\" in: " << e;
+}
+
+TEST(CampaignSpec, ValidSpecEnumeratesTheProductOfItsAxes) {
+  const CampaignSpec s = parse_campaign(valid(), "spec.json");
+  EXPECT_EQ(s.points().size(), 4u);
+  EXPECT_EQ(s.seeds, (std::vector<long>{1, 2, 3}));
+  const TaskPlan p = plan_tasks(s, 0.0);
+  EXPECT_EQ(p.tasks.size(), 4u * 3 * 2);  // points x seeds x protocols
+  EXPECT_EQ(p.packings.size(), 2u * 3);   // the no-friction packing is shared by every mu
+  // Canonical: defaults filled in, so a spec that states a default is the same spec.
+  json same = valid();
+  same["protocols"]["creep"]["ramp_time"] = 0.5;
+  EXPECT_EQ(parse_campaign(same, "x").canonical, s.canonical);
+}
+
+TEST(CampaignSpec, RangesWithStepOrCount) {
+  json j = valid();
+  j["axes"]["phi"] = {{"from", 0.58}, {"to", 0.62}, {"step", 0.01}};
+  EXPECT_EQ(parse_campaign(j, "x").phi, (std::vector<double>{0.58, 0.59, 0.6, 0.61, 0.62}));
+  j["axes"]["phi"] = {{"from", 0.6}, {"to", 0.64}, {"count", 3}};
+  EXPECT_EQ(parse_campaign(j, "x").phi, (std::vector<double>{0.6, 0.62, 0.64}));
+}
+
+TEST(CampaignSpec, UnknownKeySuggestsTheNearest) {
+  json j = valid();
+  j["protocols"]["creep"]["T_mx"] = 3;
+  expect_error(j, "$.protocols.creep.T_mx: unknown key; did you mean \"T_max\"?");
+  json k = valid();
+  k["axis"] = 1;
+  expect_error(k, "$.axis: unknown key; did you mean \"axes\"?");
+}
+
+TEST(CampaignSpec, WrongType) {
+  json j = valid();
+  j["geometry"]["lx"] = "sixteen";
+  expect_error(j, "$.geometry.lx: expected a number, got string");
+  json k = valid();
+  k["axes"]["seeds"] = 2.5;
+  expect_error(k, "$.axes.seeds: expected a count of seeds or a list of integer seeds");
+}
+
+TEST(CampaignSpec, ValueOutOfRange) {
+  json j = valid();
+  j["axes"]["phi"] = {0.6, 0.9};
+  expect_error(j, "$.axes.phi[1]: 0.9 is out of range");
+  json k = valid();
+  k["axes"]["mu"] = {-0.1};
+  expect_error(k, "$.axes.mu[0]: -0.1 is out of range");
+  json l = valid();
+  l["axes"]["sigma"] = {0.0};  // creep needs a stress
+  expect_error(l, "$.axes.sigma[0]: 0 is out of range");
+}
+
+TEST(CampaignSpec, EmptyAxis) {
+  json j = valid();
+  j["axes"]["sigma"] = json::array();
+  expect_error(j, "$.axes.sigma: the axis is empty");
+}
+
+TEST(CampaignSpec, DuplicatePoints) {
+  json j = valid();
+  j["axes"]["phi"] = {0.6, 0.6};
+  expect_error(j, "$.axes.phi: duplicate value 0.6");
+  json z = valid();
+  z["combine"] = "zip";
+  z["axes"] = {{"phi", {0.6, 0.61}}, {"sigma", {2e-3, 2e-3}}, {"mu", {0.1, 0.1}}, {"seeds", 1}};
+  EXPECT_EQ(parse_campaign(z, "x").points().size(), 2u);
+  z["axes"]["phi"] = {0.6, 0.6};
+  expect_error(z, "$.axes: duplicate point (phi 0.6, sigma 0.002, mu 0.1)");
+  z["axes"] = {{"phi", {0.6, 0.61}}, {"sigma", {2e-3}}, {"mu", {0.1, 0.1}}, {"seeds", 1}};
+  expect_error(z, "needs phi, sigma and mu of the same length");
+}
+
+TEST(CampaignSpec, MissingPieces) {
+  json j = valid();
+  j.erase("name");
+  expect_error(j, "$.name: expected a non-empty string");
+  json k = valid();
+  k["axes"].erase("mu");
+  expect_error(k, "$.axes: missing axis \"mu\"");
+  json l = valid();
+  l["protocols"] = json::object();
+  expect_error(l, "$.protocols: no protocol");
+  json m = valid();
+  m["phi_calibration"] = {{"mode", "fixed"}};
+  expect_error(m, "$.phi_calibration: mode \"fixed\" needs \"dV\"");
+}
+
+TEST(CampaignSpec, FileErrorsNameTheFile) {
+  EXPECT_THROW(read_campaign("/nonexistent/spec.json"), SpecError);
+  try {
+    read_campaign("/nonexistent/spec.json");
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/spec.json"), std::string::npos);
+  }
+}
+
+TEST(CampaignSpec, TaskIdentityIsTheHashOfItsParameters) {
+  const TaskPlan a = plan_tasks(parse_campaign(valid(), "a"), 0.0);
+  json more = valid();
+  more["axes"]["seeds"] = 4;
+  more["name"] = "other name";  // the name is not part of a run's identity
+  const TaskPlan b = plan_tasks(parse_campaign(more, "b"), 0.0);
+  std::set<std::string> ha, hb;
+  for (const auto& t : a.tasks) ha.insert(t.hash);
+  for (const auto& t : b.tasks) hb.insert(t.hash);
+  for (const auto& h : ha) EXPECT_TRUE(hb.count(h));  // extending adds tasks, keeps the old ones
+  EXPECT_EQ(hb.size(), ha.size() + 4u * 2);
+}
+
+}  // namespace
+}  // namespace jamfarm

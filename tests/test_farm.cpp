@@ -1,0 +1,266 @@
+// The task farm and its catalog: reproducible, resumable, crash-safe.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "catalog/catalog.hpp"
+#include "engine/preparation.hpp"
+#include "protocols/creep.hpp"
+#include "protocols/outcome_json.hpp"
+#include "scheduler/farm.hpp"
+
+namespace jamfarm {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// A tiny campaign: ~60 grains, 8 tasks of a second or two.
+json tiny_spec() {
+  return json::parse(R"({
+    "name": "tiny", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+    "phi_calibration": {"mode": "fixed", "dV": -3.0},
+    "protocols": {"creep": {"T_max": 3, "min_flow_time": 1}, "cycle": {"rate": 2e-3, "relax_max": 2}},
+    "axes": {"phi": [0.58, 0.64], "sigma": [2e-3], "mu": [0.1], "seeds": 2}
+  })");
+}
+
+std::string temp_db(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("jamfarm_" + name + "_" + std::to_string(getpid()) + ".db");
+  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(p.string() + ext);
+  return p.string();
+}
+
+// The outcomes that must not depend on threads, order or interruptions.
+std::map<std::string, std::string> outcome_table(const std::string& db) {
+  Catalog c(db, Catalog::Access::read_only);
+  sql::Statement q(c.db(), "SELECT t.hash, o.json FROM tasks t JOIN outcomes o ON o.task_id = t.id");
+  std::map<std::string, std::string> out;
+  while (q.step()) {
+    json o = json::parse(q.text(1));
+    o.erase("wall_seconds");
+    out[q.text(0)] = o.dump();
+  }
+  return out;
+}
+
+FarmReport run_farm(const json& spec, const std::string& db, int threads) {
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.threads = threads;
+  o.code_version = "test";
+  return run_campaign(parse_campaign(spec, "tiny.json"), c, o);
+}
+
+TEST(Farm, OneAndTwoThreadsGiveIdenticalOutcomes) {
+  const std::string a = temp_db("t1"), b = temp_db("t2");
+  const FarmReport ra = run_farm(tiny_spec(), a, 1);
+  const FarmReport rb = run_farm(tiny_spec(), b, 2);
+  EXPECT_EQ(ra.done, 8);
+  EXPECT_EQ(rb.done, 8);
+  EXPECT_EQ(outcome_table(a), outcome_table(b));
+  // Running again does nothing: every task is done.
+  const FarmReport again = run_farm(tiny_spec(), a, 2);
+  EXPECT_EQ(again.total, 0);
+  EXPECT_EQ(again.new_tasks, 0);
+}
+
+TEST(Farm, ExtendingASpecAddsOnlyTheNewTasks) {
+  const std::string db = temp_db("extend");
+  run_farm(tiny_spec(), db, 2);
+  json more = tiny_spec();
+  more["axes"]["seeds"] = 3;
+  const FarmReport r = run_farm(more, db, 2);
+  EXPECT_EQ(r.new_tasks, 4);  // 2 phi x 1 new seed x 2 protocols
+  EXPECT_EQ(r.total, 4);
+  EXPECT_EQ(outcome_table(db).size(), 12u);
+}
+
+TEST(Catalog, AnotherCampaignIsRefusedAndNothingIsLost) {
+  const std::string db = temp_db("other");
+  run_farm(tiny_spec(), db, 2);
+  const auto before = outcome_table(db);
+  json other = tiny_spec();
+  other["name"] = "someone else";
+  try {
+    run_farm(other, db, 2);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds campaign \"tiny\""), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(outcome_table(db), before);
+}
+
+TEST(Catalog, NotACatalogOrANewerOneIsAClearError) {
+  const std::string junk = temp_db("junk");
+  std::ofstream(junk) << "not a database at all, just text that is long enough to be read as a header......";
+  EXPECT_THROW(Catalog(junk, Catalog::Access::read_write), std::runtime_error);
+  const std::string foreign = temp_db("foreign");
+  {
+    sql::Db d(foreign, sql::Db::Mode::create);
+    d.exec("CREATE TABLE x(a)");
+  }
+  try {
+    Catalog c(foreign, Catalog::Access::read_write);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a jamfarm catalog"), std::string::npos) << e.what();
+  }
+  const std::string newer = temp_db("newer");
+  {
+    Catalog c(newer, Catalog::Access::read_write);
+  }
+  {
+    sql::Db d(newer, sql::Db::Mode::read_write);
+    d.exec("PRAGMA user_version = 99");
+  }
+  try {
+    Catalog c(newer, Catalog::Access::read_write);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("newer jamfarm"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Catalog, ReadOnlyFileIsAClearErrorAndKeepsItsData) {
+  if (geteuid() == 0) GTEST_SKIP() << "root ignores file permissions";
+  const std::string db = temp_db("ro");
+  run_farm(tiny_spec(), db, 2);
+  const auto before = outcome_table(db);
+  chmod(db.c_str(), 0444);
+  json more = tiny_spec();
+  more["axes"]["seeds"] = 3;
+  EXPECT_THROW(run_farm(more, db, 1), std::exception);
+  chmod(db.c_str(), 0644);
+  EXPECT_EQ(outcome_table(db), before);
+}
+
+TEST(Catalog, FullDiskFailsTheWriteAndLosesNothingStored) {
+  // A full disk, simulated by capping the database's size at what it holds.
+  const std::string db = temp_db("full");
+  run_farm(tiny_spec(), db, 2);
+  const auto before = outcome_table(db);
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    sql::Statement pages(c.db(), "PRAGMA page_count");
+    pages.step();
+    c.db().exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0)));
+    TaskRecord t;
+    t.hash = "x";
+    t.params = std::string(1 << 20, 'p');  // a megabyte will not fit
+    t.protocol = "creep";
+    t.packing_hash = "y";
+    try {
+      c.add_tasks({t});
+      FAIL();
+    } catch (const sql::SqliteError& e) {
+      EXPECT_NE(std::string(e.what()).find("full"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(db), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(outcome_table(db), before);
+  Catalog c(db, Catalog::Access::read_only);
+  sql::Statement ic(c.db(), "PRAGMA integrity_check");
+  ASSERT_TRUE(ic.step());
+  EXPECT_EQ(ic.text(0), "ok");
+}
+
+TEST(Checkpoint, ResumedCreepRunEqualsTheUninterruptedOneBitForBit) {
+  const Box box{5, 5, 3, false};
+  Scene s = prepare_packing(box, grains_for_phi(box, 0.62), paper_model(0.1), {}, 5).scene;
+  CreepSpec spec;
+  spec.sigma = 2e-3;
+  spec.stop.t_max = 4;
+  spec.stop.watch_for_jam = true;
+  Engine whole(s);
+  const RunOutcome uninterrupted = run_creep(whole, spec);
+  // The same run, stopped after 1.5 tau, saved, and continued in new objects.
+  std::string bytes;
+  {
+    Engine e(s);
+    CreepRun run(e, spec);
+    run.advance(150);
+    std::ostringstream os;
+    e.save_checkpoint(os);
+    run.save(os);
+    bytes = os.str();
+  }
+  std::istringstream is(bytes);
+  Engine e = Engine::load_checkpoint(is);
+  CreepRun run(e, spec);
+  run.load(is);
+  while (!run.advance(100)) {
+  }
+  const RunOutcome resumed = run.finish();
+  json a = outcome_to_json(uninterrupted, true), b = outcome_to_json(resumed, true);
+  a.erase("wall_seconds");
+  b.erase("wall_seconds");
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(e.scene().grains.x, whole.scene().grains.x);
+}
+
+// kill -9 the farm at several moments, resume, and compare with an
+// uninterrupted run.
+TEST(Farm, KilledAndResumedEqualsUninterrupted) {
+  const std::string spec_file = (fs::path(::testing::TempDir()) / "jamfarm_tiny_spec.json").string();
+  json spec = tiny_spec();
+  spec["checkpoint_minutes"] = 0.001;  // checkpoint every chunk: kills land between and within runs
+  std::ofstream(spec_file) << spec.dump();
+  const std::string ref = temp_db("ref"), db = temp_db("killed");
+  run_farm(spec, ref, 2);
+  auto launch = [&](const std::string& cmd) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+      execl("/bin/sh", "sh", "-c", (cmd + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    return pid;
+  };
+  const std::string bin = JAMFARM_BIN;
+  int kills = 0;
+  for (int delay_ms : {300, 900, 1700, 2600}) {
+    // exec: the shell becomes jamfarm, so the kill reaches it.
+    const pid_t pid = launch("exec " + bin + " run " + spec_file + " --db " + db + " --threads 2");
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      ++kills;
+    }
+  }
+  const pid_t pid = launch("exec " + bin + " resume --db " + db + " --threads 2");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_GT(kills, 0);
+  EXPECT_EQ(outcome_table(db), outcome_table(ref));
+  Catalog c(db, Catalog::Access::read_only);
+  int attempts = 0, tasks = 0;
+  for (const auto& t : c.tasks()) {
+    EXPECT_EQ(t.status, "done");
+    attempts += t.attempts;
+    ++tasks;
+  }
+  EXPECT_EQ(tasks, 8);
+  // Only the tasks in flight at a kill (2 threads) ran again.
+  EXPECT_LE(attempts, tasks + 2 * kills);
+  sql::Statement ic(c.db(), "PRAGMA integrity_check");
+  ASSERT_TRUE(ic.step());
+  EXPECT_EQ(ic.text(0), "ok");
+  sql::Statement dup(c.db(), "SELECT count(*) FROM outcomes");
+  dup.step();
+  EXPECT_EQ(dup.integer(0), 8);
+}
+
+}  // namespace
+}  // namespace jamfarm
