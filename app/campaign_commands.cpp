@@ -65,8 +65,8 @@ void plan(const std::string& file) {
             << " particle-steps/s (runs that jam or converge stop earlier)\n";
 }
 
-void run(const std::string& file, const std::string& db, int threads, bool retry_failed) {
-  const CampaignSpec spec = read_campaign(file);  // validated before anything is opened
+// Runs a validated campaign into its catalog, reports, and says how to go on.
+void farm(const CampaignSpec& spec, const std::string& db, int threads, bool retry_failed) {
   Catalog catalog(db, Catalog::Access::read_write);
   install_signal_handlers();
   FarmOptions o;
@@ -89,6 +89,10 @@ void run(const std::string& file, const std::string& db, int threads, bool retry
   if (r.failed) std::cerr << "jamfarm: see the failures with: jamfarm status --db " << db << "\n";
 }
 
+void run(const std::string& file, const std::string& db, int threads, bool retry_failed) {
+  farm(read_campaign(file), db, threads, retry_failed);  // validated before the catalog is opened
+}
+
 void resume(const std::string& db, int threads, bool retry_failed) {
   std::string spec_text;
   {
@@ -97,19 +101,7 @@ void resume(const std::string& db, int threads, bool retry_failed) {
     if (!s) throw std::runtime_error(db + ": holds no campaign yet: run one with jamfarm run SPEC --db " + db);
     spec_text = *s;
   }
-  const CampaignSpec spec = parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)");
-  Catalog catalog(db, Catalog::Access::read_write);
-  install_signal_handlers();
-  FarmOptions o;
-  o.threads = threads;
-  o.retry_failed = retry_failed;
-  o.progress = true;
-  o.host = hostname();
-  o.code_version = JAMFARM_VERSION;
-  o.stop = &g_stop;
-  const FarmReport r = run_campaign(spec, catalog, o);
-  std::cerr << "jamfarm: ran " << r.total << ": " << r.done << " done, " << r.failed << " failed\n";
-  if (r.stopped) throw std::runtime_error("interrupted; resume again with: jamfarm resume --db " + db);
+  farm(parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)"), db, threads, retry_failed);
 }
 
 void status(const std::string& db) {

@@ -132,15 +132,29 @@ TEST(Catalog, NotACatalogOrANewerOneIsAClearError) {
 }
 
 TEST(Catalog, ReadOnlyFileIsAClearErrorAndKeepsItsData) {
-  if (geteuid() == 0) GTEST_SKIP() << "root ignores file permissions";
   const std::string db = temp_db("ro");
   run_farm(tiny_spec(), db, 2);
   const auto before = outcome_table(db);
-  chmod(db.c_str(), 0444);
   json more = tiny_spec();
   more["axes"]["seeds"] = 3;
-  EXPECT_THROW(run_farm(more, db, 1), std::exception);
-  chmod(db.c_str(), 0644);
+  if (geteuid() != 0) {
+    chmod(db.c_str(), 0444);
+    EXPECT_THROW(run_farm(more, db, 1), std::exception);
+    chmod(db.c_str(), 0644);
+  } else {
+    // root writes through file permissions: make the connection read-only instead.
+    Catalog c(db, Catalog::Access::read_write);
+    c.db().exec("PRAGMA query_only = ON");
+    FarmOptions o;
+    o.code_version = "test";
+    try {
+      run_campaign(parse_campaign(more, "tiny.json"), c, o);
+      FAIL();
+    } catch (const sql::SqliteError& e) {
+      EXPECT_NE(std::string(e.what()).find(db), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("readonly"), std::string::npos) << e.what();
+    }
+  }
   EXPECT_EQ(outcome_table(db), before);
 }
 
