@@ -41,6 +41,7 @@ add_subdirectory(catalog)
 add_subdirectory(scheduler)
 add_subdirectory(aggregator)
 add_subdirectory(app)
+add_subdirectory(bench)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -91,7 +91,7 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
   if (valid > 0) {
     if (d == 0) p.region = "Flow";
     else if (p.flow + p.flow_then_jam > 0) p.region = "Flow & Jam";
-    else if (p.jam > p.slip_then_jam) p.region = "Jam";
+    else if (p.jam >= p.slip_then_jam) p.region = "Jam";  // at least half of the jams elastic
     else p.region = "Slip & Jam";
   }
   return p;

@@ -80,6 +80,7 @@ TEST(Regions, RulesOnHandMadePoints) {
   EXPECT_EQ(point({"flow_then_jam", "flow_then_jam"}), "Flow & Jam");
   EXPECT_EQ(point({"flow", "slip_then_jam"}), "Flow & Jam");  // flows at this point, and jams too
   EXPECT_EQ(point({"slip_then_jam", "slip_then_jam", "jam"}), "Slip & Jam");
+  EXPECT_EQ(point({"slip_then_jam", "jam"}), "Jam");
   EXPECT_EQ(point({"jam", "jam", "slip_then_jam"}), "Jam");
   EXPECT_EQ(point({"runaway", "flow"}), "Flow");  // runaways are left out
   // Ordered runs are left out unless asked.
