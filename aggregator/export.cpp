@@ -306,21 +306,53 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
     titles.push_back(regime + " (phi " + num(v.first) + ")");
   }
   d.close();
-  Gnuplot g(dir, name, r);
-  auto& s = g.script();
-  const std::string file = (dir / (name + ".dat")).string();
-  s << "set multiplot layout 3,1 title 'Time courses, sigma = " << sigma << ", mu = " << mu
-    << " (SI Fig. S2, S11)'\nset grid\nset key outside right\nset xlabel 't (tau)'\n";
-  for (const auto& [col, label, logy] :
-       std::vector<std::tuple<int, std::string, bool>>{{2, "plate x (D)", false}, {3, "plate v (D/tau)", false},
-                                                      {4, "K_t (M D^2/tau^2)", true}}) {
-    s << "set ylabel '" << label << "'\n" << (logy ? "set logscale y\nset format y '%.0e'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
-    for (std::size_t k = 0; k < titles.size(); ++k)
-      s << "'" << file << "' index " << k << " using 1:" << col << " with lines lw 1.5 title '" << titles[k] << "'"
-        << (k + 1 < titles.size() ? ", " : "\n");
+  {
+    Gnuplot g(dir, name, r);
+    auto& s = g.script();
+    const std::string file = (dir / (name + ".dat")).string();
+    s << "set multiplot layout 3,1 title 'Time courses, sigma = " << sigma << ", mu = " << mu
+      << " (SI Fig. S2)'\nset grid\nset key outside right\nset xlabel 't (tau)'\n";
+    for (const auto& [col, label, logy] :
+         std::vector<std::tuple<int, std::string, bool>>{{2, "plate x (D)", false}, {3, "plate v (D/tau)", false},
+                                                        {4, "K_t (M D^2/tau^2)", true}}) {
+      s << "set ylabel '" << label << "'\n"
+        << (logy ? "set logscale y\nset format y '%.0e'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
+      for (std::size_t k = 0; k < titles.size(); ++k)
+        s << "'" << file << "' index " << k << " using 1:" << col << " with lines lw 1.5 title '" << titles[k] << "'"
+          << (k + 1 < titles.size() ? ", " : "\n");
+    }
+    s << "unset multiplot\n";
+    g.render();
   }
-  s << "unset multiplot\n";
-  g.render();
+  // SI Fig. S11: one run that flowed and then jammed (or, lacking one, the
+  // first that jammed): velocity, the four energies, Z, P, sliding fraction.
+  const char* order[] = {"flow_then_jam", "slip_then_jam", "jam", "flow"};
+  for (const char* regime : order) {
+    auto it = chosen.find(regime);
+    if (it == chosen.end()) continue;
+    const std::string s11 = "run_" + tag(sigma, mu);
+    const fs::path f = dir / (s11 + ".dat");
+    std::ofstream rows(f);
+    for (const auto& row : it->second.second["rows"]) {
+      for (std::size_t c = 0; c < row.size(); ++c) rows << (c ? " " : "") << row[c];
+      rows << '\n';
+    }
+    rows.close();
+    Gnuplot g(dir, s11, r);
+    auto& s = g.script();
+    const std::string q = "'" + f.string() + "'";
+    s << "set multiplot layout 4,1 title 'A " << regime << " run, phi = " << num(it->second.first) << ", sigma = "
+      << sigma << ", mu = " << mu << " (SI Fig. S11, S12)'\nset grid\nset key outside right\nset xlabel 't (tau)'\n"
+      << "set ylabel 'plate v (D/tau)'\nplot " << q << " using 1:4 with lines lw 1.5 title 'v'\n"
+      << "set logscale y\nset format y '%.0e'\nset ylabel 'energy (M D^2/tau^2)'\nplot " << q
+      << " using 1:5 with lines title 'K_t', '' using 1:6 with lines title 'K_r', '' using 1:7 with lines title "
+         "'U_n', '' using 1:8 with lines title 'U_t'\n"
+      << "unset logscale y\nset format y '%g'\nset ylabel 'Z'\nset y2tics\nset y2range [0:1]\nplot " << q
+      << " using 1:9 with lines title 'Z', '' using 1:11 axes x1y2 with lines title 'sliding fraction (right)'\n"
+      << "unset y2tics\nset ylabel 'P (k_n/D)'\nplot " << q << " using 1:10 with lines title 'P'\nunset multiplot\n";
+    g.render();
+    break;
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 
+#include "aggregator/statistics.hpp"
 #include "engine/random.hpp"
 
 namespace jamfarm {
@@ -127,13 +128,7 @@ LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, c
 }
 
 void spread(const std::vector<double>& v, double& err) {
-  if (v.size() < 2) return;
-  double m = 0;
-  for (double x : v) m += x;
-  m /= static_cast<double>(v.size());
-  double s = 0;
-  for (double x : v) s += (x - m) * (x - m);
-  err = std::sqrt(s / static_cast<double>(v.size() - 1));
+  if (v.size() >= 2) err = mean_std(v).std;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "aggregator/points.hpp"
 
+#include "aggregator/statistics.hpp"
+
 #include <cmath>
 #include <map>
 #include <tuple>
@@ -9,15 +11,10 @@ namespace jamfarm {
 namespace {
 std::optional<Estimate> mean_error(const std::vector<double>& v) {
   if (v.empty()) return std::nullopt;
-  double m = 0;
-  for (double x : v) m += x;
-  m /= static_cast<double>(v.size());
-  double var = 0;
-  for (double x : v) var += (x - m) * (x - m);
-  const double n = static_cast<double>(v.size());
+  const MeanStd m = mean_std(v);
   // One run: no spread to estimate; report it with an error as large as the value.
-  const double err = v.size() > 1 ? std::sqrt(var / (n - 1) / n) : std::abs(m);
-  return Estimate{m, err};
+  const double err = v.size() > 1 ? m.std / std::sqrt(static_cast<double>(v.size())) : std::abs(m.mean);
+  return Estimate{m.mean, err};
 }
 }  // namespace
 

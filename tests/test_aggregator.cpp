@@ -214,7 +214,8 @@ TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   const ExportReport r = export_phase_diagram(c, (dir / "out").string(), o);
   for (const char* f : {"phase_diagram.csv", "phase_diagram.json", "points.csv", "missing.txt",
                         "phase_diagram_mu0.1.png", "phase_diagram_mu0.1.svg", "structure_sigma0.002_mu0.1.png",
-                        "time_courses_sigma0.002_mu0.1.png", "time_courses_sigma0.002_mu0.1.svg"}) {
+                        "time_courses_sigma0.002_mu0.1.png", "time_courses_sigma0.002_mu0.1.svg",
+                        "run_sigma0.002_mu0.1.png"}) {
     const fs::path p = dir / "out" / f;
     ASSERT_TRUE(fs::exists(p)) << p;
     EXPECT_GT(fs::file_size(p), 100u) << p;
