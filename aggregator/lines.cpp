@@ -32,11 +32,16 @@ FitData j2_data(const std::vector<PointSummary>& points) {
   return d;
 }
 
+// Delta L measures slip only where the packing does not flow under sigma: a
+// cycle through a flowing state travels without bound. Points the creep runs
+// place in Flow or Flow & Jam are left out (cycle-only campaigns keep all).
+bool slip_point(const PointSummary& p) { return p.slip && p.region != "Flow" && p.region != "Flow & Jam"; }
+
 FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
   FitData d;
   vanished = false;
   for (const auto& p : points) {
-    if (!p.slip) continue;
+    if (!slip_point(p)) continue;
     if (p.slip->value > tol) {
       d.phi.push_back(p.phi);
       d.y.push_back(p.slip->value);
@@ -55,7 +60,7 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   PowerLaw out;
   std::vector<const PointSummary*> pts;
   for (const auto& p : points)
-    if (p.slip) pts.push_back(&p);
+    if (slip_point(p)) pts.push_back(&p);
   out.points = static_cast<int>(pts.size());
   if (pts.size() < 5) {
     out.reason = "too few stress-cycle points for the inflection of Delta L: " + std::to_string(pts.size()) + " (need 5)";

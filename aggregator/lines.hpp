@@ -2,8 +2,9 @@
 // The three lines of the phase diagram at one (sigma, mu):
 //   phi_J1 from t_jam = A (phi - phi_J1)^-alpha   (points in the Flow & Jam region)
 //   phi_J2 from eta   = B (phi_J2 - phi)^-gamma   (points with steady flow)
-//   phi_J3 from Delta L = C (phi_J3 - phi)^beta   (cycles with Delta L > slip_tolerance,
-//          when Delta L vanishes within the data), or else, where plasticity
+//   phi_J3 from Delta L = C (phi_J3 - phi)^beta   (cycles with Delta L > slip_tolerance
+//          at points that do not flow under sigma, when Delta L vanishes
+//          within the data), or else, where plasticity
 //          keeps Delta L > 0, the inflection point of Delta L(phi) (a cubic fit).
 // Errors by bootstrap over seeds: the runs of every point are resampled with
 // replacement, the points summarised and the line fitted again.
@@ -49,5 +50,6 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = 
 FitData j1_data(const std::vector<PointSummary>& points);
 FitData j2_data(const std::vector<PointSummary>& points);
 FitData j3_data(const std::vector<PointSummary>& points, double slip_tolerance, bool& vanished);
+bool slip_point(const PointSummary& p);
 
 }  // namespace jamfarm
