@@ -71,7 +71,6 @@ class Engine {
   const Vec3& velocity(std::size_t id) const { return v_[slot_[id]]; }
   const Vec3& angular_velocity(std::size_t id) const { return omega_[slot_[id]]; }
   const Vec3& force(std::size_t id) const { return f_[slot_[id]]; }
-  double pressure_force_z() const { return plate_force_.z(); }
 
   void force_neighbor_rebuild() { rebuild_requested_ = true; }
   std::size_t neighbor_pairs() const { return neighbors_.pairs(); }

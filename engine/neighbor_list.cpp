@@ -49,10 +49,8 @@ void NeighborList::build(const Box& box, const std::vector<Vec3>& x, std::size_t
   partner_.resize(found_.size());
   fill_.assign(start_.begin(), start_.end() - 1);
   for (const auto& p : found_) partner_[fill_[p.first]++] = p.second;
-  longest_ = 0;
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const std::uint32_t b = start_[i], e = start_[i + 1];
-    longest_ = std::max<std::size_t>(longest_, e - b);
     for (std::uint32_t k = b + 1; k < e; ++k) {  // insertion sort: lists are short
       const std::uint32_t v = partner_[k];
       std::uint32_t q = k;

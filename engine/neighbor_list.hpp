@@ -2,10 +2,10 @@
 // Verlet list of the pairs that may touch before the next rebuild, with the
 // contact history stored per pair. Owners are the mobile grains; each grain's
 // partners are the higher-numbered grains and every plate grain within
-// cutoff = largest contact distance + skin, sorted by partner index so that forces
-// are summed in the same order whatever the skin or the rebuild times (the
-// trajectory then does not depend on them beyond the round-off of re-wrapping
-// positions into the box).
+// cutoff = largest contact distance + skin, sorted by partner index (the
+// carried-over history is merged by it). The trajectory depends on the skin and
+// the rebuild times only through round-off: the order of the force sums and the
+// re-wrapping of positions into the box.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -41,7 +41,6 @@ class NeighborList {
 
   std::size_t owners() const { return start_.empty() ? 0 : start_.size() - 1; }
   std::size_t pairs() const { return partner_.size(); }
-  std::size_t longest_list() const { return longest_; }
   std::uint32_t begin(std::size_t i) const { return start_[i]; }
   std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
   std::uint32_t partner(std::uint32_t k) const { return partner_[k] & kIndexMask; }
@@ -64,7 +63,6 @@ class NeighborList {
   std::vector<std::uint32_t> start_, partner_;
   std::vector<Vec3> u_t_;
   std::vector<std::uint8_t> state_;
-  std::size_t longest_ = 0;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> found_;  // scratch of build
   std::vector<std::uint32_t> fill_;
 };

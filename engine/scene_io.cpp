@@ -218,8 +218,25 @@ Scene read_scene_json(const std::string& path) {
 
 Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::string& name,
                        const LammpsTypes& types) {
+  int lineno = 0;
   auto fail = [&](int line, const std::string& what) -> void {
     throw std::invalid_argument(name + ":" + std::to_string(line) + ": " + what);
+  };
+  // Whole-token numbers, or an error naming the line.
+  auto real = [&](const std::string& t) {
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(t, &used);
+    } catch (const std::exception&) {
+    }
+    if (used != t.size()) fail(lineno, "\"" + t + "\" is not a number");
+    return v;
+  };
+  auto whole = [&](const std::string& t) {
+    const double v = real(t);
+    if (v != std::floor(v)) fail(lineno, "\"" + t + "\" is not an integer");
+    return static_cast<long>(v);
   };
   struct Atom {
     int type;
@@ -231,7 +248,6 @@ Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::st
   bool have_x = false, have_y = false;
   long natoms = -1;
   std::string line, section;
-  int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
     if (lineno == 1) continue;  // the title line
@@ -247,26 +263,20 @@ Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::st
         fail(lineno, "Atoms section is not atom_style sphere");
       continue;
     }
-    try {
-      if (section.empty()) {
-        if (tok.size() == 2 && tok[1] == "atoms") natoms = std::stol(tok[0]);
-        if (tok.size() == 4 && tok[2] == "xlo") { xlo = std::stod(tok[0]); xhi = std::stod(tok[1]); have_x = true; }
-        if (tok.size() == 4 && tok[2] == "ylo") { ylo = std::stod(tok[0]); yhi = std::stod(tok[1]); have_y = true; }
-      } else if (section == "Atoms") {
-        if (tok.size() < 7) fail(lineno, "expected id type diameter density x y z");
-        Atom a{std::stoi(tok[1]), std::stod(tok[2]), std::stod(tok[3]),
-               Vec3(std::stod(tok[4]), std::stod(tok[5]), std::stod(tok[6]))};
-        atoms[std::stol(tok[0])] = a;
-      } else if (section == "Velocities") {
-        if (tok.size() < 7) fail(lineno, "expected id vx vy vz wx wy wz");
-        auto it = atoms.find(std::stol(tok[0]));
-        if (it == atoms.end()) fail(lineno, "velocity of unknown atom " + tok[0]);
-        it->second.v = Vec3(std::stod(tok[1]), std::stod(tok[2]), std::stod(tok[3]));
-        it->second.w = Vec3(std::stod(tok[4]), std::stod(tok[5]), std::stod(tok[6]));
-      }
-    } catch (const std::logic_error& e) {
-      if (dynamic_cast<const std::invalid_argument*>(&e) && std::string(e.what()).find(name) == 0) throw;
-      fail(lineno, "cannot read a number here");
+    if (section.empty()) {
+      if (tok.size() == 2 && tok[1] == "atoms") natoms = whole(tok[0]);
+      if (tok.size() == 4 && tok[2] == "xlo") { xlo = real(tok[0]); xhi = real(tok[1]); have_x = true; }
+      if (tok.size() == 4 && tok[2] == "ylo") { ylo = real(tok[0]); yhi = real(tok[1]); have_y = true; }
+    } else if (section == "Atoms") {
+      if (tok.size() < 7) fail(lineno, "expected id type diameter density x y z");
+      Atom a{static_cast<int>(whole(tok[1])), real(tok[2]), real(tok[3]), Vec3(real(tok[4]), real(tok[5]), real(tok[6]))};
+      atoms[whole(tok[0])] = a;
+    } else if (section == "Velocities") {
+      if (tok.size() < 7) fail(lineno, "expected id vx vy vz wx wy wz");
+      auto it = atoms.find(whole(tok[0]));
+      if (it == atoms.end()) fail(lineno, "velocity of unknown atom " + tok[0]);
+      it->second.v = Vec3(real(tok[1]), real(tok[2]), real(tok[3]));
+      it->second.w = Vec3(real(tok[4]), real(tok[5]), real(tok[6]));
     }
   }
   if (!have_x || !have_y) fail(lineno, "missing xlo xhi or ylo yhi");
