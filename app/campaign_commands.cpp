@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstring>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -11,8 +12,13 @@
 #include "app/commands.hpp"
 #include "aggregator/export.hpp"
 #include "catalog/catalog.hpp"
+#include "catalog/merge.hpp"
 #include "scheduler/farm.hpp"
+#include "scheduler/mpi_launch.hpp"
 #include "scheduler/tasks.hpp"
+#ifdef JAMFARM_HAVE_MPI
+#include "scheduler/mpi_farm.hpp"
+#endif
 
 namespace jamfarm::app {
 
@@ -28,7 +34,11 @@ void install_signal_handlers() {
   sa.sa_handler = on_signal;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGUSR1, &sa, nullptr);  // what Slurm sends ahead of the end of an allocation (--signal)
 }
+
+const mpi::Session* g_mpi = nullptr;  // set by main when an MPI launcher started us
+bool mpi_farm() { return g_mpi && g_mpi->size() > 1; }
 
 std::string hostname() {
   char buf[256] = {0};
@@ -65,9 +75,9 @@ void plan(const std::string& file) {
             << " particle-steps/s (runs that jam or converge stop earlier)\n";
 }
 
-// Runs a validated campaign into its catalog, reports, and says how to go on.
-void farm(const CampaignSpec& spec, const std::string& db, int threads, bool retry_failed) {
-  Catalog catalog(db, Catalog::Access::read_write);
+// Runs a validated campaign into its catalog (over MPI ranks when launched so),
+// reports, and says how to go on.
+void farm(const CampaignSpec& spec, const std::string& db, int threads, bool retry_failed, const Shard& shard) {
   install_signal_handlers();
   FarmOptions o;
   o.threads = threads;
@@ -75,8 +85,18 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   o.progress = true;
   o.host = hostname();
   o.code_version = JAMFARM_VERSION;
+  o.shard = shard;
   o.stop = &g_stop;
-  const FarmReport r = run_campaign(spec, catalog, o);
+  FarmReport r;
+  if (mpi_farm()) {
+#ifdef JAMFARM_HAVE_MPI
+    r = mpi::run_campaign(*g_mpi, spec, db, o);
+    if (g_mpi->rank() != 0) return;  // rank 0 reports
+#endif
+  } else {
+    Catalog catalog(db, Catalog::Access::read_write);
+    r = run_campaign(spec, catalog, o);
+  }
   std::cerr << "jamfarm: " << r.new_tasks << " new tasks; ran " << r.total << ": " << r.done << " done, " << r.failed
             << " failed";
   if (r.interrupted || r.skipped) std::cerr << ", " << r.interrupted << " checkpointed, " << r.skipped << " not started";
@@ -84,24 +104,53 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   if (r.stopped) {
     std::cerr << "jamfarm: stopped on request; everything finished is stored. Resume with:\n  jamfarm resume --db "
               << db << "\n";
-    throw std::runtime_error("interrupted");
+    throw Interrupted();
   }
   if (r.failed) std::cerr << "jamfarm: see the failures with: jamfarm status --db " << db << "\n";
 }
 
-void run(const std::string& file, const std::string& db, int threads, bool retry_failed) {
-  farm(read_campaign(file), db, threads, retry_failed);  // validated before the catalog is opened
+void run(const std::string& file, const std::string& db, int threads, bool retry_failed, const std::string& shard) {
+  const Shard s = shard.empty() ? Shard{} : parse_shard(shard);
+  farm(read_campaign(file), db, threads, retry_failed, s);  // validated before the catalog is opened
 }
 
+// The stored spec and shard of a catalog; over MPI, rank 0 reads them for all.
 void resume(const std::string& db, int threads, bool retry_failed) {
-  std::string spec_text;
-  {
+  std::string spec_text, shard;
+  if (!mpi_farm() || g_mpi->rank() == 0) {
     Catalog catalog(db, Catalog::Access::read_only);
     auto s = catalog.latest_spec();
     if (!s) throw std::runtime_error(db + ": holds no campaign yet: run one with jamfarm run SPEC --db " + db);
     spec_text = *s;
+    shard = catalog.shard();
   }
-  farm(parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)"), db, threads, retry_failed);
+#ifdef JAMFARM_HAVE_MPI
+  if (mpi_farm()) {
+    spec_text = g_mpi->broadcast(spec_text);
+    shard = g_mpi->broadcast(shard);
+  }
+#endif
+  farm(parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)"), db, threads, retry_failed,
+       parse_shard(shard));
+}
+
+void merge(const std::string& into, const std::vector<std::string>& sources) {
+  Catalog target(into, Catalog::Access::read_write);
+  std::size_t conflicts = 0;
+  for (const auto& source : sources) {
+    if (std::filesystem::exists(source) && std::filesystem::exists(into) &&
+        std::filesystem::equivalent(source, into))
+      throw std::invalid_argument(source + ": is the target itself");
+    const MergeReport r = merge_catalog(target, source);
+    std::cout << source << ": " << r.added << " tasks added, " << r.completed << " completed, " << r.checkpoints
+              << " later checkpoints, " << r.unchanged << " already there, " << r.conflicts.size() << " conflicts\n";
+    for (const auto& c : r.conflicts) std::cout << "  conflict: " << c << "\n";
+    conflicts += r.conflicts.size();
+  }
+  if (conflicts)
+    throw std::runtime_error(std::to_string(conflicts) +
+                             " conflicting outcomes (listed above; the target's were kept): the shards were run by "
+                             "different code or settings");
 }
 
 void status(const std::string& db) {
@@ -241,7 +290,8 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
 
 }  // namespace
 
-void add_campaign_commands(CLI::App& app) {
+void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session) {
+  g_mpi = mpi_session;
   {
     auto db = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
@@ -267,12 +317,17 @@ void add_campaign_commands(CLI::App& app) {
     auto db = std::make_shared<std::string>();
     auto threads = std::make_shared<int>(0);
     auto retry = std::make_shared<bool>(false);
-    auto* c = app.add_subcommand("run", "Run a campaign into a catalog (resuming what it already holds)");
+    auto shard = std::make_shared<std::string>();
+    auto* c = app.add_subcommand("run", "Run a campaign into a catalog (resuming what it already holds); over MPI "
+                                        "ranks under mpirun/srun");
     c->add_option("spec", *file, "campaign spec (JSON)")->required();
     c->add_option("--db", *db, "catalog file (SQLite; created if missing)")->required();
-    c->add_option("--threads", *threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+    c->add_option("--threads", *threads, "OpenMP threads (default: all cores; under MPI: tasks at once per worker "
+                                         "rank, default 1)")->check(CLI::NonNegativeNumber);
     c->add_flag("--retry-failed", *retry, "run the failed tasks again too");
-    c->callback([=] { run(*file, *db, *threads, *retry); });
+    c->add_option("--shard", *shard, "run only the hash-based share i/n of the tasks (0 <= i < n), into its own --db; "
+                                     "combine with jamfarm merge");
+    c->callback([=] { run(*file, *db, *threads, *retry, *shard); });
   }
   {
     auto db = std::make_shared<std::string>();
@@ -283,6 +338,14 @@ void add_campaign_commands(CLI::App& app) {
     c->add_option("--threads", *threads, "OpenMP threads")->check(CLI::NonNegativeNumber);
     c->add_flag("--retry-failed", *retry, "run the failed tasks again too");
     c->callback([=] { resume(*db, *threads, *retry); });
+  }
+  {
+    auto into = std::make_shared<std::string>();
+    auto sources = std::make_shared<std::vector<std::string>>();
+    auto* c = app.add_subcommand("merge", "Combine catalogs of one campaign (e.g. shards) into one; safe to re-run");
+    c->add_option("--into", *into, "target catalog (created if missing)")->required();
+    c->add_option("sources", *sources, "catalogs to merge in")->required()->check(CLI::ExistingFile);
+    c->callback([=] { merge(*into, *sources); });
   }
   {
     auto db = std::make_shared<std::string>();

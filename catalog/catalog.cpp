@@ -71,8 +71,15 @@ Catalog::Catalog(const std::string& path, Access access)
   if (version > kSchemaVersion)
     throw std::runtime_error(path + ": written by a newer jamfarm (catalog schema " + std::to_string(version) +
                              ", this jamfarm reads up to " + std::to_string(kSchemaVersion) + ")");
-  if (access == Access::read_write) db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+  if (access == Access::read_write) {
+    db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
+    ensure_settings();
+  }
   db_.exec("PRAGMA foreign_keys=ON");
+}
+
+void Catalog::ensure_settings() {
+  db_.exec("CREATE TABLE IF NOT EXISTS settings (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
 }
 
 void Catalog::create_schema() {
@@ -136,6 +143,7 @@ CREATE VIEW results AS
 )SQL");
   db_.exec("PRAGMA application_id = " + std::to_string(kApplicationId) + "; PRAGMA user_version = " +
            std::to_string(kSchemaVersion) + ";");
+  ensure_settings();
   t.commit();
 }
 
@@ -298,6 +306,33 @@ std::vector<StatusCount> Catalog::status_counts() {
   std::vector<StatusCount> out;
   while (q.step()) out.push_back({q.real(0), q.real(1), q.text(2), q.integer(3)});
   return out;
+}
+
+void Catalog::claim_shard(const std::string& shard) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement q(db_, "SELECT value FROM settings WHERE key = 'shard'");
+  if (q.step()) {
+    if (q.text(0) != shard)
+      throw std::runtime_error(db_.path() + " holds shard " + q.text(0) + " of its campaign, not " + shard +
+                               (shard == "0/1" ? " (all of it): run it with --shard " + q.text(0) +
+                                                     ", or merge the shards into another file with jamfarm merge"
+                                               : ": use one database per shard"));
+    return;
+  }
+  sql::Statement ins(db_, "INSERT INTO settings(key, value) VALUES ('shard', ?)");
+  ins.bind(1, shard).run();
+  t.commit();
+}
+
+std::string Catalog::shard() {
+  std::lock_guard lock(mutex_);
+  // A read-only open of a catalog never written since settings existed has no table.
+  sql::Statement has(db_, "SELECT count(*) FROM sqlite_master WHERE name = 'settings'");
+  has.step();
+  if (has.integer(0) == 0) return "0/1";
+  sql::Statement q(db_, "SELECT value FROM settings WHERE key = 'shard'");
+  return q.step() ? q.text(0) : "0/1";
 }
 
 }  // namespace jamfarm

@@ -73,12 +73,19 @@ class Catalog {
   std::optional<std::string> checkpoint(std::int64_t task);
 
   std::vector<StatusCount> status_counts();
+
+  // The share of the campaign this catalog holds ("0/1": all of it). The
+  // first run fixes it; a run with another shard is an error, so shard
+  // databases never mix.
+  void claim_shard(const std::string& shard);
+  std::string shard();
   // Raw SQL access for queries (read-only use).
   sql::Db& db() { return db_; }
   std::mutex& mutex() { return mutex_; }
 
  private:
   void create_schema();
+  void ensure_settings();  // the settings table (added after schema 1 was frozen; created on demand)
   sql::Db db_;
   std::mutex mutex_;
 };

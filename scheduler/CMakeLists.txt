@@ -1,6 +1,12 @@
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
-jamfarm_library(jamfarm_scheduler campaign_spec.cpp farm.cpp spec_reader.cpp tasks.cpp)
+jamfarm_library(jamfarm_scheduler campaign_spec.cpp farm.cpp shard.cpp spec_reader.cpp task_runner.cpp tasks.cpp)
 target_include_directories(jamfarm_scheduler PRIVATE ${XXHASH_INCLUDE_DIR})
 target_link_libraries(jamfarm_scheduler PUBLIC jamfarm_catalog jamfarm_protocols OpenMP::OpenMP_CXX
                       PRIVATE ${XXHASH_LIBRARY})
+# The MPI farm (optional: without MPI, everything else works as before).
+if(JAMFARM_WITH_MPI)
+  target_sources(jamfarm_scheduler PRIVATE mpi_farm.cpp)
+  target_link_libraries(jamfarm_scheduler PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(jamfarm_scheduler PUBLIC JAMFARM_HAVE_MPI=1)
+endif()

@@ -3,13 +3,17 @@
 // dynamic scheduling, each in its own engine, recording every outcome or
 // failure in the catalog as it ends. Resumes what is left: tasks never
 // finished run again (from their last checkpoint when they have one).
+// The MPI farm (mpi_farm.hpp) shares its plan (plan_farm) and its rules.
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "catalog/catalog.hpp"
 #include "scheduler/campaign_spec.hpp"
+#include "scheduler/shard.hpp"
 
 namespace jamfarm {
 
@@ -19,6 +23,7 @@ struct FarmOptions {
   bool progress = false;       // a progress line on stderr
   std::string host;            // recorded with each task
   std::string code_version;
+  Shard shard;                 // run only this share of the tasks (default: all)
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): hand out nothing new, checkpoint, return
   // Test hook: called after each task commits (with the count so far).
   std::function<void(int)> after_task;
@@ -30,13 +35,17 @@ struct FarmReport {
   bool stopped = false;
 };
 
-FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options);
+// What a farm has to do, read from the catalog after registering the spec,
+// calibrating phi and adding the spec's (shard's) new tasks.
+struct FarmPlan {
+  double dV = 0;
+  int new_tasks = 0;
+  std::vector<TaskRecord> todo;                  // most expensive first
+  std::vector<std::string> missing_packings;     // hashes not yet in the catalog ...
+  std::map<std::string, nlohmann::json> packing_params;  // ... and their canonical parameters
+};
+FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options);
 
-// Runs one task (its parameters are a one-point spec) from its packing,
-// resuming its checkpoint if it has one, saving one every checkpoint_minutes.
-// Returns the outcome JSON; throws on failure. `interrupted` is set when it
-// stopped early on request (after saving a checkpoint).
-nlohmann::json run_task(const TaskRecord& task, Catalog& catalog, const std::atomic<bool>* stop, bool& interrupted,
-                        nlohmann::json& series);
+FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options);
 
 }  // namespace jamfarm

@@ -4,7 +4,8 @@
 set -eu
 PACKAGES="cmake g++ make pkg-config
   libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libgtest-dev libomp-dev
-  libcli11-dev libxxhash-dev gnuplot-nox"
+  libcli11-dev libxxhash-dev gnuplot-nox
+  libopenmpi-dev openmpi-bin"
 # lammps is only needed by bench/ (the reference peer); pass --bench to get it.
 if [ "${1:-}" = "--bench" ]; then PACKAGES="$PACKAGES lammps python3 bc"; fi
 

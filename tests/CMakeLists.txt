@@ -30,3 +30,11 @@ jamfarm_test(test_farm jamfarm_scheduler)
 target_compile_definitions(test_farm PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>")
 add_dependencies(test_farm jamfarm)
 jamfarm_test(test_aggregator jamfarm_aggregator jamfarm_scheduler)
+jamfarm_test(test_shard jamfarm_scheduler)
+
+# The MPI farm, through mpirun (only in builds with MPI).
+if(JAMFARM_WITH_MPI)
+  jamfarm_test(test_mpi jamfarm_scheduler)
+  target_compile_definitions(test_mpi PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>" MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_mpi jamfarm)
+endif()

@@ -17,49 +17,12 @@
 #include "protocols/creep.hpp"
 #include "protocols/outcome_json.hpp"
 #include "scheduler/farm.hpp"
+#include "tests/farm_fixtures.hpp"
 
 namespace jamfarm {
 namespace {
 
-namespace fs = std::filesystem;
-using nlohmann::json;
-
-// A tiny campaign: ~60 grains, 8 tasks of a second or two.
-json tiny_spec() {
-  return json::parse(R"({
-    "name": "tiny", "geometry": {"lx": 5, "ly": 5, "lz": 3},
-    "phi_calibration": {"mode": "fixed", "dV": -3.0},
-    "protocols": {"creep": {"T_max": 3, "min_flow_time": 1}, "cycle": {"rate": 2e-3, "relax_max": 2}},
-    "axes": {"phi": [0.58, 0.64], "sigma": [2e-3], "mu": [0.1], "seeds": 2}
-  })");
-}
-
-std::string temp_db(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("jamfarm_" + name + "_" + std::to_string(getpid()) + ".db");
-  for (const char* ext : {"", "-wal", "-shm"}) fs::remove(p.string() + ext);
-  return p.string();
-}
-
-// The outcomes that must not depend on threads, order or interruptions.
-std::map<std::string, std::string> outcome_table(const std::string& db) {
-  Catalog c(db, Catalog::Access::read_only);
-  sql::Statement q(c.db(), "SELECT t.hash, o.json FROM tasks t JOIN outcomes o ON o.task_id = t.id");
-  std::map<std::string, std::string> out;
-  while (q.step()) {
-    json o = json::parse(q.text(1));
-    o.erase("wall_seconds");
-    out[q.text(0)] = o.dump();
-  }
-  return out;
-}
-
-FarmReport run_farm(const json& spec, const std::string& db, int threads) {
-  Catalog c(db, Catalog::Access::read_write);
-  FarmOptions o;
-  o.threads = threads;
-  o.code_version = "test";
-  return run_campaign(parse_campaign(spec, "tiny.json"), c, o);
-}
+using namespace jamfarm::testing;
 
 TEST(Farm, OneAndTwoThreadsGiveIdenticalOutcomes) {
   const std::string a = temp_db("t1"), b = temp_db("t2");
@@ -182,10 +145,7 @@ TEST(Catalog, FullDiskFailsTheWriteAndLosesNothingStored) {
     }
   }
   EXPECT_EQ(outcome_table(db), before);
-  Catalog c(db, Catalog::Access::read_only);
-  sql::Statement ic(c.db(), "PRAGMA integrity_check");
-  ASSERT_TRUE(ic.step());
-  EXPECT_EQ(ic.text(0), "ok");
+  EXPECT_EQ(integrity(db), "ok");
 }
 
 TEST(Checkpoint, ResumedCreepRunEqualsTheUninterruptedOneBitForBit) {
@@ -225,20 +185,12 @@ TEST(Checkpoint, ResumedCreepRunEqualsTheUninterruptedOneBitForBit) {
 // kill -9 the farm at several moments, resume, and compare with an
 // uninterrupted run.
 TEST(Farm, KilledAndResumedEqualsUninterrupted) {
-  const std::string spec_file = (fs::path(::testing::TempDir()) / "jamfarm_tiny_spec.json").string();
+  const std::string spec_file = temp_path("tiny_spec", ".json");
   json spec = tiny_spec();
   spec["checkpoint_minutes"] = 0.001;  // checkpoint every chunk: kills land between and within runs
   std::ofstream(spec_file) << spec.dump();
   const std::string ref = temp_db("ref"), db = temp_db("killed");
   run_farm(spec, ref, 2);
-  auto launch = [&](const std::string& cmd) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-      execl("/bin/sh", "sh", "-c", (cmd + " > /dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
-    return pid;
-  };
   const std::string bin = JAMFARM_BIN;
   int kills = 0;
   for (int delay_ms : {300, 900, 1700, 2600}) {
@@ -252,10 +204,7 @@ TEST(Farm, KilledAndResumedEqualsUninterrupted) {
       ++kills;
     }
   }
-  const pid_t pid = launch("exec " + bin + " resume --db " + db + " --threads 2");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  ASSERT_EQ(wait_exit(launch("exec " + bin + " resume --db " + db + " --threads 2")), 0);
   EXPECT_GT(kills, 0);
   EXPECT_EQ(outcome_table(db), outcome_table(ref));
   Catalog c(db, Catalog::Access::read_only);
@@ -268,9 +217,7 @@ TEST(Farm, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(tasks, 8);
   // Only the tasks in flight at a kill (2 threads) ran again.
   EXPECT_LE(attempts, tasks + 2 * kills);
-  sql::Statement ic(c.db(), "PRAGMA integrity_check");
-  ASSERT_TRUE(ic.step());
-  EXPECT_EQ(ic.text(0), "ok");
+  EXPECT_EQ(integrity(db), "ok");
   sql::Statement dup(c.db(), "SELECT count(*) FROM outcomes");
   dup.step();
   EXPECT_EQ(dup.integer(0), 8);

@@ -1,0 +1,142 @@
+// The MPI farm: `mpirun --oversubscribe -np 3 jamfarm run` gives the OpenMP
+// farm's outcomes, stops cleanly on SIGUSR1, and a killed worker loses nothing
+// already committed.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "tests/farm_fixtures.hpp"
+
+namespace jamfarm {
+namespace {
+
+using namespace jamfarm::testing;
+
+std::string mpirun(int ranks, const std::string& args) {
+  return std::string("exec ") + MPIEXEC + " --oversubscribe" + (geteuid() == 0 ? " --allow-run-as-root" : "") +
+         " -np " + std::to_string(ranks) + " " + JAMFARM_BIN + " " + args;
+}
+
+// Long enough (a few seconds of tasks) to be interrupted, checkpointing often.
+json long_spec() {
+  json s = tiny_spec();
+  s["name"] = "tiny-long";
+  s["protocols"]["creep"]["T_max"] = 12;
+  s["protocols"]["creep"]["watch_for_jam"] = true;
+  s["checkpoint_minutes"] = 0.001;
+  return s;
+}
+
+std::string write_spec(const json& spec, const std::string& name) {
+  const std::string f = temp_path(name, ".json");
+  std::ofstream(f) << spec.dump();
+  return f;
+}
+
+const std::map<std::string, std::string>& long_reference() {
+  static const auto table = [] {
+    const std::string db = temp_db("mpi_ref");
+    run_farm(long_spec(), db, 2);
+    return outcome_table(db);
+  }();
+  return table;
+}
+
+int done_tasks(const std::string& db) {
+  if (!fs::exists(db)) return 0;
+  try {
+    Catalog c(db, Catalog::Access::read_only);
+    sql::Statement q(c.db(), "SELECT count(*) FROM outcomes");
+    return q.step() ? static_cast<int>(q.integer(0)) : 0;
+  } catch (const std::exception&) {
+    return 0;  // not created yet
+  }
+}
+
+// Waits (up to a minute) until the catalog holds `n` outcomes.
+bool wait_for_outcomes(const std::string& db, int n) {
+  for (int i = 0; i < 600; ++i) {
+    if (done_tasks(db) >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+// The pid of MPI rank `rank` among mpirun's children.
+pid_t rank_pid(pid_t mpirun_pid, int rank) {
+  const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string pid, comm, state;
+    pid_t ppid = 0;
+    if (!(stat >> pid >> comm >> state >> ppid) || ppid != mpirun_pid) continue;
+    std::ifstream env(entry.path() / "environ");
+    for (std::string var; std::getline(env, var, '\0');)
+      if (var == want) return static_cast<pid_t>(std::stol(name));
+  }
+  return 0;
+}
+
+TEST(MpiFarm, ThreeRanksGiveTheOpenMPFarmsOutcomes) {
+  const std::string spec = write_spec(tiny_spec(), "mpi_tiny");
+  const std::string omp = temp_db("mpi_omp"), mpi = temp_db("mpi_three");
+  run_farm(tiny_spec(), omp, 2);
+  ASSERT_EQ(wait_exit(launch(mpirun(3, "run " + spec + " --db " + mpi))), 0);
+  EXPECT_EQ(outcome_table(mpi).size(), 8u);
+  EXPECT_EQ(outcome_table(mpi), outcome_table(omp));
+  // Running it again under MPI does nothing new.
+  ASSERT_EQ(wait_exit(launch(mpirun(3, "run " + spec + " --db " + mpi))), 0);
+  Catalog c(mpi, Catalog::Access::read_only);
+  for (const auto& t : c.tasks()) EXPECT_EQ(t.attempts, 1);
+}
+
+TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
+  const std::string spec = write_spec(long_spec(), "mpi_long");
+  const std::string db = temp_db("mpi_usr1");
+  const auto& reference = long_reference();
+  const pid_t pid = launch(mpirun(3, "run " + spec + " --db " + db));
+  ASSERT_TRUE(wait_for_outcomes(db, 1));
+  kill(pid, SIGUSR1);  // mpirun forwards it to every rank, as under Slurm's --signal
+  EXPECT_EQ(wait_exit(pid), 3);  // stopped on request: the job script knows to resubmit
+  EXPECT_EQ(integrity(db), "ok");
+  const auto stopped = outcome_table(db);
+  EXPECT_LT(stopped.size(), reference.size());
+  {
+    Catalog c(db, Catalog::Access::read_only);
+    sql::Statement q(c.db(), "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL");
+    q.step();
+    EXPECT_GE(q.integer(0), 1) << "the creep runs in flight left checkpoints";
+  }
+  ASSERT_EQ(wait_exit(launch(mpirun(3, "resume --db " + db))), 0);
+  EXPECT_EQ(outcome_table(db), reference);
+}
+
+TEST(MpiFarm, AKilledWorkerLosesNothingCommitted) {
+  const std::string spec = write_spec(long_spec(), "mpi_kill");
+  const std::string db = temp_db("mpi_kill");
+  const auto& reference = long_reference();
+  const pid_t pid = launch(mpirun(3, "run " + spec + " --db " + db));
+  ASSERT_TRUE(wait_for_outcomes(db, 1));
+  const pid_t worker = rank_pid(pid, 1);
+  ASSERT_GT(worker, 0);
+  const auto before = outcome_table(db);
+  kill(worker, SIGKILL);
+  EXPECT_NE(wait_exit(pid), 0);  // mpirun ends the job
+  EXPECT_EQ(integrity(db), "ok");
+  const auto after = outcome_table(db);
+  for (const auto& [hash, outcome] : before) {
+    ASSERT_TRUE(after.count(hash));
+    EXPECT_EQ(after.at(hash), outcome);
+  }
+  // The next run (here the OpenMP farm) retries what was in flight.
+  ASSERT_EQ(wait_exit(launch(std::string("exec ") + JAMFARM_BIN + " resume --db " + db + " --threads 2")), 0);
+  EXPECT_EQ(outcome_table(db), reference);
+}
+
+}  // namespace
+}  // namespace jamfarm
