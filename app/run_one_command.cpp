@@ -23,7 +23,7 @@ struct RunOneArgs {
   double t_max = 100, ramp = 0.5, rate = 1e-4, skin = 0.4;
   double lx = 16, ly = 16, lz = 8;
   double dv = 0;
-  bool dv_given = false, nominal = false, watch = false, json = false;
+  bool dv_given = false, nominal = false, watch = false, no_early_stop = false, json = false;
 };
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument(what); }
@@ -76,6 +76,7 @@ void run_one(const RunOneArgs& a) {
     spec.ramp_time = a.ramp;
     spec.stop.t_max = a.t_max;
     spec.stop.watch_for_jam = a.watch;
+    spec.stop.run_to_t_max = a.no_early_stop;
     out = run_creep(packing, spec, options);
   } else if (a.protocol == "cycle") {
     CycleSpec spec;
@@ -134,6 +135,8 @@ void add_run_one_command(CLI::App& app) {
   c->add_option("--ramp", a->ramp, "creep: load ramp time, tau (0: step)")->capture_default_str();
   c->add_option("--rate", a->rate, "cycle: stress rate, kn/D per tau")->capture_default_str();
   c->add_flag("--watch", a->watch, "creep: keep running to T watching for a jam");
+  c->add_flag("--no-early-stop", a->no_early_stop,
+              "creep: ignore the stopping rules, run to T (to check them: bench/stopping_rules.cpp)");
   c->add_option("--lx", a->lx, "box x, D")->capture_default_str();
   c->add_option("--ly", a->ly, "box y, D")->capture_default_str();
   c->add_option("--lz", a->lz, "gap, D")->capture_default_str();

@@ -127,11 +127,16 @@ bool CreepRun::advance(std::int64_t samples) {
     s.series.push(smp);
     s.track.push(smp.x);
     // Rest counts only once the full stress is on.
-    if (s.rest.feed(s.t, smp.x, smp.K_t) && s.rest.since() >= spec_.ramp_time - 1e-9) {
+    // (Run to t_max: a jam the plate left again is forgotten; a later one counts.)
+    if (stop.run_to_t_max && s.dwell_start >= 0 && std::abs(smp.x - s.dwell_x) > spec_.slip_tolerance)
+      s.dwell_start = -1;
+    if (s.rest.feed(s.t, smp.x, smp.K_t) && s.rest.since() >= spec_.ramp_time - 1e-9 && s.dwell_start < 0) {
       s.dwell_start = s.rest.since();
       s.dwell_x = s.rest.x_since();
-      s.stop = Stop::jammed;
-      break;
+      if (!stop.run_to_t_max) {
+        s.stop = Stop::jammed;
+        break;
+      }
     }
     if (s.t >= s.next_order - 1e-9) {
       s.q6_max = std::max(s.q6_max, bond_order_q6(e_.scene()).q6);
@@ -141,7 +146,7 @@ bool CreepRun::advance(std::int64_t samples) {
       s.stop = Stop::t_max;
       break;
     }
-    if (!stop.watch_for_jam && s.t >= s.next_check - 1e-9) {
+    if (!stop.watch_for_jam && !stop.run_to_t_max && s.t >= s.next_check - 1e-9) {
       s.next_check += 1.0;  // once per tau
       const double from = spec_.ramp_time + spec_.transient_fraction * (s.t - spec_.ramp_time);
       const BlockAverage v = mean_velocity(s.track.window(from, s.t), s.track.spacing());
@@ -165,7 +170,10 @@ RunOutcome CreepRun::finish() {
   out.t_end = s.t;
   out.profile = gap_profile(e_, spec_.profile_slabs);
   const double x_end = e_.plate_displacement().x() - s.x0;
-  const bool jammed = s.stop == Stop::jammed;
+  // Run to t_max: a jam seen on the way counts if the plate stayed where it stopped.
+  const bool stayed_jammed = stop.run_to_t_max && s.stop == Stop::t_max && s.dwell_start >= 0 &&
+                             std::abs(x_end - s.dwell_x) <= spec_.slip_tolerance;
+  const bool jammed = s.stop == Stop::jammed || stayed_jammed;
   if (s.stop == Stop::runaway) {
     out.regime = Regime::runaway;
     out.runaway_time = s.runaway_time;

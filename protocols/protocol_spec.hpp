@@ -19,6 +19,11 @@ struct StopRules {
   double v_rel_error = 0.02;
   double min_flow_time = 5.0;   // tau after the ramp
   bool watch_for_jam = false;   // keep running to t_max: the Flow & Jam region needs it
+  // For checking the rules above (bench/stopping_rules.cpp, run-one
+  // --no-early-stop): stop at t_max only. A jam is dated when first seen and
+  // counts if the plate is still within slip_tolerance of where it stopped at
+  // t_max. Not a campaign field: campaigns always use the rules.
+  bool run_to_t_max = false;
 };
 
 struct CreepSpec {

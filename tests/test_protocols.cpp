@@ -63,6 +63,22 @@ TEST(Creep, DensePackingRespondsElasticallyAndStopsEarly) {
   EXPECT_LT(o.averages.sliding, 0.05);  // jammed: contacts stick
 }
 
+TEST(Creep, StoppingEarlyGivesTheOutcomeOfRunningToTmax) {
+  // The stopping rule against the run it replaces (bench/stopping_rules.cpp
+  // does this on more packings): same regime, same t_jam, same displacement.
+  const double t_max = 8;
+  const RunOutcome early = run_creep(packing(0.68, 0.3), creep(2e-4, t_max));
+  CreepSpec s = creep(2e-4, t_max);
+  s.stop.run_to_t_max = true;
+  const RunOutcome full = run_creep(packing(0.68, 0.3), s);
+  EXPECT_EQ(full.stop_reason, "t_max");
+  EXPECT_EQ(full.regime, early.regime);
+  ASSERT_TRUE(early.t_jam && full.t_jam);
+  EXPECT_EQ(*full.t_jam, *early.t_jam);
+  EXPECT_EQ(*full.displacement, *early.displacement);
+  EXPECT_LT(early.steps, full.steps / 2);
+}
+
 TEST(Creep, RunCutAtTmaxIsCensored) {
   CreepSpec s = creep(2e-3, 2.0);
   s.stop.watch_for_jam = true;
