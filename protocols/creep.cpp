@@ -50,6 +50,20 @@ void set_steady_flow(RunOutcome& out, const Track& track, double t0, double t1) 
   }
 }
 
+// A flow's v_s is known when its block-averaged error is below v_rel_error
+// and the flow is stationary: the two halves of the window agree within
+// three joint errors. (The error alone is not enough: at low stress a flow
+// can keep accelerating for tens of tau while each stretch of it looks
+// precise; bench/stopping_rules.cpp found a run stopped 26% low that way.)
+bool velocity_known(const std::vector<double>& x, double spacing, double v_rel_error) {
+  const BlockAverage v = mean_velocity(x, spacing);
+  if (!v.reliable || v.mean <= 0 || v.error >= v_rel_error * v.mean) return false;
+  const auto mid = x.begin() + static_cast<std::ptrdiff_t>(x.size() / 2);
+  const BlockAverage a = mean_velocity(std::vector<double>(x.begin(), mid + 1), spacing);
+  const BlockAverage b = mean_velocity(std::vector<double>(mid, x.end()), spacing);
+  return a.reliable && b.reliable && std::abs(a.mean - b.mean) <= 3 * std::hypot(a.error, b.error);
+}
+
 enum class Stop : int { running, jammed, converged, t_max, runaway };
 const char* stop_text(Stop s) {
   switch (s) {
@@ -149,8 +163,7 @@ bool CreepRun::advance(std::int64_t samples) {
     if (!stop.watch_for_jam && !stop.run_to_t_max && s.t >= s.next_check - 1e-9) {
       s.next_check += 1.0;  // once per tau
       const double from = spec_.ramp_time + spec_.transient_fraction * (s.t - spec_.ramp_time);
-      const BlockAverage v = mean_velocity(s.track.window(from, s.t), s.track.spacing());
-      if (v.reliable && v.mean > 0 && v.error < stop.v_rel_error * v.mean) {
+      if (velocity_known(s.track.window(from, s.t), s.track.spacing(), stop.v_rel_error)) {
         s.stop = Stop::converged;
         break;
       }

@@ -15,7 +15,9 @@ struct StopRules {
   double jam_kinetic = 1e-3;    // M D^2/tau^2 per grain (v_rms ~ 0.045 D/tau; flows have 1e-1 to 1e3)
   double jam_dwell = 1.0;       // tau
   // A flowing run stops once v_s is known to v_rel_error (relative standard
-  // error), after at least min_flow_time of flow, unless watch_for_jam.
+  // error) and the flow is stationary (the two halves of the steady window
+  // agree within 3 errors), after at least min_flow_time of flow, unless
+  // watch_for_jam.
   double v_rel_error = 0.02;
   double min_flow_time = 5.0;   // tau after the ramp
   bool watch_for_jam = false;   // keep running to t_max: the Flow & Jam region needs it
