@@ -89,6 +89,10 @@ TEST(MpiFarm, ThreeRanksGiveTheOpenMPFarmsOutcomes) {
   ASSERT_EQ(wait_exit(launch(mpirun(3, "run " + spec + " --db " + mpi))), 0);
   EXPECT_EQ(outcome_table(mpi).size(), 8u);
   EXPECT_EQ(outcome_table(mpi), outcome_table(omp));
+  // One worker rank running two tasks at once gives them too.
+  const std::string threaded = temp_db("mpi_threaded");
+  ASSERT_EQ(wait_exit(launch(mpirun(2, "run " + spec + " --db " + threaded + " --threads 2"))), 0);
+  EXPECT_EQ(outcome_table(threaded), outcome_table(omp));
   // Running it again under MPI does nothing new.
   ASSERT_EQ(wait_exit(launch(mpirun(3, "run " + spec + " --db " + mpi))), 0);
   Catalog c(mpi, Catalog::Access::read_only);
