@@ -2,6 +2,7 @@ jamfarm_library(jamfarm_engine
   cell_list.cpp
   checkpoint.cpp
   contact_batch.cpp
+  pair_scan.cpp
   engine.cpp
   gap_profile.cpp
   model.cpp

@@ -1,6 +1,7 @@
 // Exact binary checkpoints of an Engine: every array bit for bit, so that a run
 // resumed from one continues exactly as the uninterrupted run would.
 #include <cstring>
+#include <string>
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -11,7 +12,9 @@
 namespace jamfarm {
 
 namespace {
-constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '1'};
+// The last two characters are the format's version: any change to the
+// fields below (or to EngineOptions) bumps it.
+constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '2'};
 
 }  // namespace
 
@@ -53,6 +56,14 @@ constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '1'};
   io.vec(self.x_at_build_);                                                                                     \
   io.pod(self.plate_x_at_build_);                                                                               \
   io.pod(self.contact_range_at_build_);                                                                         \
+  io.pod(self.build_n_);                                                                                        \
+  io.pod(self.build_sz_);                                                                                       \
+  io.pod(self.build_szz_);                                                                                      \
+  io.pod(self.bottom_zmin_);                                                                                    \
+  io.pod(self.bottom_zmax_);                                                                                    \
+  io.pod(self.top_zmin_);                                                                                       \
+  io.pod(self.top_zmax_);                                                                                       \
+  io.pod(self.top_sz_);                                                                                         \
   io.pod(self.contact_range_);                                                                                  \
   io.pod(self.rebuild_requested_);                                                                              \
   io.pod(self.max_overlap_);                                                                                    \
@@ -74,6 +85,9 @@ void Engine::save_checkpoint(std::ostream& out) const {
 Engine Engine::load_checkpoint(std::istream& in) {
   char magic[8];
   in.read(magic, sizeof magic);
+  if (in && std::memcmp(magic, kMagic, 6) == 0 && std::memcmp(magic, kMagic, sizeof magic) != 0)
+    throw CheckpointVersionError(std::string("checkpoint: written by another jamfarm (format ") +
+                                 std::string(magic + 6, 2) + ", this one reads " + std::string(kMagic + 6, 2) + ")");
   if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error("checkpoint: not a jamfarm engine checkpoint");
   Engine e;
   BinaryReader r(in);
@@ -86,6 +100,7 @@ Engine Engine::load_checkpoint(std::istream& in) {
   r.vec(u_t);
   r.vec(state);
   e.neighbors_.restore(std::move(start), std::move(partner), std::move(u_t), std::move(state));
+  e.update_owners();
   return e;
 }
 

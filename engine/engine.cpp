@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "engine/contact_batch.hpp"
+#include "engine/pair_scan.hpp"
 
 namespace jamfarm {
 
@@ -59,6 +61,17 @@ Engine::Engine(const Scene& s, const EngineOptions& options) : box_(s.box), mode
     // Touching the plane needs the centre to pass the plate grains' centres.
     backstop_low_ = zlo - std::max(rmax, 0.5);
     backstop_high_ = zhi + std::max(rmax, 0.5);
+  }
+  bottom_zmin_ = top_zmin_ = std::numeric_limits<double>::max();
+  bottom_zmax_ = top_zmax_ = std::numeric_limits<double>::lowest();
+  for (const auto& p : s.bottom.x) {
+    bottom_zmin_ = std::min(bottom_zmin_, p.z());
+    bottom_zmax_ = std::max(bottom_zmax_, p.z());
+  }
+  for (const auto& p : s.top.x) {
+    top_zmin_ = std::min(top_zmin_, p.z());
+    top_zmax_ = std::max(top_zmax_, p.z());
+    top_sz_ += p.z();
   }
   update_contact_range();
   time_ = s.time;
@@ -126,6 +139,49 @@ void Engine::fail(EngineError::Kind k, const std::string& what) const {
   throw EngineError(k, step_, time_, os.str());
 }
 
+// Displacements since the build, Delta_i, are split into a linear profile
+// U(z) = b + a z in the xy plane (least squares over every particle, plates
+// included) and residuals r_i (with the z displacement), R = max |r_i|. An
+// unlisted pair had |d0| >= rc0 + skin; to touch now it needs |d| < rc0 +
+// growth, hence |d0_z| < rc0 + growth + 2R, and its approach is
+// |Delta_i - Delta_j| <= |a| |d0_z| + 2R. So no pair is missed while
+// |a| (rc0 + growth + 2R) + 2R + growth <= skin. Needs z not periodic (plates).
+bool Engine::shear_bound_exceeded(double growth) const {
+  if (box_.periodic_z) return true;
+  const Vec2 dp = plate_x_ - plate_x_at_build_;
+  Vec2 s_d = static_cast<double>(nt_) * dp, s_dz = top_sz_ * dp;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Vec3 d = x_[i] - x_at_build_[i];
+    const double z0 = x_at_build_[i].z();
+    s_d += d.head<2>();
+    s_dz += z0 * d.head<2>();
+  }
+  const double det = build_n_ * build_szz_ - build_sz_ * build_sz_;
+  if (!(det > 0)) return true;
+  const Vec2 a = (build_n_ * s_dz - build_sz_ * s_d) / det;
+  const Vec2 b = (s_d - build_sz_ * a) / build_n_;
+  double r2 = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const Vec3 d = x_[i] - x_at_build_[i];
+    const Vec2 r = d.head<2>() - b - x_at_build_[i].z() * a;
+    r2 = std::max(r2, r.squaredNorm() + d.z() * d.z());
+  }
+  // Plate grains: residuals are linear in z, so extreme at the plate's z extent.
+  if (nb_ > 0)
+    for (double z : {bottom_zmin_, bottom_zmax_}) r2 = std::max(r2, (b + z * a).squaredNorm());
+  if (nt_ > 0)
+    for (double z : {top_zmin_, top_zmax_}) r2 = std::max(r2, (dp - b - z * a).squaredNorm());
+  const double R = std::sqrt(r2);
+  return a.norm() * (contact_range_at_build_ + growth + 2 * R) + 2 * R + growth > options_.skin;
+}
+
+void Engine::update_owners() {
+  const auto& start = neighbors_.raw_start();
+  owner_.resize(start[n_]);
+  for (std::uint32_t i = 0; i < n_; ++i)
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) owner_[k] = i;
+}
+
 void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) {
   ScopedTimer timer(timers_.neighbor);
   for (std::size_t i = 0; i < n_; ++i) x_[i] = box_.wrap(x_[i]);
@@ -144,9 +200,16 @@ void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) 
     reorder_grains(order);
   }
   neighbors_.build(box_, x_, n_, cutoff, contacts);
+  update_owners();
   x_at_build_.assign(x_.begin(), x_.begin() + static_cast<std::ptrdiff_t>(n_));
   plate_x_at_build_ = plate_x_;
   contact_range_at_build_ = contact_range_;
+  build_n_ = static_cast<double>(x_.size());
+  build_sz_ = build_szz_ = 0;
+  for (const Vec3& p : x_) {
+    build_sz_ += p.z();
+    build_szz_ += p.z() * p.z();
+  }
   rebuild_requested_ = false;
   ++timers_.rebuilds;
 }
@@ -234,35 +297,13 @@ void Engine::pair_forces(const ModelParams& model) {
     b.size = 0;
   };
 
+  const PairScan scan{x, radius, owner_.data(), partner, shift.data(), state, Friction ? u_t : nullptr};
+  const std::uint32_t listed = start[n_];
   b.size = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const Vec3 xi = x[i];
-    const double ri = radius[i];
-    const std::uint32_t end = start[i + 1];
-    for (std::uint32_t k = start[i]; k < end; ++k) {
-      const std::uint32_t j = partner[k] & NeighborList::kIndexMask;
-      const Vec3 d = xi - x[j] + shift[partner[k] >> NeighborList::kImageShift];
-      const double rsum = ri + radius[j];
-      const bool touches = d.squaredNorm() < rsum * rsum;
-      // Append unconditionally and keep it only if the pair touches: no
-      // branch, as a quarter of the listed pairs touch, unpredictably.
-      const int c = b.size;
-      b.i[c] = static_cast<std::uint32_t>(i);
-      b.j[c] = j;
-      b.k[c] = k;
-      b.dx[c] = d.x();
-      b.dy[c] = d.y();
-      b.dz[c] = d.z();
-      b.rsum[c] = rsum;
-      b.size += touches;
-      if (!touches && state[k]) {  // the contact opened: erase its history
-        state[k] = 0;
-        if constexpr (Friction) u_t[k].setZero();
-      }
-      if (b.full()) flush();
-    }
+  for (std::uint32_t k = 0; k < listed;) {
+    k = scan_pairs(scan, k, listed, b);
+    flush();
   }
-  flush();
   max_overlap_ = max_overlap;
   worst_pair_ = worst;
 }
@@ -347,8 +388,11 @@ void Engine::step() {
   const double plate_disp = (plate_x_ - plate_x_at_build_).norm();
   const double moved = std::max(std::sqrt(max_disp2), plate_disp);
   // Two particles approach by at most twice the largest displacement; inflation
-  // eats into the skin too.
-  if (rebuild_requested_ || 2.0 * moved + (contact_range_ - contact_range_at_build_) > options_.skin)
+  // eats into the skin too. Past that, a sheared packing may still be safe
+  // relative to its flow profile.
+  const double growth = contact_range_ - contact_range_at_build_;
+  if (rebuild_requested_ ||
+      (2.0 * moved + growth > options_.skin && (!options_.shear_aware_rebuild || shear_bound_exceeded(growth))))
     rebuild_neighbors();
   compute_forces(/*advance_history=*/true);
   double max_v2 = 0;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "engine/contact_batch.hpp"
@@ -15,6 +16,12 @@
 #include "engine/scene.hpp"
 
 namespace jamfarm {
+
+// A checkpoint of another format version (another jamfarm): the run cannot
+// continue from it, but can start again (the farm does).
+struct CheckpointVersionError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct EngineOptions {
   double skin = 0.4;  // neighbour-list skin, D (the list is rebuilt when anything has moved skin/2)
@@ -27,6 +34,12 @@ struct EngineOptions {
   // changes the order in which forces are summed, hence the trajectory at the
   // level of round-off; the same options always give the same trajectory.
   int sort_every = 1;
+  // Judge the list's validity against the shear flow (docs/engine.md): a
+  // sheared packing moves as a whole along a velocity profile, and only the
+  // displacements relative to that profile, plus the profile's own strain
+  // across one contact distance, can bring unlisted pairs into contact. Far
+  // fewer rebuilds in a fast flow; the same forces (a rigorous bound).
+  bool shear_aware_rebuild = true;
 };
 
 class Engine {
@@ -88,6 +101,8 @@ class Engine {
   void wall_forces();
   void update_plate_masses();
   void update_contact_range();
+  bool shear_bound_exceeded(double growth) const;
+  void update_owners();
   [[noreturn]] void fail(EngineError::Kind k, const std::string& what) const;
 
   Box box_;
@@ -118,9 +133,14 @@ class Engine {
   double backstop_low_ = 0, backstop_high_ = 0;
 
   NeighborList neighbors_;
+  std::vector<std::uint32_t> owner_;  // per listed pair: its first grain (pair_scan.hpp)
   std::vector<Vec3> x_at_build_;
   Vec2 plate_x_at_build_ = Vec2::Zero();
   double contact_range_at_build_ = 0;
+  // For shear_bound_exceeded: sums over every particle's z at the build, and
+  // the z extent of each plate (plate grains never move in z).
+  double build_n_ = 0, build_sz_ = 0, build_szz_ = 0;
+  double bottom_zmin_ = 0, bottom_zmax_ = 0, top_zmin_ = 0, top_zmax_ = 0, top_sz_ = 0;
   double contact_range_ = 0;  // largest R_i + R_j
   bool rebuild_requested_ = true;
   double max_overlap_ = 0;

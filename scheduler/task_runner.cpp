@@ -62,17 +62,25 @@ TaskResult run_task(const TaskInput& input, const CheckpointSink& save_checkpoin
     spec.sigma = task.sigma;
     std::unique_ptr<Engine> engine;
     std::istringstream cin_(input.checkpoint.value_or(std::string()));
+    bool resumed = false;
     if (input.checkpoint) {
       char magic[8];
       cin_.read(magic, 8);
       if (!cin_ || std::memcmp(magic, kCheckpointMagic, 8) != 0) throw std::runtime_error("corrupt checkpoint");
-      engine = std::make_unique<Engine>(Engine::load_checkpoint(cin_));
-    } else {
+      try {
+        engine = std::make_unique<Engine>(Engine::load_checkpoint(cin_));
+        resumed = true;
+      } catch (const CheckpointVersionError&) {
+        // Saved by another jamfarm: start again from the packing. Runs are
+        // deterministic, so the outcome is the one the run would have had.
+      }
+    }
+    if (!resumed) {
       engine = std::make_unique<Engine>(scene, s.engine);
       engine->set_mu(task.mu);
     }
     CreepRun run(*engine, spec);
-    if (input.checkpoint) run.load(cin_);
+    if (resumed) run.load(cin_);
     auto last = std::chrono::steady_clock::now();
     const auto every = std::chrono::duration<double>(60.0 * s.checkpoint_minutes);
     auto save = [&] {

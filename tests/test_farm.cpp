@@ -17,6 +17,7 @@
 #include "protocols/creep.hpp"
 #include "protocols/outcome_json.hpp"
 #include "scheduler/farm.hpp"
+#include "scheduler/task_runner.hpp"
 #include "tests/farm_fixtures.hpp"
 
 namespace jamfarm {
@@ -180,6 +181,31 @@ TEST(Checkpoint, ResumedCreepRunEqualsTheUninterruptedOneBitForBit) {
   b.erase("wall_seconds");
   EXPECT_EQ(a.dump(), b.dump());
   EXPECT_EQ(e.scene().grains.x, whole.scene().grains.x);
+}
+
+TEST(Checkpoint, OneFromAnotherVersionRestartsTheRunFromItsPacking) {
+  const std::string db = temp_db("oldcheckpoint");
+  run_farm(tiny_spec(), db, 2);
+  Catalog c(db, Catalog::Access::read_only);
+  TaskRecord task;
+  for (const auto& t : c.tasks())
+    if (t.protocol == "creep") task = t;
+  sql::Statement q(c.db(), "SELECT json FROM outcomes WHERE task_id = ?");
+  q.bind(1, task.id);
+  ASSERT_TRUE(q.step());
+  json stored = json::parse(q.text(0));
+  // A task checkpoint whose engine part was written by an older format.
+  const std::string old = std::string("JFTASK01") + "JFCKPT01" + std::string(64, '\x7f');
+  const TaskResult r = run_task({task, *c.packing(task.packing_hash), old}, [](const std::string&, double) {}, nullptr);
+  ASSERT_FALSE(r.interrupted);
+  json fresh = r.outcome;
+  stored.erase("wall_seconds");
+  fresh.erase("wall_seconds");
+  EXPECT_EQ(fresh.dump(), stored.dump());
+  // Anything else is not silently ignored.
+  EXPECT_THROW(run_task({task, *c.packing(task.packing_hash), std::string("garbage!")},
+                        [](const std::string&, double) {}, nullptr),
+               std::runtime_error);
 }
 
 // kill -9 the farm at several moments, resume, and compare with an

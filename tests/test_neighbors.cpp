@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "engine/engine.hpp"
+#include "engine/pair_scan.hpp"
 #include "engine/preparation.hpp"
+#include "engine/random.hpp"
 #include "test_scenes.hpp"
 
 namespace jamfarm {
@@ -51,6 +53,78 @@ TEST(NeighborList, SkinAndRebuildsDoNotChangeTheTrajectory) {
   EXPECT_LT(max_difference(a, b), 1e-9);
   EXPECT_LT(max_difference(a, c), 1e-9);
   EXPECT_NEAR(a.plate_displacement().x(), b.plate_displacement().x(), 1e-9);
+}
+
+TEST(NeighborList, ShearAwareRebuildsAreRarerAndChangeNothing) {
+  // In a fast flow the whole packing moves along its velocity profile; the
+  // list stays valid relative to it for many more steps than the plain
+  // "anything moved skin/2" rule allows.
+  EngineOptions plain, shear;
+  plain.skin = shear.skin = 0.2;
+  plain.shear_aware_rebuild = false;
+  Engine a(sheared_packing(), plain), b(sheared_packing(), shear);
+  for (Engine* e : {&a, &b}) e->set_applied_stress({2e-3, 0});
+  for (int s = 0; s < 1500; ++s) {
+    a.step();
+    b.step();
+  }
+  EXPECT_GT(a.plate_velocity().x(), 5.0);  // a real flow
+  // Non-affine motion is a large part of a dense flow's displacements: here
+  // ~35% fewer rebuilds (30 vs 46); ~30% on the 16 x 16 x 8 reference scene.
+  EXPECT_LT(4 * b.timers().rebuilds, 3 * a.timers().rebuilds);
+  EXPECT_LT(max_difference(a, b), 1e-9);
+  EXPECT_NEAR(a.plate_displacement().x(), b.plate_displacement().x(), 1e-9);
+}
+
+TEST(PairScan, TheVectorPathSelectsWhatThePortableOneDoes) {
+  // Random pairs, many at the touching distance to round-off, with images and
+  // histories: both paths must give the same batches and erase the same springs.
+  Random rng(11);
+  const std::size_t np = 300, nk = 5000;
+  std::vector<Vec3> x(np), shift(27);
+  std::vector<double> radius(np);
+  for (auto& p : x) p = Vec3(rng.uniform(0, 4), rng.uniform(0, 4), rng.uniform(0, 4));
+  for (auto& r : radius) r = rng.uniform(0.45, 0.55);
+  for (int c = 0; c < 27; ++c) shift[c] = Vec3((c % 3 - 1) * 4.0, (c / 3 % 3 - 1) * 4.0, 0);
+  std::vector<std::uint32_t> owner(nk), partner(nk);
+  std::vector<std::uint8_t> state(nk);
+  std::vector<Vec3> u(nk);
+  for (std::size_t k = 0; k < nk; ++k) {
+    owner[k] = static_cast<std::uint32_t>(k * np / nk);
+    std::uint32_t j = static_cast<std::uint32_t>(rng.uniform(0, static_cast<double>(np)));
+    if (j >= np) j = np - 1;
+    const std::uint32_t img = rng.uniform(0, 1) < 0.8 ? 13u : static_cast<std::uint32_t>(rng.uniform(0, 26.99));
+    partner[k] = j | (img << NeighborList::kImageShift);
+    if (k % 7 == 0) {  // exactly at contact, to the last bit of the scalar arithmetic
+      x[j] = x[owner[k]] + shift[img] - Vec3(radius[owner[k]] + radius[j], 0, 0);
+    }
+    state[k] = rng.uniform(0, 1) < 0.5 ? NeighborList::kTouching : 0;
+    u[k] = Vec3(rng.uniform(-1, 1), 0, 0);
+  }
+  auto run = [&](bool portable, std::vector<std::uint8_t>& st, std::vector<Vec3>& ut) {
+    const PairScan s{x.data(), radius.data(), owner.data(), partner.data(), shift.data(), st.data(), ut.data()};
+    std::vector<std::uint32_t> picked;
+    std::vector<double> d;
+    ContactBatch b;
+    b.size = 0;
+    for (std::uint32_t k = 0; k < nk;) {
+      k = portable ? scan_pairs_portable(s, k, nk, b) : scan_pairs(s, k, nk, b);
+      for (int c = 0; c < b.size; ++c) {
+        picked.insert(picked.end(), {b.i[c], b.j[c], b.k[c]});
+        d.insert(d.end(), {b.dx[c], b.dy[c], b.dz[c], b.rsum[c]});
+      }
+      b.size = 0;
+    }
+    return std::make_pair(picked, d);
+  };
+  std::vector<std::uint8_t> st1 = state, st2 = state;
+  std::vector<Vec3> u1 = u, u2 = u;
+  const auto a = run(true, st1, u1), b = run(false, st2, u2);
+  EXPECT_GT(a.first.size(), 300u);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_EQ(st1, st2);
+  EXPECT_EQ(u1, u2);
 }
 
 TEST(NeighborList, HistorySurvivesRebuildsAndSceneRoundTrip) {

@@ -110,7 +110,10 @@ TEST(StressCycle, SlipVanishesAboveJammingOnly) {
   const RunOutcome dense = run_stress_cycle(packing(0.68, 0.3), s);
   const RunOutcome loose = run_stress_cycle(packing(0.60, 0.3), s);
   ASSERT_TRUE(dense.slip && loose.slip);
-  EXPECT_LT(std::abs(*dense.slip), 1e-3);
+  // "Zero" as the regimes count it (slip_tolerance, 0.01 D): the dense
+  // packing's residual is 1e-3 D of hysteresis, which round-off-level changes
+  // of the trajectory move by as much; the loose one slips by D's.
+  EXPECT_LT(std::abs(*dense.slip), CreepSpec{}.slip_tolerance);
   EXPECT_GT(*loose.slip, 0.1);
   EXPECT_EQ(dense.stop_reason, "cycle done");
   // The curve goes up to sigma and back.

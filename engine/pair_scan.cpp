@@ -1,0 +1,127 @@
+#include "engine/pair_scan.hpp"
+
+#include <type_traits>
+
+#include "engine/neighbor_list.hpp"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+namespace jamfarm {
+
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions are read as packed triples of doubles");
+
+namespace {
+
+// One pair, scalar: the reference the vector path reproduces operation by operation.
+inline void scan_one(const PairScan& s, std::uint32_t k, ContactBatch& b, int& c) {
+  const std::uint32_t i = s.owner[k];
+  const std::uint32_t j = s.partner[k] & NeighborList::kIndexMask;
+  const Vec3 d = s.x[i] - s.x[j] + s.shift[s.partner[k] >> NeighborList::kImageShift];
+  const double rsum = s.radius[i] + s.radius[j];
+  const bool touches = d.squaredNorm() < rsum * rsum;
+  // Append unconditionally and keep it only if the pair touches: no branch,
+  // as a third of the listed pairs touch, unpredictably.
+  b.i[c] = i;
+  b.j[c] = j;
+  b.k[c] = k;
+  b.dx[c] = d.x();
+  b.dy[c] = d.y();
+  b.dz[c] = d.z();
+  b.rsum[c] = rsum;
+  c += touches;
+  if (!touches && s.state[k]) {  // the contact opened: erase its history
+    s.state[k] = 0;
+    if (s.u_t) s.u_t[k].setZero();
+  }
+}
+
+std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
+  int c = b.size;  // in a register: stores through the uint32 and byte arrays may alias an int
+  for (; k < end && c <= ContactBatch::kCapacity - kScanReserve; ++k) scan_one(s, k, b, c);
+  b.size = c;
+  return k;
+}
+
+#if defined(__x86_64__)
+// A full gather into zeros (the unmasked intrinsic trips GCC 12's
+// maybe-uninitialized warning on its undefined source operand).
+__attribute__((target("avx512f"))) inline __m512d gather(__m256i index, const double* base) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
+}
+
+__attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const PairScan& s, std::uint32_t k,
+                                                                       std::uint32_t end, ContactBatch& b) {
+  const double* const x = s.x[0].data();
+  const double* const sh = s.shift[0].data();
+  const __m256i index_mask = _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask));
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  int c = b.size;
+  for (; k + 8 <= end && c <= ContactBatch::kCapacity - kScanReserve; k += 8) {
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
+    const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
+    const __m256i vj = _mm256_and_si256(p, index_mask);
+    const __m256i img = _mm256_srli_epi32(p, NeighborList::kImageShift);
+    const __m256i i3 = _mm256_add_epi32(vi, _mm256_slli_epi32(vi, 1));
+    const __m256i j3 = _mm256_add_epi32(vj, _mm256_slli_epi32(vj, 1));
+    const __m256i s3 = _mm256_add_epi32(img, _mm256_slli_epi32(img, 1));
+    // d = (x_i - x_j) + shift, as Eigen evaluates it.
+    const __m512d dx = _mm512_add_pd(_mm512_sub_pd(gather(i3, x), gather(j3, x)),
+                                     gather(s3, sh));
+    const __m512d dy = _mm512_add_pd(
+        _mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1)),
+        gather(s3, sh + 1));
+    const __m512d dz = _mm512_add_pd(
+        _mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2)),
+        gather(s3, sh + 2));
+    const __m512d rsum = _mm512_add_pd(gather(vi, s.radius), gather(vj, s.radius));
+    // |d|^2 = (dx dx + dy dy) + dz dz, as Eigen's squaredNorm sums it.
+    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __mmask8 touch = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
+    _mm256_mask_compressstoreu_epi32(b.i + c, touch, vi);
+    _mm256_mask_compressstoreu_epi32(b.j + c, touch, vj);
+    _mm256_mask_compressstoreu_epi32(b.k + c, touch, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane));
+    _mm512_mask_compressstoreu_pd(b.dx + c, touch, dx);
+    _mm512_mask_compressstoreu_pd(b.dy + c, touch, dy);
+    _mm512_mask_compressstoreu_pd(b.dz + c, touch, dz);
+    _mm512_mask_compressstoreu_pd(b.rsum + c, touch, rsum);
+    c += __builtin_popcount(touch);
+    // Contacts that opened (had a state, no longer touch): rare, scalar.
+    std::uint64_t st;
+    __builtin_memcpy(&st, s.state + k, 8);
+    if (st) {
+      for (unsigned m = static_cast<unsigned>(~touch) & 0xffu; m; m &= m - 1) {
+        const std::uint32_t q = k + static_cast<std::uint32_t>(__builtin_ctz(m));
+        if (s.state[q]) {
+          s.state[q] = 0;
+          if (s.u_t) s.u_t[q].setZero();
+        }
+      }
+    }
+  }
+  b.size = c;
+  return scan_scalar(s, k, end, b);  // the tail (fewer than 8 pairs), or nothing if the batch is full
+}
+
+bool cpu_has_avx512() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+}
+#endif
+
+}  // namespace
+
+std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
+  return scan_scalar(s, k, end, b);
+}
+
+std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
+#if defined(__x86_64__)
+  static const bool avx512 = cpu_has_avx512();
+  if (avx512) return scan_avx512(s, k, end, b);
+#endif
+  return scan_scalar(s, k, end, b);
+}
+
+}  // namespace jamfarm
