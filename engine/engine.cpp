@@ -257,44 +257,43 @@ void Engine::pair_forces(const ModelParams& model) {
   // Evaluate the batch: gather the kinematics, run the law, scatter forces,
   // torques and springs back (in batch order: the sums are deterministic).
   auto flush = [&] {
-    const int n = b.size;
+    // Everything the loops use as locals, not through the closure: the byte
+    // and double stores below may alias what a captured reference points to,
+    // which would reload each pointer (and max_overlap) at every pair.
+    ContactBatch& bt = b;
+    const Vec3* const vel = v;
+    const Vec3* const spin = omega;
+    const double* const rad = radius;
+    const double* const inv = inv_m;
+    Vec3* const force = f;
+    Vec3* const tq = torque;
+    Vec3* const spring = u_t;
+    std::uint8_t* const st = state;
+    double most = max_overlap;
+    std::uint32_t most_k = worst;
+    const int n = bt.size;
+    gather_kinematics(bt, vel, spin, rad, inv, Friction ? spring : nullptr);
+    bt.evaluate<Friction>(model);
     for (int c = 0; c < n; ++c) {
-      const std::uint32_t i = b.i[c], j = b.j[c];
-      const Vec3 dv = v[i] - v[j];
-      b.vx[c] = dv.x();
-      b.vy[c] = dv.y();
-      b.vz[c] = dv.z();
-      b.m_eff[c] = 1.0 / (inv_m[i] + inv_m[j]);
+      const std::uint32_t i = bt.i[c], j = bt.j[c], k = bt.k[c];
+      const Vec3 fc(bt.fx[c], bt.fy[c], bt.fz[c]);
+      force[i] += fc;
+      force[j] -= fc;
       if constexpr (Friction) {
-        const Vec3 w = radius[i] * omega[i] + radius[j] * omega[j];
-        b.wx[c] = w.x();
-        b.wy[c] = w.y();
-        b.wz[c] = w.z();
-        const Vec3& u = u_t[b.k[c]];
-        b.ux[c] = u.x();
-        b.uy[c] = u.y();
-        b.uz[c] = u.z();
+        const Vec3 nxf(bt.cx[c], bt.cy[c], bt.cz[c]);
+        tq[i] -= rad[i] * nxf;
+        tq[j] -= rad[j] * nxf;
+        spring[k] = Vec3(bt.ux[c], bt.uy[c], bt.uz[c]);
+      }
+      st[k] = static_cast<std::uint8_t>(NeighborList::kTouching | (bt.sliding[c] != 0 ? NeighborList::kSliding : 0));
+      if (bt.overlap[c] > most) {
+        most = bt.overlap[c];
+        most_k = k;
       }
     }
-    b.evaluate<Friction>(model);
-    for (int c = 0; c < n; ++c) {
-      const std::uint32_t i = b.i[c], j = b.j[c], k = b.k[c];
-      const Vec3 fc(b.fx[c], b.fy[c], b.fz[c]);
-      f[i] += fc;
-      f[j] -= fc;
-      if constexpr (Friction) {
-        const Vec3 nxf(b.cx[c], b.cy[c], b.cz[c]);
-        torque[i] -= radius[i] * nxf;
-        torque[j] -= radius[j] * nxf;
-        u_t[k] = Vec3(b.ux[c], b.uy[c], b.uz[c]);
-      }
-      state[k] = static_cast<std::uint8_t>(NeighborList::kTouching | (b.sliding[c] != 0 ? NeighborList::kSliding : 0));
-      if (b.overlap[c] > max_overlap) {
-        max_overlap = b.overlap[c];
-        worst = k;
-      }
-    }
-    b.size = 0;
+    max_overlap = most;
+    worst = most_k;
+    bt.size = 0;
   };
 
   const PairScan scan{x, radius, owner_.data(), partner, shift.data(), state, Friction ? u_t : nullptr};

@@ -44,6 +44,28 @@ std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end,
   return k;
 }
 
+void gather_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius, const double* inv_m,
+                     const Vec3* u_t) {
+  for (int c = 0; c < b.size; ++c) {
+    const std::uint32_t i = b.i[c], j = b.j[c];
+    const Vec3 dv = v[i] - v[j];
+    b.vx[c] = dv.x();
+    b.vy[c] = dv.y();
+    b.vz[c] = dv.z();
+    b.m_eff[c] = 1.0 / (inv_m[i] + inv_m[j]);
+    if (u_t) {
+      const Vec3 w = radius[i] * omega[i] + radius[j] * omega[j];
+      b.wx[c] = w.x();
+      b.wy[c] = w.y();
+      b.wz[c] = w.z();
+      const Vec3& u = u_t[b.k[c]];
+      b.ux[c] = u.x();
+      b.uy[c] = u.y();
+      b.uz[c] = u.z();
+    }
+  }
+}
+
 #if defined(__x86_64__)
 // A full gather into zeros (the unmasked intrinsic trips GCC 12's
 // maybe-uninitialized warning on its undefined source operand).
@@ -104,6 +126,47 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
   return scan_scalar(s, k, end, b);  // the tail (fewer than 8 pairs), or nothing if the batch is full
 }
 
+__attribute__((target("avx512f,avx512vl"))) inline __m512d gather_masked(__mmask8 m, __m256i index,
+                                                                            const double* base) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, index, base, 8);
+}
+
+__attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, const Vec3* v, const Vec3* omega,
+                                                                const double* radius, const double* inv_m,
+                                                                const Vec3* u_t) {
+  const double* const vb = v[0].data();
+  const double* const wb = omega[0].data();
+  const double* const ub = u_t ? u_t[0].data() : nullptr;
+  for (int c = 0; c < b.size; c += 8) {
+    const __mmask8 m = static_cast<__mmask8>(b.size - c >= 8 ? 0xff : (1u << (b.size - c)) - 1);
+    const __m256i vi = _mm256_maskz_loadu_epi32(m, b.i + c);
+    const __m256i vj = _mm256_maskz_loadu_epi32(m, b.j + c);
+    const __m256i i3 = _mm256_add_epi32(vi, _mm256_slli_epi32(vi, 1));
+    const __m256i j3 = _mm256_add_epi32(vj, _mm256_slli_epi32(vj, 1));
+    for (int d = 0; d < 3; ++d) {
+      double* const out = d == 0 ? b.vx : d == 1 ? b.vy : b.vz;
+      _mm512_mask_storeu_pd(out + c, m, _mm512_sub_pd(gather_masked(m, i3, vb + d), gather_masked(m, j3, vb + d)));
+    }
+    const __m512d inv_sum = _mm512_add_pd(gather_masked(m, vi, inv_m), gather_masked(m, vj, inv_m));
+    // Lanes past the end hold 0 + 0: divide by one there instead of zero.
+    _mm512_mask_storeu_pd(b.m_eff + c, m,
+                          _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_mask_blend_pd(m, _mm512_set1_pd(1.0), inv_sum)));
+    if (ub) {
+      const __m512d ri = gather_masked(m, vi, radius), rj = gather_masked(m, vj, radius);
+      const __m256i vk = _mm256_maskz_loadu_epi32(m, b.k + c);
+      const __m256i k3 = _mm256_add_epi32(vk, _mm256_slli_epi32(vk, 1));
+      for (int d = 0; d < 3; ++d) {
+        double* const wout = d == 0 ? b.wx : d == 1 ? b.wy : b.wz;
+        double* const uout = d == 0 ? b.ux : d == 1 ? b.uy : b.uz;
+        _mm512_mask_storeu_pd(wout + c, m,
+                              _mm512_add_pd(_mm512_mul_pd(ri, gather_masked(m, i3, wb + d)),
+                                            _mm512_mul_pd(rj, gather_masked(m, j3, wb + d))));
+        _mm512_mask_storeu_pd(uout + c, m, gather_masked(m, k3, ub + d));
+      }
+    }
+  }
+}
+
 bool cpu_has_avx512() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
@@ -111,6 +174,20 @@ bool cpu_has_avx512() {
 #endif
 
 }  // namespace
+
+void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
+                                const double* inv_contact_mass, const Vec3* u_t) {
+  gather_portable(b, v, omega, radius, inv_contact_mass, u_t);
+}
+
+void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
+                       const double* inv_contact_mass, const Vec3* u_t) {
+#if defined(__x86_64__)
+  static const bool avx512 = cpu_has_avx512();
+  if (avx512) return gather_avx512(b, v, omega, radius, inv_contact_mass, u_t);
+#endif
+  gather_portable(b, v, omega, radius, inv_contact_mass, u_t);
+}
 
 std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
   return scan_scalar(s, k, end, b);

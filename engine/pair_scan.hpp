@@ -30,4 +30,13 @@ std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, 
 // The portable path alone (the reference the tests hold the vector path to).
 std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b);
 
+// Fills the batch's kinematics from its (i, j, k): relative velocity, the
+// effective mass from the inverse contact masses, and with friction (u_t not
+// null) the spin term R_i omega_i + R_j omega_j and the stored springs.
+// AVX-512 when available; the same IEEE operations either way.
+void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
+                       const double* inv_contact_mass, const Vec3* u_t);
+void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
+                                const double* inv_contact_mass, const Vec3* u_t);
+
 }  // namespace jamfarm

@@ -76,7 +76,7 @@ TEST(NeighborList, ShearAwareRebuildsAreRarerAndChangeNothing) {
   EXPECT_NEAR(a.plate_displacement().x(), b.plate_displacement().x(), 1e-9);
 }
 
-TEST(PairScan, TheVectorPathSelectsWhatThePortableOneDoes) {
+TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
   // Random pairs, many at the touching distance to round-off, with images and
   // histories: both paths must give the same batches and erase the same springs.
   Random rng(11);
@@ -125,6 +125,30 @@ TEST(PairScan, TheVectorPathSelectsWhatThePortableOneDoes) {
   EXPECT_EQ(a.second, b.second);
   EXPECT_EQ(st1, st2);
   EXPECT_EQ(u1, u2);
+
+  // The kinematics gathered for the law, every batch length up to the capacity.
+  std::vector<Vec3> v(np), w(np);
+  std::vector<double> inv_m(np);
+  for (std::size_t p = 0; p < np; ++p) {
+    v[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
+    w[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
+    inv_m[p] = p % 5 ? 1.0 : 0.0;  // plate grains of the fixed plate: 0
+  }
+  for (int len : {1, 7, 8, 9, 57, ContactBatch::kCapacity}) {
+    ContactBatch p, q;
+    p.size = q.size = len;
+    for (int c = 0; c < len; ++c) {
+      p.i[c] = q.i[c] = static_cast<std::uint32_t>((c * 37) % np);
+      p.j[c] = q.j[c] = static_cast<std::uint32_t>((c * 91 + 1) % np);
+      p.k[c] = q.k[c] = static_cast<std::uint32_t>((c * 13) % nk);
+    }
+    gather_kinematics_portable(p, v.data(), w.data(), radius.data(), inv_m.data(), u.data());
+    gather_kinematics(q, v.data(), w.data(), radius.data(), inv_m.data(), u.data());
+    for (int c = 0; c < len; ++c)
+      for (auto [a1, a2] : {std::pair{p.vx, q.vx}, {p.vy, q.vy}, {p.vz, q.vz}, {p.m_eff, q.m_eff}, {p.wx, q.wx},
+                            {p.wy, q.wy}, {p.wz, q.wz}, {p.ux, q.ux}, {p.uy, q.uy}, {p.uz, q.uz}})
+        ASSERT_EQ(a1[c], a2[c]) << "pair " << c << " of " << len;
+  }
 }
 
 TEST(NeighborList, HistorySurvivesRebuildsAndSceneRoundTrip) {
