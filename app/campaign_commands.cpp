@@ -48,7 +48,7 @@ std::string hostname() {
 
 // Engine throughput assumed by `plan` (particle-steps per second per core,
 // measured on the reference scene: bench/README.md).
-constexpr double kRate = 8e6;
+constexpr double kRate = 1.2e7;
 
 void plan(const std::string& file) {
   const CampaignSpec spec = read_campaign(file);
