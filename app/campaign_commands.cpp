@@ -38,7 +38,13 @@ void install_signal_handlers() {
 }
 
 const mpi::Session* g_mpi = nullptr;  // set by main when an MPI launcher started us
+#ifdef JAMFARM_HAVE_MPI
 bool mpi_farm() { return g_mpi && g_mpi->size() > 1; }
+int mpi_rank() { return g_mpi ? g_mpi->rank() : 0; }
+#else
+bool mpi_farm() { return false; }
+int mpi_rank() { return 0; }
+#endif
 
 std::string hostname() {
   char buf[256] = {0};
@@ -91,7 +97,7 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   if (mpi_farm()) {
 #ifdef JAMFARM_HAVE_MPI
     r = mpi::run_campaign(*g_mpi, spec, db, o);
-    if (g_mpi->rank() != 0) return;  // rank 0 reports
+    if (mpi_rank() != 0) return;  // rank 0 reports
 #endif
   } else {
     Catalog catalog(db, Catalog::Access::read_write);
@@ -117,7 +123,7 @@ void run(const std::string& file, const std::string& db, int threads, bool retry
 // The stored spec and shard of a catalog; over MPI, rank 0 reads them for all.
 void resume(const std::string& db, int threads, bool retry_failed) {
   std::string spec_text, shard;
-  if (!mpi_farm() || g_mpi->rank() == 0) {
+  if (!mpi_farm() || mpi_rank() == 0) {
     Catalog catalog(db, Catalog::Access::read_only);
     auto s = catalog.latest_spec();
     if (!s) throw std::runtime_error(db + ": holds no campaign yet: run one with jamfarm run SPEC --db " + db);
