@@ -283,27 +283,47 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
 
 // Fig. S2 / S11: the time course of one run per regime at (sigma, mu).
 void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, double mu, ExportReport& r) {
+  // SI Fig. S2: one run per phi (its first seed), ordered runs included and
+  // labelled so; at most 12 phi, evenly spread. For S11 below: the first
+  // run of each regime that did not order.
+  struct Course {
+    double phi;
+    std::string label;
+    json series;
+  };
+  std::vector<Course> courses;
   std::map<std::string, std::pair<double, json>> chosen;  // regime -> (phi, series)
   {
     std::lock_guard lock(catalog.mutex());
     sql::Statement q(catalog.db(),
-                     "SELECT t.phi, o.regime, s.data FROM tasks t JOIN outcomes o ON o.task_id = t.id JOIN series s ON "
-                     "s.task_id = t.id WHERE t.protocol = 'creep' AND t.sigma = ? AND t.mu = ? AND o.ordered = 0 "
+                     "SELECT t.phi, o.regime, o.ordered, s.data FROM tasks t JOIN outcomes o ON o.task_id = t.id "
+                     "JOIN series s ON s.task_id = t.id WHERE t.protocol = 'creep' AND t.sigma = ? AND t.mu = ? "
                      "ORDER BY t.phi, t.seed");
     q.bind(1, sigma).bind(2, mu);
-    while (q.step())
-      if (!chosen.count(q.text(1))) chosen[q.text(1)] = {q.real(0), json::parse(q.text(2))};
+    while (q.step()) {
+      const double phi = q.real(0);
+      const std::string regime = q.text(1);
+      const bool ordered = q.integer(2) != 0;
+      if (courses.empty() || courses.back().phi != phi)
+        courses.push_back({phi, "phi " + num(phi) + ": " + regime + (ordered ? " (ordered)" : ""), json::parse(q.text(3))});
+      if (!ordered && !chosen.count(regime)) chosen[regime] = {phi, json::parse(q.text(3))};
+    }
   }
-  if (chosen.empty()) return;
+  if (courses.empty()) return;
+  if (courses.size() > 12) {
+    std::vector<Course> spread;
+    for (std::size_t k = 0; k < 12; ++k) spread.push_back(courses[k * (courses.size() - 1) / 11]);
+    courses = std::move(spread);
+  }
   const std::string name = "time_courses_" + tag(sigma, mu);
   std::ofstream d(dir / (name + ".dat"));
   std::vector<std::string> titles;
-  for (const auto& [regime, v] : chosen) {
-    d << "# " << regime << " phi " << v.first << "\n";
-    for (const auto& row : v.second["rows"]) d << row[0] << ' ' << row[2] << ' ' << row[3] << ' ' << row[4] << ' '
+  for (const Course& c : courses) {
+    d << "# " << c.label << "\n";
+    for (const auto& row : c.series["rows"]) d << row[0] << ' ' << row[2] << ' ' << row[3] << ' ' << row[4] << ' '
                                                << row[5] << ' ' << row[6] << ' ' << row[7] << '\n';
     d << "\n\n";
-    titles.push_back(regime + " (phi " + num(v.first) + ")");
+    titles.push_back(c.label);
   }
   d.close();
   {
