@@ -158,7 +158,10 @@ class Coordinator {
           catalog_.store_checkpoint(m->header["task"].get<std::int64_t>(), m->payload, m->header["time"].get<double>());
           break;
         case kStop: begin_stop(); break;
-        case kBye: ++byes; break;
+        case kBye:
+          ++byes;
+          gone_.insert(m->source);
+          break;
         default: throw std::runtime_error("MPI: unexpected message tag " + std::to_string(m->tag));
       }
       serve();
@@ -179,7 +182,8 @@ class Coordinator {
   void begin_stop() {
     if (stopping_) return;
     stopping_ = true;
-    for (int r = 1; r < session_.size(); ++r) outbox_.send(r, kStop, json::object());
+    for (int r = 1; r < session_.size(); ++r)  // not to workers already gone: nobody would receive it
+      if (!gone_.count(r)) outbox_.send(r, kStop, json::object());
   }
 
   // Answers the waiting asks in order while there is something to answer.
@@ -203,7 +207,6 @@ class Coordinator {
         h["packing"] = *packing;
         h["has_checkpoint"] = cp.has_value();
         outbox_.send(a.rank, kWork, h, cp.value_or(std::string()));
-        ++in_flight_tasks_;
       } else if (all_given()) {
         outbox_.send(a.rank, kDone, json::object());
       } else {
@@ -249,7 +252,6 @@ class Coordinator {
       }
       return;
     }
-    --in_flight_tasks_;
     const auto id = h["id"].get<std::int64_t>();
     const double seconds = h["seconds"].get<double>();
     if (h["interrupted"].get<bool>()) {
@@ -277,7 +279,7 @@ class Coordinator {
   std::set<std::string> packing_ready_;
   std::map<std::string, std::string> packing_error_;
   std::deque<Asker> asking_;
-  int in_flight_tasks_ = 0;
+  std::set<int> gone_;  // workers that said bye
   bool stopping_ = false;
 };
 
