@@ -26,7 +26,7 @@ wait $PID; RC=$?
 while kill -0 $PID 2>/dev/null; do wait $PID; RC=$?; done   # wait again after the trap
 
 # Copy back with SQLite's backup (consistent even if a WAL is present).
-sqlite3 "$LOCAL/$NAME.db" ".backup '$STORE/$NAME.db.new'" && mv "$STORE/$NAME.db.new" "$STORE/$NAME.db"
+[ -s "$LOCAL/$NAME.db" ] && sqlite3 "$LOCAL/$NAME.db" ".backup '$STORE/$NAME.db.new'" && mv "$STORE/$NAME.db.new" "$STORE/$NAME.db"
 # Exit code 3: stopped on request with everything stored: the next
 # allocation resumes from the catalog. 0: done. Anything else: an error.
 # ($0 is Slurm's spool copy: resubmit the script from where it was submitted.)

@@ -26,7 +26,7 @@ trap 'kill -USR1 $PID' USR1
 wait $PID; RC=$?
 while kill -0 $PID 2>/dev/null; do wait $PID; RC=$?; done
 
-sqlite3 "$LOCAL/$DB" ".backup '$STORE/$DB.new'" && mv "$STORE/$DB.new" "$STORE/$DB"
+[ -s "$LOCAL/$DB" ] && sqlite3 "$LOCAL/$DB" ".backup '$STORE/$DB.new'" && mv "$STORE/$DB.new" "$STORE/$DB"
 # Exit code 3: stopped on request: resubmit this array index; it resumes.
 [ $RC -eq 3 ] && (cd "$SLURM_SUBMIT_DIR" && sbatch --array="$I" jamfarm-shards.sbatch "$SPEC" "$N")
 exit $RC
