@@ -9,4 +9,4 @@ jamfarm_library(jamfarm_protocols
   stress_cycle.cpp
 )
 target_link_libraries(jamfarm_protocols PUBLIC jamfarm_engine)
-target_link_libraries(jamfarm_protocols PUBLIC nlohmann_json::nlohmann_json)
+target_link_libraries(jamfarm_protocols PUBLIC nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)

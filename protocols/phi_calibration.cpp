@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace jamfarm {
 
@@ -16,17 +17,25 @@ Calibration calibrate_phi(const Box& box, const ModelParams& model, const Prepar
   p.variant = PreparationSpec::Variant::no_friction;
   Calibration c;
   c.phi_rcp = spec.phi_rcp;
+  // The seeds of one probe are prepared in parallel (OpenMP threads); the
+  // probe is then read as the serial search would: seeds in order up to the
+  // first jammed one, so the result does not depend on the thread count.
   auto jammed = [&](std::size_t n) {
-    CalibrationProbe probe{n, false, 0.0};
-    for (auto seed : spec.seeds) {
+    const auto ns = static_cast<std::ptrdiff_t>(spec.seeds.size());
+    std::vector<double> pressure(spec.seeds.size(), 0.0);
+    std::vector<char> fits(spec.seeds.size(), 1);
+#pragma omp parallel for schedule(dynamic, 1) if (ns > 1)
+    for (std::ptrdiff_t k = 0; k < ns; ++k) {
       try {
-        const PreparedPacking pk = prepare_packing(box, n, frictionless, p, seed, options);
-        probe.max_pressure = std::max(probe.max_pressure, pk.pressure);
-        if (pk.pressure > spec.pressure_threshold) probe.jammed = true;
+        pressure[k] = prepare_packing(box, n, frictionless, p, spec.seeds[k], options).pressure;
       } catch (const std::invalid_argument&) {
-        probe.jammed = true;  // the grains do not fit: far above jamming
+        fits[k] = 0;  // the grains do not fit: far above jamming
       }
-      if (probe.jammed) break;
+    }
+    CalibrationProbe probe{n, false, 0.0};
+    for (std::size_t k = 0; k < spec.seeds.size() && !probe.jammed; ++k) {
+      probe.max_pressure = std::max(probe.max_pressure, pressure[k]);
+      probe.jammed = !fits[k] || pressure[k] > spec.pressure_threshold;
     }
     c.probes.push_back(probe);
     return probe.jammed;

@@ -17,7 +17,7 @@ jamfarm_test(test_blowup jamfarm_engine)
 jamfarm_test(test_stability jamfarm_engine)
 jamfarm_test(test_preparation jamfarm_engine)
 jamfarm_test(test_protocols jamfarm_protocols)
-jamfarm_test(test_protocol_tools jamfarm_protocols)
+jamfarm_test(test_protocol_tools jamfarm_protocols OpenMP::OpenMP_CXX)
 
 # The command line: bad arguments give a clear error and a non-zero exit.
 add_executable(test_cli test_cli.cpp)

@@ -1,5 +1,6 @@
 // The statistics and structure tools the protocols use.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 
@@ -96,6 +97,24 @@ TEST(PhiCalibration, FindsTheLargestUnjammedPackingAndSolvesForDv) {
   EXPECT_TRUE(saw_max_unjammed);
   EXPECT_TRUE(saw_next_jammed);
   EXPECT_GT(c.phi_nominal_max, 0.58);
+}
+
+TEST(PhiCalibration, SeedsInParallelGiveTheSerialResult) {
+  const Box box{5, 5, 3, false};
+  CalibrationSpec spec;
+  spec.seeds = {1, 2, 3};
+  omp_set_num_threads(1);
+  const Calibration serial = calibrate_phi(box, paper_model(0.1), {}, spec);
+  omp_set_num_threads(3);
+  const Calibration parallel = calibrate_phi(box, paper_model(0.1), {}, spec);
+  EXPECT_EQ(serial.n_max, parallel.n_max);
+  EXPECT_EQ(serial.dV, parallel.dV);
+  ASSERT_EQ(serial.probes.size(), parallel.probes.size());
+  for (std::size_t k = 0; k < serial.probes.size(); ++k) {
+    EXPECT_EQ(serial.probes[k].n, parallel.probes[k].n);
+    EXPECT_EQ(serial.probes[k].jammed, parallel.probes[k].jammed);
+    EXPECT_EQ(serial.probes[k].max_pressure, parallel.probes[k].max_pressure);
+  }
 }
 
 }  // namespace
