@@ -1,6 +1,4 @@
 // jamfarm plan / run / resume / status / query: campaigns and their catalog.
-#include <unistd.h>
-
 #include <atomic>
 #include <csignal>
 #include <cstring>
@@ -46,12 +44,6 @@ bool mpi_farm() { return false; }
 int mpi_rank() { return 0; }
 #endif
 
-std::string hostname() {
-  char buf[256] = {0};
-  gethostname(buf, sizeof buf - 1);
-  return buf;
-}
-
 // Engine throughput assumed by `plan` (particle-steps per second per core,
 // measured on the reference scene: bench/README.md).
 constexpr double kRate = 1.2e7;
@@ -89,7 +81,7 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   o.threads = threads;
   o.retry_failed = retry_failed;
   o.progress = true;
-  o.host = hostname();
+  o.host = host_name();
   o.code_version = JAMFARM_VERSION;
   o.shard = shard;
   o.stop = &g_stop;

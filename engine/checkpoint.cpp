@@ -56,7 +56,6 @@ constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '2'};
   io.vec(self.x_at_build_);                                                                                     \
   io.pod(self.plate_x_at_build_);                                                                               \
   io.pod(self.contact_range_at_build_);                                                                         \
-  io.pod(self.build_n_);                                                                                        \
   io.pod(self.build_sz_);                                                                                       \
   io.pod(self.build_szz_);                                                                                      \
   io.pod(self.bottom_zmin_);                                                                                    \

@@ -62,17 +62,6 @@ Engine::Engine(const Scene& s, const EngineOptions& options) : box_(s.box), mode
     backstop_low_ = zlo - std::max(rmax, 0.5);
     backstop_high_ = zhi + std::max(rmax, 0.5);
   }
-  bottom_zmin_ = top_zmin_ = std::numeric_limits<double>::max();
-  bottom_zmax_ = top_zmax_ = std::numeric_limits<double>::lowest();
-  for (const auto& p : s.bottom.x) {
-    bottom_zmin_ = std::min(bottom_zmin_, p.z());
-    bottom_zmax_ = std::max(bottom_zmax_, p.z());
-  }
-  for (const auto& p : s.top.x) {
-    top_zmin_ = std::min(top_zmin_, p.z());
-    top_zmax_ = std::max(top_zmax_, p.z());
-    top_sz_ += p.z();
-  }
   update_contact_range();
   time_ = s.time;
   step_ = s.step;
@@ -156,10 +145,11 @@ bool Engine::shear_bound_exceeded(double growth) const {
     s_d += d.head<2>();
     s_dz += z0 * d.head<2>();
   }
-  const double det = build_n_ * build_szz_ - build_sz_ * build_sz_;
+  const double count = static_cast<double>(x_.size());
+  const double det = count * build_szz_ - build_sz_ * build_sz_;
   if (!(det > 0)) return true;
-  const Vec2 a = (build_n_ * s_dz - build_sz_ * s_d) / det;
-  const Vec2 b = (s_d - build_sz_ * a) / build_n_;
+  const Vec2 a = (count * s_dz - build_sz_ * s_d) / det;
+  const Vec2 b = (s_d - build_sz_ * a) / count;
   double r2 = 0;
   for (std::size_t i = 0; i < n_; ++i) {
     const Vec3 d = x_[i] - x_at_build_[i];
@@ -204,11 +194,23 @@ void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) 
   x_at_build_.assign(x_.begin(), x_.begin() + static_cast<std::ptrdiff_t>(n_));
   plate_x_at_build_ = plate_x_;
   contact_range_at_build_ = contact_range_;
-  build_n_ = static_cast<double>(x_.size());
-  build_sz_ = build_szz_ = 0;
-  for (const Vec3& p : x_) {
-    build_sz_ += p.z();
-    build_szz_ += p.z() * p.z();
+  // For shear_bound_exceeded: the particles' z at this build, and the plates'
+  // z extents (plate grains never move in z).
+  build_sz_ = build_szz_ = top_sz_ = 0;
+  bottom_zmin_ = top_zmin_ = std::numeric_limits<double>::max();
+  bottom_zmax_ = top_zmax_ = std::numeric_limits<double>::lowest();
+  for (std::size_t k = 0; k < x_.size(); ++k) {
+    const double z = x_[k].z();
+    build_sz_ += z;
+    build_szz_ += z * z;
+    if (k >= first_top_) {
+      top_zmin_ = std::min(top_zmin_, z);
+      top_zmax_ = std::max(top_zmax_, z);
+      top_sz_ += z;
+    } else if (k >= n_) {
+      bottom_zmin_ = std::min(bottom_zmin_, z);
+      bottom_zmax_ = std::max(bottom_zmax_, z);
+    }
   }
   rebuild_requested_ = false;
   ++timers_.rebuilds;

@@ -137,9 +137,9 @@ class Engine {
   std::vector<Vec3> x_at_build_;
   Vec2 plate_x_at_build_ = Vec2::Zero();
   double contact_range_at_build_ = 0;
-  // For shear_bound_exceeded: sums over every particle's z at the build, and
-  // the z extent of each plate (plate grains never move in z).
-  double build_n_ = 0, build_sz_ = 0, build_szz_ = 0;
+  // For shear_bound_exceeded, set at each build: sums over every particle's
+  // z, and the z extent of each plate.
+  double build_sz_ = 0, build_szz_ = 0;
   double bottom_zmin_ = 0, bottom_zmax_ = 0, top_zmin_ = 0, top_zmax_ = 0, top_sz_ = 0;
   double contact_range_ = 0;  // largest R_i + R_j
   bool rebuild_requested_ = true;

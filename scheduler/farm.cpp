@@ -1,6 +1,7 @@
 #include "scheduler/farm.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -139,6 +140,12 @@ FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOp
   }
   report.stopped = o.stop && o.stop->load();
   return report;
+}
+
+std::string host_name() {
+  char buf[256] = {0};
+  gethostname(buf, sizeof buf - 1);
+  return buf;
 }
 
 }  // namespace jamfarm

@@ -48,4 +48,7 @@ FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions
 
 FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options);
 
+// This machine's name, as recorded with each task it runs.
+std::string host_name();
+
 }  // namespace jamfarm

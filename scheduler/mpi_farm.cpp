@@ -1,7 +1,6 @@
 #include "scheduler/mpi_farm.hpp"
 
 #include <mpi.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -91,12 +90,6 @@ std::optional<Message> poll(int source = MPI_ANY_SOURCE, int tag = MPI_ANY_TAG) 
   m.header = json::parse(b.substr(0, nul));
   if (nul != std::string::npos) m.payload = b.substr(nul + 1);
   return m;
-}
-
-std::string hostname() {
-  char buf[256] = {0};
-  gethostname(buf, sizeof buf - 1);
-  return buf;
 }
 
 json task_header(const TaskRecord& t) {
@@ -219,7 +212,8 @@ class Coordinator {
   // The most expensive task not yet given whose packing is ready; tasks whose
   // packing failed are failed here with the reason.
   std::optional<std::size_t> next_task() {
-    for (std::size_t k = 0; k < todo_.size(); ++k) {
+    while (first_open_ < todo_.size() && given_[first_open_]) ++first_open_;
+    for (std::size_t k = first_open_; k < todo_.size(); ++k) {
       if (given_[k]) continue;
       const TaskRecord& t = todo_[k];
       if (auto e = packing_error_.find(t.packing_hash); e != packing_error_.end()) {
@@ -234,10 +228,9 @@ class Coordinator {
     return std::nullopt;
   }
 
-  bool all_given() const {
-    for (bool g : given_)
-      if (!g) return false;
-    return true;
+  bool all_given() {
+    while (first_open_ < todo_.size() && given_[first_open_]) ++first_open_;
+    return first_open_ == todo_.size();
   }
 
   void on_result(const Message& m) {
@@ -274,6 +267,7 @@ class Coordinator {
   Outbox outbox_;
   std::vector<TaskRecord> todo_;
   std::vector<bool> given_;
+  std::size_t first_open_ = 0;  // every task before it has been given
   std::map<std::string, json> packing_params_;
   std::deque<std::string> packings_to_give_;
   std::set<std::string> packing_ready_;
@@ -331,7 +325,7 @@ class WorkerChannel {
 };
 
 void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::atomic<bool>& stop) {
-  const std::string host = hostname();
+  const std::string host = host_name();
   for (;;) {
     const Message w = channel.ask(host);
     if (w.tag == kDone) return;
