@@ -54,7 +54,7 @@ void plan(const std::string& file) {
   double cost = 0;
   std::map<std::string, int> by_protocol;
   for (const auto& t : p.tasks) {
-    cost += task_cost(parse_campaign(nlohmann::json::parse(t.params), "task"));
+    cost += task_cost(parse_campaign(nlohmann::json::parse(t.params), "task", SpecOrigin::stored));
     ++by_protocol[t.protocol];
   }
   const double grains = 0.64 * spec.geometry.volume() / 0.5236;
@@ -128,7 +128,7 @@ void resume(const std::string& db, int threads, bool retry_failed) {
     shard = g_mpi->broadcast(shard);
   }
 #endif
-  farm(parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)"), db, threads, retry_failed,
+  farm(parse_campaign(nlohmann::json::parse(spec_text), db + " (stored spec)", SpecOrigin::stored), db, threads, retry_failed,
        parse_shard(shard));
 }
 

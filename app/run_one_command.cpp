@@ -19,7 +19,8 @@ namespace {
 struct RunOneArgs {
   double phi = 0.60, sigma = 2e-3, mu = 0.1;
   unsigned long seed = 1;
-  std::string protocol = "creep", prep = "no-friction", scene_file, series_file;
+  std::string protocol = "creep", prep = "no-friction", plates = "random", scene_file, series_file;
+  double size_width = 0;  // uniform size dispersity, D (0: monodisperse)
   double t_max = 100, ramp = 0.5, rate = 1e-4, skin = 0.4;
   double lx = 16, ly = 16, lz = 8;
   double dv = 0;
@@ -37,6 +38,7 @@ void validate(const RunOneArgs& a) {
   if (!(a.t_max > 0)) bad("--T: the run length must be > 0 tau");
   if (!(a.ramp >= 0)) bad("--ramp: must be >= 0 tau");
   if (!(a.rate > 0)) bad("--rate: must be > 0 (kn/D per tau)");
+  if (!(a.size_width >= 0 && a.size_width < 0.5)) bad("--dispersity: the half-width must be in [0, 0.5) D");
 }
 
 void run_one(const RunOneArgs& a) {
@@ -54,6 +56,11 @@ void run_one(const RunOneArgs& a) {
     const Box box{a.lx, a.ly, a.lz, false};
     PreparationSpec prep;
     prep.variant = preparation_variant_from_string(a.prep);
+    prep.plates.kind = plate_kind_from_string(a.plates);
+    if (a.size_width > 0) {
+      prep.sizes.kind = GrainSizes::Kind::uniform;
+      prep.sizes.width = a.size_width;
+    }
     double dv = a.dv;
     if (!a.dv_given && !a.nominal) {
       std::cerr << "jamfarm: calibrating phi for a " << a.lx << " x " << a.ly << " x " << a.lz
@@ -62,11 +69,12 @@ void run_one(const RunOneArgs& a) {
       dv = c.dV;
       std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), --dv " << dv << "\n";
     }
-    const std::size_t n = grains_for_phi(box, a.phi, dv);
+    const std::size_t n = grains_for_phi(box, a.phi, dv, prep.sizes);
     info["grains"] = n;
     info["dV"] = dv;
-    info["phi"] = phi_of_grains(box, n, dv);
-    info["phi_nominal"] = phi_of_grains(box, n);
+    info["phi"] = phi_of_grains(box, n, dv, prep.sizes);
+    info["phi_nominal"] = phi_of_grains(box, n, 0, prep.sizes);
+    info["plates"] = a.plates;
     packing = prepare_packing(box, n, model, prep, a.seed, options).scene;
   }
   RunOutcome out;
@@ -143,6 +151,11 @@ void add_run_one_command(CLI::App& app) {
   c->add_option("--prep", a->prep, "preparation: no-friction or friction")
       ->capture_default_str()
       ->check(CLI::IsMember({"no-friction", "friction"}));
+  c->add_option("--plates", a->plates, "plate kind: random (a slab of a random packing) or lattice")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"random", "lattice"}));
+  c->add_option("--dispersity", a->size_width, "uniform size dispersity: diameters in [1 - w, 1 + w] D (0: none)")
+      ->capture_default_str();
   c->add_option("--scene", a->scene_file, "start from this packing (jamfarm JSON or LAMMPS data) instead");
   auto* dv = c->add_option("--dv", a->dv, "plate protrusion dV of the phi calibration, D^3 (skips calibrating)");
   c->add_flag("--nominal", a->nominal, "phi is the nominal N v0 / (lx ly lz) (no calibration)")->excludes(dv);

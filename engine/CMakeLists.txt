@@ -8,6 +8,8 @@ jamfarm_library(jamfarm_engine
   model.cpp
   neighbor_list.cpp
   plates.cpp
+  random_plates.cpp
+  grain_sizes.cpp
   preparation.cpp
   scene.cpp
   scene_io.cpp

@@ -14,7 +14,7 @@ namespace jamfarm {
 namespace {
 // The last two characters are the format's version: any change to the
 // fields below (or to EngineOptions) bumps it.
-constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '2'};
+constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '3'};
 
 }  // namespace
 

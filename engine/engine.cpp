@@ -106,9 +106,11 @@ void Engine::set_top_plate_frozen(bool frozen) {
   update_plate_masses();
 }
 
-void Engine::set_grain_diameter(double d) {
-  if (!(d > 0)) throw std::invalid_argument("engine: grain diameter must be > 0");
+void Engine::set_grain_diameters(const std::vector<double>& diameter_by_id) {
+  if (diameter_by_id.size() != n_) throw std::invalid_argument("engine: one diameter per grain expected");
   for (std::size_t i = 0; i < n_; ++i) {
+    const double d = diameter_by_id[id_[i]];
+    if (!(d > 0)) throw std::invalid_argument("engine: grain diameter must be > 0");
     radius_[i] = 0.5 * d;
     inv_inertia_[i] = 1.0 / (0.1 * mass_[i] * d * d);
   }

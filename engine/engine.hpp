@@ -62,8 +62,9 @@ class Engine {
   void set_viscous_damping(double gamma) { damping_ = gamma; }
   // A frozen top plate is held in place and acts as infinitely massive.
   void set_top_plate_frozen(bool frozen);
-  // Sets every grain's diameter (inflation); mass stays, I follows M D^2 / 10.
-  void set_grain_diameter(double d);
+  // Sets each grain's diameter, by its index in the scene (inflation); its
+  // mass stays, its moment of inertia follows m d^2 / 10.
+  void set_grain_diameters(const std::vector<double>& diameter_by_id);
 
   // --- state ------------------------------------------------------------------
   Observables observables() const;
@@ -84,6 +85,7 @@ class Engine {
   const Vec3& velocity(std::size_t id) const { return v_[slot_[id]]; }
   const Vec3& angular_velocity(std::size_t id) const { return omega_[slot_[id]]; }
   const Vec3& force(std::size_t id) const { return f_[slot_[id]]; }
+  double diameter(std::size_t id) const { return 2.0 * radius_[slot_[id]]; }
 
   void force_neighbor_rebuild() { rebuild_requested_ = true; }
   std::size_t neighbor_pairs() const { return neighbors_.pairs(); }

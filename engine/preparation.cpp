@@ -25,34 +25,60 @@ PreparationSpec::Variant preparation_variant_from_string(const std::string& s) {
   throw std::invalid_argument("preparation: \"" + s + "\" is not a preparation variant (expected no-friction or friction)");
 }
 
-std::size_t grains_for_phi(const Box& box, double phi, double dV) {
+std::size_t grains_for_phi(const Box& box, double phi, double dV, const GrainSizes& sizes) {
   if (!(phi > 0)) throw std::invalid_argument("phi must be > 0");
-  return static_cast<std::size_t>(std::lround(phi * (box.volume() - dV) / kGrainVolume));
+  const double target = phi * (box.volume() - dV);
+  auto n = static_cast<std::size_t>(std::lround(target / kGrainVolume));
+  if (sizes.monodisperse()) return n;
+  // The mean grain volume depends a little on N (quantiles): walk to the closest.
+  n = static_cast<std::size_t>(std::lround(target / (sizes.volume(std::max<std::size_t>(n, 1)) / std::max<std::size_t>(n, 1))));
+  auto miss = [&](std::size_t k) { return std::abs(sizes.volume(k) - target); };
+  while (n > 0 && miss(n - 1) < miss(n)) --n;
+  while (miss(n + 1) < miss(n)) ++n;
+  return n;
 }
 
-double phi_of_grains(const Box& box, std::size_t n, double dV) {
-  return static_cast<double>(n) * kGrainVolume / (box.volume() - dV);
+double phi_of_grains(const Box& box, std::size_t n, double dV, const GrainSizes& sizes) {
+  return sizes.volume(n) / (box.volume() - dV);
 }
 
-Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates, double d0,
-                   std::uint64_t seed) {
+Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates,
+                   const GrainSizes& sizes, double scale, std::uint64_t seed) {
   Scene s;
   s.box = box;
   s.model = model;
-  Random rng(mix_seed(seed, 0x706c61746573ull));  // "plates"
-  add_plates(s, plates, rng);
+  const bool bulk = box.periodic_z;  // a bulk packing: no plates
+  if (!bulk) {
+    Random rng(mix_seed(seed, 0x706c61746573ull));  // "plates"
+    add_plates(s, plates, rng);
+  }
+  // Which grain gets which diameter: a seeded shuffle (none when all are equal).
+  std::vector<double> diameter = sizes.diameters(n);
+  if (!sizes.monodisperse()) {
+    Random shuffle(mix_seed(seed, 0x73697a6573ull));  // "sizes"
+    for (std::size_t k = n; k > 1; --k) std::swap(diameter[k - 1], diameter[shuffle.below(k)]);
+  }
   Random place(mix_seed(seed, 0x706c616365ull));   // "place"
   // Hard-core random sequential placement, checked on a hash grid of cell >= contact distance.
-  const double cell = std::max(d0, plates.diameter);
+  double largest = 0, plate_largest = 0;
+  for (double d : diameter) largest = std::max(largest, scale * d);
+  for (const Plate* p : {&s.bottom, &s.top})
+    for (double d : p->diameter) plate_largest = std::max(plate_largest, d);
+  const double cell = std::max(largest, plate_largest);
+  double zbase = 0;  // below every plate grain
+  for (const Plate* p : {&s.bottom, &s.top})
+    for (const Vec3& x : p->x) zbase = std::min(zbase, x.z() - cell);
   const int nx = std::max(1, static_cast<int>(box.lx / cell)), ny = std::max(1, static_cast<int>(box.ly / cell));
   const double cx = box.lx / nx, cy = box.ly / ny;
   std::unordered_map<long, std::vector<Vec3>> grid;
   std::unordered_map<long, std::vector<double>> grid_d;
   auto key = [&](int ix, int iy, int iz) { return (static_cast<long>(iz) * ny + ((iy % ny + ny) % ny)) * nx + ((ix % nx + nx) % nx); };
+  // z cells from below the bottom plate; in a bulk box, z wraps like x and y.
+  const int nzb = bulk ? std::max(1, static_cast<int>(box.lz / cell)) : 0;
   auto cell_of = [&](const Vec3& p, int& ix, int& iy, int& iz) {
     ix = static_cast<int>(std::floor(p.x() / cx));
     iy = static_cast<int>(std::floor(p.y() / cy));
-    iz = static_cast<int>(std::floor((p.z() + 2.0) / cell));
+    iz = bulk ? static_cast<int>(std::floor(p.z() / (box.lz / nzb))) : static_cast<int>(std::floor((p.z() - zbase) / cell));
   };
   auto insert = [&](const Vec3& p, double d) {
     int ix, iy, iz;
@@ -66,7 +92,8 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-          auto it = grid.find(key(ix + dx, iy + dy, iz + dz));
+          const int jz = bulk ? ((iz + dz) % nzb + nzb) % nzb : iz + dz;
+          auto it = grid.find(key(ix + dx, iy + dy, jz));
           if (it == grid.end()) continue;
           const auto& ds = grid_d[it->first];
           for (std::size_t k = 0; k < it->second.size(); ++k) {
@@ -76,28 +103,31 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
         }
     return true;
   };
-  for (const auto& p : s.bottom.x) insert(p, plates.diameter);
-  for (const auto& p : s.top.x) insert(p, plates.diameter);
-  const double zlo = 0.5 * d0 + 1e-3, zhi = box.lz - 0.5 * d0 - 1e-3;
+  for (const Plate* p : {&s.bottom, &s.top})
+    for (std::size_t k = 0; k < p->size(); ++k) insert(p->x[k], p->diameter[k]);
   std::size_t tries = 0;
   while (s.grains.size() < n) {
     if (++tries > 200 * n + 1000) {
       std::ostringstream os;
-      os << "preparation: could not place " << n << " grains of initial diameter " << d0 << " D in the "
-         << box.lx << " x " << box.ly << " x " << box.lz << " gap (placed " << s.grains.size() << ")";
+      os << "preparation: could not place " << n << " grains at " << scale << " of their diameters in the "
+         << box.lx << " x " << box.ly << " x " << box.lz << (bulk ? " box" : " gap") << " (placed " << s.grains.size() << ")";
       throw std::invalid_argument(os.str());
     }
+    const double d = scale * diameter[s.grains.size()];
+    const double zlo = bulk ? 0.0 : 0.5 * d + 1e-3, zhi = bulk ? box.lz : box.lz - 0.5 * d - 1e-3;
     const Vec3 p(place.uniform(0, box.lx), place.uniform(0, box.ly), place.uniform(zlo, zhi));
-    if (!free_at(p, d0)) continue;
-    insert(p, d0);
-    s.grains.add(p, d0, 1.0);
+    if (!free_at(p, d)) continue;
+    insert(p, d);
+    const double final_d = diameter[s.grains.size()];
+    s.grains.add(p, d, final_d * final_d * final_d);
   }
   return s;
 }
 
 PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams& model, const PreparationSpec& spec,
                                 std::uint64_t seed, const EngineOptions& options) {
-  const double phi = phi_of_grains(box, n);
+  spec.sizes.check();
+  const double phi = phi_of_grains(box, n, 0.0, spec.sizes);
   if (phi > kDensestPacking) {
     std::ostringstream os;
     os << "preparation: phi = " << phi << " (" << n << " grains in " << box.lx << " x " << box.ly << " x " << box.lz
@@ -105,16 +135,22 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
     throw std::invalid_argument(os.str());
   }
   if (!(spec.initial_diameter > 0 && spec.initial_diameter < 1))
-    throw std::invalid_argument("preparation: initial_diameter must be in (0, 1) D");
+    throw std::invalid_argument("preparation: initial_diameter must be in (0, 1) (of the final diameter)");
   ModelParams m = model;
   const double mu = model.mu;
   m.mu = spec.variant == PreparationSpec::Variant::friction ? mu : 0.0;
-  Engine e(random_scene(box, n, m, spec.plates, spec.initial_diameter, seed), options);
+  const Scene start = random_scene(box, n, m, spec.plates, spec.sizes, spec.initial_diameter, seed);
+  std::vector<double> final_diameter(n);
+  for (std::size_t i = 0; i < n; ++i) final_diameter[i] = start.grains.diameter[i] / spec.initial_diameter;
+  Engine e(start, options);
   e.set_top_plate_frozen(true);
   e.set_viscous_damping(spec.damping);
   const auto grow_steps = std::max<std::int64_t>(1, std::llround(spec.inflation_time / m.dt));
+  std::vector<double> diameter(n);
   for (std::int64_t s = 1; s <= grow_steps; ++s) {
-    e.set_grain_diameter(spec.initial_diameter + (1.0 - spec.initial_diameter) * static_cast<double>(s) / grow_steps);
+    const double scale = spec.initial_diameter + (1.0 - spec.initial_diameter) * static_cast<double>(s) / grow_steps;
+    for (std::size_t i = 0; i < n; ++i) diameter[i] = final_diameter[i] * scale;
+    e.set_grain_diameters(diameter);
     e.step();
   }
   const double t_inflated = e.time();

@@ -3,11 +3,13 @@
 // place N grains at random with small radii, inflate them to D quickly with
 // friction off and a small viscous damping, relax until the kinetic energy
 // vanishes, then switch friction on. Variant "friction": friction on during
-// inflation, at the same inflation rate.
+// inflation, at the same inflation rate. A box periodic in z (no plates)
+// gives a bulk packing (the source of the random plates).
 #include <cstdint>
 #include <string>
 
 #include "engine/engine.hpp"
+#include "engine/grain_sizes.hpp"
 #include "engine/plates.hpp"
 #include "engine/scene.hpp"
 
@@ -16,7 +18,7 @@ namespace jamfarm {
 struct PreparationSpec {
   enum class Variant { no_friction, friction };
   Variant variant = Variant::no_friction;
-  double initial_diameter = 0.5;  // D, of the random placement (no two grains touch)
+  double initial_diameter = 0.5;  // of the random placement, in units of each grain's final diameter
   double inflation_time = 2.0;    // tau, linear growth to D (the reference harness: 20000 steps)
   double damping = 1.0;           // viscous drag rate during inflation and relaxation, 1/tau
   double kinetic_threshold = 1e-10;  // relaxed when K_t per grain falls below this, M D^2/tau^2
@@ -25,20 +27,23 @@ struct PreparationSpec {
   // box" but a compressed solid: the requested phi cannot be reached.
   double max_final_overlap = 0.05;  // D
   PlateSpec plates;
+  GrainSizes sizes;  // monodisperse by default, as the paper
 };
 
 const char* to_string(PreparationSpec::Variant v);
 PreparationSpec::Variant preparation_variant_from_string(const std::string& s);  // throws on unknown
 
-// Number of grains of diameter D giving nominal volume fraction phi = N v0 / V,
-// V = lx ly lz - dV (dV: the plates' protrusion from the phi calibration).
-std::size_t grains_for_phi(const Box& box, double phi, double dV = 0.0);
-double phi_of_grains(const Box& box, std::size_t n, double dV = 0.0);
+// Number of grains giving volume fraction phi = (their volume) / V, V = lx ly
+// lz - dV (dV: the plates' protrusion from the phi calibration), and back.
+std::size_t grains_for_phi(const Box& box, double phi, double dV = 0.0, const GrainSizes& sizes = {});
+double phi_of_grains(const Box& box, std::size_t n, double dV = 0.0, const GrainSizes& sizes = {});
 
-// Grains of diameter d0 placed uniformly at random between the plates with no
-// two particles touching. Throws std::invalid_argument when they do not fit.
-Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates, double d0,
-                   std::uint64_t seed);
+// N grains of the given sizes (mass following the volume), shrunk by the
+// factor `scale`, placed uniformly at random between the plates (or anywhere
+// in a box periodic in z, without plates) with no two particles touching.
+// Throws std::invalid_argument when they do not fit.
+Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates,
+                   const GrainSizes& sizes, double scale, std::uint64_t seed);
 
 struct PreparedPacking {
   Scene scene;              // at rest, friction set to model.mu, plates at zero displacement

@@ -2,6 +2,7 @@
 // A deterministic random stream: the same seed gives the same numbers on every
 // platform and standard library (std::mt19937_64's output is fixed by the
 // standard; the distributions of <random> are not, so the conversions are ours).
+#include <cstddef>
 #include <cstdint>
 #include <random>
 
@@ -13,6 +14,13 @@ class Random {
   // Uniform in [0, 1), 53 random bits.
   double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // 64 random bits (a seed for a sub-stream).
+  std::uint64_t bits() { return gen_(); }
+  // An integer uniform in [0, n), n > 0 (53 bits: no bias to speak of for any n used here).
+  std::size_t below(std::size_t n) {
+    const auto k = static_cast<std::size_t>(uniform() * static_cast<double>(n));
+    return k < n ? k : n - 1;
+  }
 
  private:
   std::mt19937_64 gen_;

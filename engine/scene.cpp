@@ -13,10 +13,10 @@ double Plate::total_mass() const {
   return m;
 }
 
-double Scene::nominal_phi() const {
+double Scene::grain_volume() const {
   double v = 0;
   for (double d : grains.diameter) v += std::numbers::pi / 6.0 * d * d * d;
-  return v / box.volume();
+  return v;
 }
 
 namespace {

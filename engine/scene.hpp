@@ -67,9 +67,10 @@ struct Scene {
 
   std::size_t particle_count() const { return grains.size() + bottom.size() + top.size(); }
   bool has_plates() const { return bottom.size() > 0 && top.size() > 0; }
-  // Nominal volume fraction N v0 / (lx ly lz) (the calibrated phi of SI Eq. S1
-  // also subtracts the plates' protrusion dV; see protocols).
-  double nominal_phi() const;
+  double grain_volume() const;  // sum of pi d^3 / 6 over the grains, D^3
+  // Nominal volume fraction (grain volume) / (lx ly lz) (the calibrated phi of
+  // SI Eq. S1 also subtracts the plates' protrusion dV; see protocols).
+  double nominal_phi() const { return grain_volume() / box.volume(); }
 };
 
 // Throws std::invalid_argument naming the first inconsistency found.

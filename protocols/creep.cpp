@@ -76,14 +76,22 @@ const char* stop_text(Stop s) {
   return "?";
 }
 
+// Layers of about 1 D across the gap for the local order measure.
+int order_layers(double lz) { return std::max(1, static_cast<int>(std::lround(lz))); }
+
 }  // namespace
 
 struct CreepRun::State {
-  State(const CreepSpec& spec, double sample_dt, double grain_count)
-      : series(static_cast<std::size_t>(spec.series_points)), track(sample_dt), rest(spec.stop, grain_count) {}
+  State(const CreepSpec& spec, double sample_dt, double grain_count, double lz)
+      : series(static_cast<std::size_t>(spec.series_points)),
+        track(sample_dt),
+        rest(spec.stop, grain_count),
+        profiles(spec.profile_slabs, lz, 1.0) {}
   Decimated<Sample> series;
   Track track;
   RestDetector rest;
+  ProfileAverage profiles;  // in blocks of 1 tau
+  double solid_max = 0, layer_solid_max = 0, ordered_at = -1;
   double t0 = 0, x0 = 0, ds = 0, grains = 0;
   std::int64_t steps0 = 0, sps = 0, k = 0;
   double t = 0, next_check = 0, next_order = 0, dwell_start = -1, dwell_x = 0;
@@ -96,7 +104,7 @@ CreepRun::CreepRun(Engine& e, const CreepSpec& spec) : e_(e), spec_(spec) {
   const double dt = e.model().dt;
   const std::int64_t sps = steps_in(spec.sample_interval, dt);
   const double ds = static_cast<double>(sps) * dt;
-  s_ = std::make_unique<State>(spec, ds, static_cast<double>(e.grain_count()));
+  s_ = std::make_unique<State>(spec, ds, static_cast<double>(e.grain_count()), e.box().lz);
   s_->sps = sps;
   s_->ds = ds;
   s_->grains = static_cast<double>(e.grain_count());
@@ -115,6 +123,19 @@ CreepRun::CreepRun(Engine& e, const CreepSpec& spec) : e_(e), spec_(spec) {
 CreepRun::~CreepRun() = default;
 
 double CreepRun::time() const { return s_->t; }
+
+LocalOrder CreepRun::check_order(const Scene* now) {
+  State& s = *s_;
+  const Scene scene = now ? *now : e_.scene();
+  const double q6 = bond_order_q6(scene).q6;
+  const LocalOrder local = local_order(scene, order_layers(scene.box.lz));
+  s.q6_max = std::max(s.q6_max, q6);
+  s.solid_max = std::max(s.solid_max, local.solid_fraction);
+  s.layer_solid_max = std::max(s.layer_solid_max, local.max_layer_solid);
+  if (s.ordered_at < 0 && (q6 > spec_.order_threshold || local.max_layer_solid > spec_.solid_threshold))
+    s.ordered_at = s.t;
+  return local;
+}
 
 bool CreepRun::advance(std::int64_t samples) {
   State& s = *s_;
@@ -140,6 +161,7 @@ bool CreepRun::advance(std::int64_t samples) {
     smp.x -= s.x0;
     s.series.push(smp);
     s.track.push(smp.x);
+    s.profiles.add(s.t - 0.5 * s.ds, gap_profile(e_, spec_.profile_slabs));
     // Rest counts only once the full stress is on.
     // (Run to t_max: a jam the plate left again is forgotten; a later one counts.)
     if (stop.run_to_t_max && s.dwell_start >= 0 && std::abs(smp.x - s.dwell_x) > spec_.slip_tolerance)
@@ -153,7 +175,7 @@ bool CreepRun::advance(std::int64_t samples) {
       }
     }
     if (s.t >= s.next_order - 1e-9) {
-      s.q6_max = std::max(s.q6_max, bond_order_q6(e_.scene()).q6);
+      check_order();
       s.next_order += spec_.order_check_interval;
     }
     if (s.t >= stop.t_max - 1e-9) {
@@ -220,9 +242,21 @@ RunOutcome CreepRun::finish() {
     set_steady_flow(out, s.track, from, s.t);
     out.averages = average(s.series.samples(), from, s.t);
   }
-  out.q6 = bond_order_q6(e_.scene()).q6;
-  out.q6_max = std::max(s.q6_max, out.q6);
-  out.ordered = out.q6_max > spec_.order_threshold;
+  const Scene end = e_.scene();
+  const LocalOrder local = check_order(&end);
+  out.q6 = bond_order_q6(end).q6;
+  out.q6_max = s.q6_max;
+  out.solid_fraction = local.solid_fraction;
+  out.layer_solid = local.layer_solid;
+  out.solid_fraction_max = s.solid_max;
+  out.layer_solid_max = s.layer_solid_max;
+  out.ordered = s.ordered_at >= 0;
+  if (out.ordered) out.ordered_at = s.ordered_at;
+  // The profile of the flow: averaged over the steady window, if there was one.
+  if (out.steady_from && out.steady_to) {
+    GapProfile mean = s.profiles.mean(*out.steady_from, *out.steady_to);
+    if (!mean.z.empty()) out.profile = std::move(mean);
+  }
 
   auto sample = [&] {
     Sample smp = take_sample(e_);
@@ -264,8 +298,9 @@ void CreepRun::save(std::ostream& os) const {
   s.series.save(w);
   s.track.data().save(w);
   s.rest.save(w);
+  s.profiles.save(w);
   for (double v : {s.t0, s.x0, s.ds, s.grains, s.t, s.next_check, s.next_order, s.dwell_start, s.dwell_x, s.q6_max,
-                   s.runaway_time})
+                   s.runaway_time, s.solid_max, s.layer_solid_max, s.ordered_at})
     w.pod(v);
   w.pod(s.steps0);
   w.pod(s.sps);
@@ -280,8 +315,9 @@ void CreepRun::load(std::istream& is) {
   s.series.load(r);
   s.track.data().load(r);
   s.rest.load(r);
+  s.profiles.load(r);
   for (double* v : {&s.t0, &s.x0, &s.ds, &s.grains, &s.t, &s.next_check, &s.next_order, &s.dwell_start, &s.dwell_x,
-                    &s.q6_max, &s.runaway_time})
+                    &s.q6_max, &s.runaway_time, &s.solid_max, &s.layer_solid_max, &s.ordered_at})
     r.pod(*v);
   r.pod(s.steps0);
   r.pod(s.sps);

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "engine/engine.hpp"
+#include "protocols/bond_order.hpp"
 #include "protocols/protocol_spec.hpp"
 #include "protocols/run_outcome.hpp"
 
@@ -36,6 +37,9 @@ class CreepRun {
   void load(std::istream& in);
 
  private:
+  // Measures the order now (of `now` if given: the engine's current scene),
+  // updates the run's maxima and the time it was first found ordered.
+  LocalOrder check_order(const Scene* now = nullptr);
   struct State;
   Engine& e_;
   CreepSpec spec_;

@@ -56,7 +56,12 @@ nlohmann::json outcome_to_json(const RunOutcome& o, bool with_series) {
   j["flowing"] = o.flowing ? averages_json(*o.flowing) : nlohmann::json(nullptr);
   j["q6"] = o.q6;
   j["q6_max"] = o.q6_max;
+  j["solid_fraction"] = o.solid_fraction;
+  j["solid_fraction_max"] = o.solid_fraction_max;
+  j["layer_solid_max"] = o.layer_solid_max;
+  j["layer_solid"] = o.layer_solid;
   j["ordered"] = o.ordered;
+  j["ordered_at"] = opt(o.ordered_at);
   j["profile"] = {{"z", o.profile.z},
                   {"packing", o.profile.packing},
                   {"velocity_x", o.profile.velocity_x},

@@ -1,60 +1,134 @@
 #include "protocols/phi_calibration.hpp"
 
 #include <algorithm>
-#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
 namespace jamfarm {
 
+namespace {
+
+// The preparation at sigma = 0 of N grains, seed by seed: jammed when the
+// relaxed packing presses on the plates (or the grains do not fit at all).
+struct Prober {
+  const Box& box;
+  const ModelParams& frictionless;
+  const PreparationSpec& prep;
+  const CalibrationSpec& spec;
+  const EngineOptions& options;
+  const ProbeListener& on_probe;
+  CalibrationProbe probe(std::size_t n, std::uint64_t seed) const {
+    CalibrationProbe p{seed, n, false, 0.0};
+    try {
+      p.max_pressure = prepare_packing(box, n, frictionless, prep, seed, options).pressure;
+      p.jammed = p.max_pressure > spec.pressure_threshold;
+    } catch (const std::invalid_argument&) {
+      p.jammed = true;  // the grains do not fit: far above jamming
+    }
+    if (on_probe) {
+#pragma omp critical(jamfarm_calibration_probe)
+      on_probe(p);
+    }
+    return p;
+  }
+};
+
+// Nominal phi of the lower end of the bracket: the spec's, lowered in steps
+// while it is still jammed (plates that protrude far fill much of the gap).
+constexpr double kBracketStep = 0.04, kLowestPhi = 0.30;
+
+}  // namespace
+
 Calibration calibrate_phi(const Box& box, const ModelParams& model, const PreparationSpec& prep,
-                          const CalibrationSpec& spec, const EngineOptions& options) {
+                          const CalibrationSpec& spec, const EngineOptions& options, const ProbeListener& on_probe) {
   if (spec.seeds.empty()) throw std::invalid_argument("phi calibration: no seeds");
   ModelParams frictionless = model;
   frictionless.mu = 0;  // sigma = 0 and the frictionless protocol: the seeds' mu plays no role
   PreparationSpec p = prep;
   p.variant = PreparationSpec::Variant::no_friction;
+  const Prober prober{box, frictionless, p, spec, options, on_probe};
+  const GrainSizes& sizes = p.sizes;
   Calibration c;
   c.phi_rcp = spec.phi_rcp;
-  // The seeds of one probe are prepared in parallel (OpenMP threads); the
-  // probe is then read as the serial search would: seeds in order up to the
-  // first jammed one, so the result does not depend on the thread count.
-  auto jammed = [&](std::size_t n) {
+  auto not_bracketed = [&](std::size_t lo, std::size_t hi) {
+    std::ostringstream os;
+    os << "phi calibration: jamming of the frictionless protocol is not bracketed by nominal phi "
+       << phi_of_grains(box, lo, 0, sizes) << " (N = " << lo << ") and " << spec.phi_high << " (N = " << hi << ")";
+    return std::runtime_error(os.str());
+  };
+  const std::size_t hi0 = grains_for_phi(box, spec.phi_high, 0, sizes);
+
+  if (spec.criterion == CalibrationSpec::Criterion::all_seeds) {
+    // One bisection; a probe prepares every seed (in parallel, OpenMP) and is
+    // read as the serial search would: seeds in order up to the first jammed
+    // one, so the result does not depend on the thread count.
+    auto jammed = [&](std::size_t n) {
+      const auto ns = static_cast<std::ptrdiff_t>(spec.seeds.size());
+      std::vector<CalibrationProbe> each(spec.seeds.size());
+#pragma omp parallel for schedule(dynamic, 1) if (ns > 1)
+      for (std::ptrdiff_t k = 0; k < ns; ++k) each[k] = prober.probe(n, spec.seeds[k]);
+      CalibrationProbe probe{0, n, false, 0.0};
+      for (std::size_t k = 0; k < each.size() && !probe.jammed; ++k) {
+        probe.max_pressure = std::max(probe.max_pressure, each[k].max_pressure);
+        probe.jammed = each[k].jammed;
+      }
+      c.probes.push_back(probe);
+      return probe.jammed;
+    };
+    double phi_low = spec.phi_low;
+    std::size_t lo = grains_for_phi(box, phi_low, 0, sizes), hi = hi0;
+    while (jammed(lo)) {
+      if (phi_low - kBracketStep < kLowestPhi) throw not_bracketed(lo, hi);
+      phi_low -= kBracketStep;
+      lo = grains_for_phi(box, phi_low, 0, sizes);
+    }
+    if (!jammed(hi)) throw not_bracketed(lo, hi);
+    while (hi - lo > 1) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      (jammed(mid) ? hi : lo) = mid;
+    }
+    c.n_max = lo;
+  } else {
+    // Each seed's own bisection, the seeds in parallel (each search serial:
+    // the result does not depend on the thread count), then the median.
     const auto ns = static_cast<std::ptrdiff_t>(spec.seeds.size());
-    std::vector<double> pressure(spec.seeds.size(), 0.0);
-    std::vector<char> fits(spec.seeds.size(), 1);
+    std::vector<std::vector<CalibrationProbe>> probes(spec.seeds.size());
+    std::vector<std::size_t> n_max(spec.seeds.size(), 0);
+    std::vector<char> bracketed(spec.seeds.size(), 1);
 #pragma omp parallel for schedule(dynamic, 1) if (ns > 1)
     for (std::ptrdiff_t k = 0; k < ns; ++k) {
-      try {
-        pressure[k] = prepare_packing(box, n, frictionless, p, spec.seeds[k], options).pressure;
-      } catch (const std::invalid_argument&) {
-        fits[k] = 0;  // the grains do not fit: far above jamming
+      auto jammed = [&](std::size_t n) {
+        probes[k].push_back(prober.probe(n, spec.seeds[k]));
+        return probes[k].back().jammed;
+      };
+      double phi_low = spec.phi_low;
+      std::size_t lo = grains_for_phi(box, phi_low, 0, sizes), hi = hi0;
+      while (jammed(lo) && phi_low - kBracketStep >= kLowestPhi) {
+        phi_low -= kBracketStep;
+        lo = grains_for_phi(box, phi_low, 0, sizes);
       }
+      if (probes[k].back().jammed || !jammed(hi)) {
+        bracketed[k] = 0;
+        continue;
+      }
+      while (hi - lo > 1) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        (jammed(mid) ? hi : lo) = mid;
+      }
+      n_max[k] = lo;
     }
-    CalibrationProbe probe{n, false, 0.0};
-    for (std::size_t k = 0; k < spec.seeds.size() && !probe.jammed; ++k) {
-      probe.max_pressure = std::max(probe.max_pressure, pressure[k]);
-      probe.jammed = !fits[k] || pressure[k] > spec.pressure_threshold;
+    for (std::size_t k = 0; k < spec.seeds.size(); ++k) {
+      if (!bracketed[k]) throw not_bracketed(grains_for_phi(box, kLowestPhi, 0, sizes), hi0);
+      c.probes.insert(c.probes.end(), probes[k].begin(), probes[k].end());
     }
-    c.probes.push_back(probe);
-    return probe.jammed;
-  };
-  std::size_t lo = grains_for_phi(box, spec.phi_low), hi = grains_for_phi(box, spec.phi_high);
-  if (jammed(lo) || !jammed(hi)) {
-    std::ostringstream os;
-    os << "phi calibration: jamming of the frictionless protocol is not bracketed by nominal phi " << spec.phi_low
-       << " (N = " << lo << ") and " << spec.phi_high << " (N = " << hi << ")";
-    throw std::runtime_error(os.str());
+    c.seed_n_max = n_max;
+    std::vector<std::size_t> sorted = n_max;
+    std::sort(sorted.begin(), sorted.end());
+    c.n_max = sorted[(sorted.size() - 1) / 2];  // the lower middle one for an even count
   }
-  while (hi - lo > 1) {
-    const std::size_t mid = lo + (hi - lo) / 2;
-    (jammed(mid) ? hi : lo) = mid;
-  }
-  c.n_max = lo;
-  const double v0 = std::numbers::pi / 6.0;
-  c.phi_nominal_max = static_cast<double>(lo) * v0 / box.volume();
-  c.dV = box.volume() - static_cast<double>(lo) * v0 / spec.phi_rcp;
+  c.phi_nominal_max = phi_of_grains(box, c.n_max, 0, sizes);
+  c.dV = box.volume() - sizes.volume(c.n_max) / spec.phi_rcp;
   return c;
 }
 

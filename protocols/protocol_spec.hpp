@@ -45,8 +45,13 @@ struct CreepSpec {
   bool unload_test = true;
   double slip_tolerance = 0.01;   // D
   double unload_time = 1.0;       // tau
-  double order_threshold = 0.25;  // Q6 above which the run is flagged ordered
-  double order_check_interval = 5.0;  // tau
+  // The run is flagged ordered when, at any check, the global Q6 exceeds
+  // order_threshold or the solid-like fraction (bond_order.hpp) of any layer
+  // of 1 D across the gap exceeds solid_threshold (> 1: the layers are not
+  // looked at, as in catalogs written before the local measure existed).
+  double order_threshold = 0.25;
+  double solid_threshold = 0.5;
+  double order_check_interval = 1.0;  // tau
   int series_points = 2000;       // length of the decimated time series
   int profile_slabs = 16;
   StopRules stop;

@@ -59,8 +59,15 @@ struct RunOutcome {
   std::optional<Averages> flowing;  // over the steady flow before jamming
   double q6 = 0;           // bond order at the end
   double q6_max = 0;       // largest over the run
-  bool ordered = false;    // q6_max above the spec's threshold: layered/crystallised
-  GapProfile profile;      // at the end
+  double solid_fraction = 0;      // solid-like grains at the end (ten Wolde-Frenkel)
+  double solid_fraction_max = 0;  // largest over the run
+  double layer_solid_max = 0;     // largest solid-like fraction of any 1 D layer, over the run
+  std::vector<double> layer_solid;  // per layer at the end, bottom first
+  bool ordered = false;    // q6_max or layer_solid_max above the spec's thresholds: crystallised
+  std::optional<double> ordered_at;  // tau: the first check that found it ordered
+  // The velocity and packing profile across the gap: averaged over the steady
+  // window of a flow (over the flow before jamming), else at the end.
+  GapProfile profile;
   std::vector<Sample> series;  // decimated
   long long steps = 0;
   double sim_time = 0;     // tau simulated (all phases)

@@ -76,10 +76,15 @@ std::set<std::string> with_stop(std::set<std::string> k) {
   return k;
 }
 
-void read_creep(const SpecReader& r, const json& j, const std::string& p, CreepSpec& c) {
+// Fields added after catalogs existed: a stored spec (a catalog's, a task's)
+// that lacks one was written before it and means the old behaviour, which the
+// canonical JSON leaves out, so old identities stay the same.
+constexpr double kSolidThresholdOff = 2.0;  // no layer's solid fraction exceeds it
+
+void read_creep(const SpecReader& r, const json& j, const std::string& p, CreepSpec& c, SpecOrigin origin) {
   r.only_keys(j, p, with_stop({"ramp_time", "sample_interval", "transient_fraction", "flow_min_strain", "unload_test",
-                               "slip_tolerance", "unload_time", "order_threshold", "order_check_interval",
-                               "series_points", "profile_slabs"}));
+                               "slip_tolerance", "unload_time", "order_threshold", "solid_threshold",
+                               "order_check_interval", "series_points", "profile_slabs"}));
   c.ramp_time = r.number(j, p, "ramp_time", c.ramp_time, 0, kBig);
   c.sample_interval = r.number(j, p, "sample_interval", c.sample_interval, 0, kBig, true);
   c.transient_fraction = r.number(j, p, "transient_fraction", c.transient_fraction, 0, 0.9);
@@ -88,6 +93,8 @@ void read_creep(const SpecReader& r, const json& j, const std::string& p, CreepS
   c.slip_tolerance = r.number(j, p, "slip_tolerance", c.slip_tolerance, 0, kBig);
   c.unload_time = r.number(j, p, "unload_time", c.unload_time, 0, kBig, true);
   c.order_threshold = r.number(j, p, "order_threshold", c.order_threshold, 0, 1);
+  c.solid_threshold = r.number(j, p, "solid_threshold", origin == SpecOrigin::stored ? kSolidThresholdOff : c.solid_threshold,
+                               0, kSolidThresholdOff);
   c.order_check_interval = r.number(j, p, "order_check_interval", c.order_check_interval, 0, kBig, true);
   c.series_points = static_cast<int>(r.integer(j, p, "series_points", c.series_points, 16, 1000000));
   c.profile_slabs = static_cast<int>(r.integer(j, p, "profile_slabs", c.profile_slabs, 1, 10000));
@@ -100,7 +107,80 @@ json creep_json(const CreepSpec& c) {
             {"unload_test", c.unload_test}, {"slip_tolerance", c.slip_tolerance}, {"unload_time", c.unload_time},
             {"order_threshold", c.order_threshold}, {"order_check_interval", c.order_check_interval},
             {"series_points", c.series_points}, {"profile_slabs", c.profile_slabs}});
+  if (c.solid_threshold != kSolidThresholdOff) j["solid_threshold"] = c.solid_threshold;
   return j;
+}
+
+// Plates: {"kind": "random", "thickness", "source_phi"} or {"kind": "lattice",
+// "spacing", "jitter_xy", "jitter_z"}; the flat plate_* keys of the first
+// catalogs are the lattice's older spelling (and its canonical one, so that
+// lattice specs keep their identities). No plates given: random.
+void read_plates(const SpecReader& r, const json& prep, const std::string& pp, PlateSpec& s) {
+  const bool flat = prep.contains("plate_spacing") || prep.contains("plate_jitter_xy") || prep.contains("plate_jitter_z");
+  const json* pl = r.find(prep, "plates");
+  if (flat && pl)
+    r.fail(pp + ".plates", "give the plates either here or as the older plate_spacing / plate_jitter_* keys, not both");
+  if (flat) {
+    s.kind = PlateSpec::Kind::lattice;
+    s.spacing = r.number(prep, pp, "plate_spacing", s.spacing, 0.5, 1.414, false);
+    s.jitter_xy = r.number(prep, pp, "plate_jitter_xy", s.jitter_xy, 0, 0.5);
+    s.jitter_z = r.number(prep, pp, "plate_jitter_z", s.jitter_z, 0, 0.5);
+    return;
+  }
+  s.kind = PlateSpec::Kind::random;
+  if (!pl) return;
+  const std::string p = pp + ".plates";
+  if (!pl->is_object()) r.fail(p, "expected an object such as {\"kind\": \"random\"}");
+  s.kind = plate_kind_from_string(r.choice(*pl, p, "kind", "random", {"random", "lattice"}));
+  if (s.kind == PlateSpec::Kind::random) {
+    r.only_keys(*pl, p, {"kind", "thickness", "source_phi"});
+    s.thickness = r.number(*pl, p, "thickness", s.thickness, 0.25, 3.0);
+    s.source_phi = r.number(*pl, p, "source_phi", s.source_phi, 0.5, 0.66);
+  } else {
+    r.only_keys(*pl, p, {"kind", "spacing", "jitter_xy", "jitter_z"});
+    s.spacing = r.number(*pl, p, "spacing", s.spacing, 0.5, 1.414, false);
+    s.jitter_xy = r.number(*pl, p, "jitter_xy", s.jitter_xy, 0, 0.5);
+    s.jitter_z = r.number(*pl, p, "jitter_z", s.jitter_z, 0, 0.5);
+  }
+  try {
+    if (s.kind == PlateSpec::Kind::lattice && s.spacing + 2 * s.jitter_xy >= std::sqrt(2.0) * s.diameter)
+      throw std::invalid_argument("spacing + 2 jitter_xy must be below sqrt(2) D, or grains fall through");
+  } catch (const std::invalid_argument& e) {
+    r.fail(p, e.what());
+  }
+}
+void plates_json(const PlateSpec& s, json& prep) {
+  if (s.kind == PlateSpec::Kind::lattice) {
+    prep.update({{"plate_spacing", s.spacing}, {"plate_jitter_xy", s.jitter_xy}, {"plate_jitter_z", s.jitter_z}});
+  } else {
+    prep["plates"] = {{"kind", "random"}, {"thickness", s.thickness}, {"source_phi", s.source_phi}};
+  }
+}
+
+// Sizes: {"kind": "mono"} (the default, left out of the canonical JSON),
+// {"kind": "uniform", "width"} or {"kind": "bidisperse", "ratio", "fraction"}.
+void read_sizes(const SpecReader& r, const json& prep, const std::string& pp, GrainSizes& g) {
+  const json* sz = r.find(prep, "sizes");
+  if (!sz) return;
+  const std::string p = pp + ".sizes";
+  if (!sz->is_object()) r.fail(p, "expected an object such as {\"kind\": \"uniform\", \"width\": 0.1}");
+  g.kind = grain_sizes_kind_from_string(r.choice(*sz, p, "kind", "mono", {"mono", "uniform", "bidisperse"}));
+  if (g.kind == GrainSizes::Kind::mono) {
+    r.only_keys(*sz, p, {"kind"});
+  } else if (g.kind == GrainSizes::Kind::uniform) {
+    r.only_keys(*sz, p, {"kind", "width"});
+    if (!sz->contains("width")) r.fail(p, "kind \"uniform\" needs \"width\" (diameters in [1 - width, 1 + width] D)");
+    g.width = r.number(*sz, p, "width", g.width, 0, 0.5, true);
+    if (g.width >= 0.5) r.fail(p + ".width", "must be below 0.5");
+  } else {
+    r.only_keys(*sz, p, {"kind", "ratio", "fraction"});
+    g.ratio = r.number(*sz, p, "ratio", g.ratio, 1.0, 3.0);
+    g.fraction = r.number(*sz, p, "fraction", g.fraction, 0, 1);
+  }
+}
+json sizes_json(const GrainSizes& g) {
+  if (g.kind == GrainSizes::Kind::uniform) return {{"kind", "uniform"}, {"width", g.width}};
+  return {{"kind", "bidisperse"}, {"ratio", g.ratio}, {"fraction", g.fraction}};
 }
 
 }  // namespace
@@ -117,6 +197,10 @@ std::vector<CampaignSpec::Point> CampaignSpec::points() const {
   return out;
 }
 
+const char* to_string(CalibrationSpec::Criterion c) {
+  return c == CalibrationSpec::Criterion::median ? "median" : "all_seeds";
+}
+
 CampaignSpec read_campaign(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw SpecError(path + ": cannot open the campaign spec");
@@ -129,7 +213,7 @@ CampaignSpec read_campaign(const std::string& path) {
   return parse_campaign(j, path);
 }
 
-CampaignSpec parse_campaign(const json& j, const std::string& file) {
+CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin origin) {
   const SpecReader r(file);
   CampaignSpec c;
   c.file = file;
@@ -159,7 +243,8 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
   if (const json* p = r.find(j, "preparation")) {
     const std::string pp = "$.preparation";
     r.only_keys(*p, pp, {"variant", "initial_diameter", "inflation_time", "damping", "kinetic_threshold",
-                         "max_relax_time", "max_final_overlap", "plate_spacing", "plate_jitter_xy", "plate_jitter_z"});
+                         "max_relax_time", "max_final_overlap", "plates", "sizes", "plate_spacing", "plate_jitter_xy",
+                         "plate_jitter_z"});
     auto& s = c.preparation;
     s.variant = preparation_variant_from_string(r.choice(*p, pp, "variant", "no-friction", {"no-friction", "friction"}));
     s.initial_diameter = r.number(*p, pp, "initial_diameter", s.initial_diameter, 0, 1, true);
@@ -168,13 +253,14 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
     s.kinetic_threshold = r.number(*p, pp, "kinetic_threshold", s.kinetic_threshold, 0, kBig, true);
     s.max_relax_time = r.number(*p, pp, "max_relax_time", s.max_relax_time, 0, kBig, true);
     s.max_final_overlap = r.number(*p, pp, "max_final_overlap", s.max_final_overlap, 0, 0.5, true);
-    s.plates.spacing = r.number(*p, pp, "plate_spacing", s.plates.spacing, 0.5, 1.414, false);
-    s.plates.jitter_xy = r.number(*p, pp, "plate_jitter_xy", s.plates.jitter_xy, 0, 0.5);
-    s.plates.jitter_z = r.number(*p, pp, "plate_jitter_z", s.plates.jitter_z, 0, 0.5);
+    read_plates(r, *p, pp, s.plates);
+    read_sizes(r, *p, pp, s.sizes);
+  } else {
+    c.preparation.plates.kind = PlateSpec::Kind::random;
   }
   if (const json* p = r.find(j, "phi_calibration")) {
     const std::string pp = "$.phi_calibration";
-    r.only_keys(*p, pp, {"mode", "dV", "seeds", "phi_rcp", "pressure_threshold"});
+    r.only_keys(*p, pp, {"mode", "dV", "seeds", "phi_rcp", "pressure_threshold", "criterion"});
     const std::string mode = r.choice(*p, pp, "mode", "calibrate", {"calibrate", "fixed", "nominal"});
     c.phi_mode = mode == "calibrate" ? CampaignSpec::PhiMode::calibrate
                  : mode == "fixed"   ? CampaignSpec::PhiMode::fixed
@@ -193,6 +279,14 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
     }
     c.calibration.phi_rcp = r.number(*p, pp, "phi_rcp", c.calibration.phi_rcp, 0.5, 0.74);
     c.calibration.pressure_threshold = r.number(*p, pp, "pressure_threshold", c.calibration.pressure_threshold, 0, 1, true);
+    // A stored spec without it predates the choice: every seed had to be unjammed.
+    const std::string fallback = origin == SpecOrigin::stored ? "all_seeds" : "median";
+    c.calibration.criterion = r.choice(*p, pp, "criterion", fallback, {"median", "all_seeds"}) == "median"
+                                  ? CalibrationSpec::Criterion::median
+                                  : CalibrationSpec::Criterion::all_seeds;
+  } else {
+    c.calibration.criterion = origin == SpecOrigin::stored ? CalibrationSpec::Criterion::all_seeds
+                                                           : CalibrationSpec::Criterion::median;
   }
   if (!j.contains("protocols")) r.fail("$", "missing key \"protocols\" (one or more of creep, cycle, modulus)");
   {
@@ -201,7 +295,7 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
     if (p.empty()) r.fail("$.protocols", "no protocol: give one or more of creep, cycle, modulus");
     if (const json* cr = r.find(p, "creep")) {
       c.creep = true;
-      read_creep(r, *cr, "$.protocols.creep", c.creep_spec);
+      read_creep(r, *cr, "$.protocols.creep", c.creep_spec, origin);
     }
     if (const json* cy = r.find(p, "cycle")) {
       c.cycle = true;
@@ -224,7 +318,7 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
       s.settle_time = r.number(*mo, pp, "settle_time", s.settle_time, 0, kBig, true);
       s.average_time = r.number(*mo, pp, "average_time", s.average_time, 0, kBig, true);
       s.creep = c.creep_spec;
-      if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep);
+      if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep, origin);
     }
   }
   if (!j.contains("axes")) r.fail("$", "missing key \"axes\" (phi, sigma, mu, seeds)");
@@ -286,8 +380,9 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
   canon["preparation"] = {{"variant", to_string(p.variant)}, {"initial_diameter", p.initial_diameter},
                           {"inflation_time", p.inflation_time}, {"damping", p.damping},
                           {"kinetic_threshold", p.kinetic_threshold}, {"max_relax_time", p.max_relax_time},
-                          {"max_final_overlap", p.max_final_overlap}, {"plate_spacing", p.plates.spacing},
-                          {"plate_jitter_xy", p.plates.jitter_xy}, {"plate_jitter_z", p.plates.jitter_z}};
+                          {"max_final_overlap", p.max_final_overlap}};
+  plates_json(p.plates, canon["preparation"]);
+  if (!p.sizes.monodisperse()) canon["preparation"]["sizes"] = sizes_json(p.sizes);
   json calib{{"mode", c.phi_mode == CampaignSpec::PhiMode::calibrate ? "calibrate"
                       : c.phi_mode == CampaignSpec::PhiMode::fixed   ? "fixed"
                                                                       : "nominal"}};
@@ -296,6 +391,8 @@ CampaignSpec parse_campaign(const json& j, const std::string& file) {
     calib["seeds"] = c.calibration.seeds;
     calib["phi_rcp"] = c.calibration.phi_rcp;
     calib["pressure_threshold"] = c.calibration.pressure_threshold;
+    if (c.calibration.criterion != CalibrationSpec::Criterion::all_seeds)
+      calib["criterion"] = to_string(c.calibration.criterion);
   }
   canon["phi_calibration"] = calib;
   json protocols = json::object();

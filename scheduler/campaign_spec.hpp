@@ -39,8 +39,15 @@ struct CampaignSpec {
   std::vector<Point> points() const;
 };
 
+// Where a spec comes from decides what a missing field means: in a user's
+// file, today's default; in a stored spec (a catalog's, a task's parameters),
+// the behaviour of the jamfarm that wrote it, for the fields added since
+// (docs/campaign-spec.md, "Fields added later").
+enum class SpecOrigin { file, stored };
+
 // Throws SpecError (file: JSON path: what was expected).
 CampaignSpec read_campaign(const std::string& path);
-CampaignSpec parse_campaign(const nlohmann::json& j, const std::string& file);
+CampaignSpec parse_campaign(const nlohmann::json& j, const std::string& file, SpecOrigin origin = SpecOrigin::file);
+const char* to_string(CalibrationSpec::Criterion c);
 
 }  // namespace jamfarm

@@ -26,16 +26,38 @@ double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptio
   const json params = calibration_params(spec);
   const std::string hash = content_hash(params.dump());
   if (auto stored = catalog.calibration(hash)) return (*stored)["dV"].get<double>();
-  if (o.progress) std::cerr << "jamfarm: calibrating phi (SI Eq. S1) for this geometry...\n";
-  const Calibration c = calibrate_phi(spec.geometry, spec.model, spec.preparation, spec.calibration, spec.engine);
-  json probes = json::array();
-  for (const auto& p : c.probes) probes.push_back({{"n", p.n}, {"jammed", p.jammed}, {"max_pressure", p.max_pressure}});
-  catalog.store_calibration(hash, params.dump(),
-                            {{"n_max", c.n_max}, {"dV", c.dV}, {"phi_nominal_max", c.phi_nominal_max},
-                             {"phi_rcp", c.phi_rcp}, {"probes", probes}});
   if (o.progress)
+    std::cerr << "jamfarm: calibrating phi (SI Eq. S1) for this geometry: a bisection in N of about 10 preparations"
+              << (spec.calibration.criterion == CalibrationSpec::Criterion::median ? " per seed" : "") << ", "
+              << spec.calibration.seeds.size() << " seeds...\n";
+  const auto listen = [&](const CalibrationProbe& p) {
+    if (!o.progress) return;
+    std::cerr << "jamfarm: calibration: N = " << p.n;
+    if (spec.calibration.criterion == CalibrationSpec::Criterion::median) std::cerr << " (seed " << p.seed << ")";
+    std::cerr << (p.jammed ? " jammed" : " unjammed") << ", pressure " << p.max_pressure << " kn/D" << std::endl;
+  };
+  const Calibration c =
+      calibrate_phi(spec.geometry, spec.model, spec.preparation, spec.calibration, spec.engine, listen);
+  json probes = json::array();
+  for (const auto& p : c.probes) {
+    json probe{{"n", p.n}, {"jammed", p.jammed}, {"max_pressure", p.max_pressure}};
+    if (!c.seed_n_max.empty()) probe["seed"] = p.seed;
+    probes.push_back(probe);
+  }
+  json result{{"n_max", c.n_max}, {"dV", c.dV}, {"phi_nominal_max", c.phi_nominal_max}, {"phi_rcp", c.phi_rcp},
+              {"criterion", to_string(spec.calibration.criterion)}, {"probes", probes}};
+  if (!c.seed_n_max.empty()) result["seed_n_max"] = c.seed_n_max;
+  catalog.store_calibration(hash, params.dump(), result);
+  if (o.progress) {
     std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), dV = " << c.dV
-              << " D^3\n";
+              << " D^3";
+    if (!c.seed_n_max.empty()) {
+      std::cerr << " (median of the seeds' N_max:";
+      for (std::size_t n : c.seed_n_max) std::cerr << " " << n;
+      std::cerr << ")";
+    }
+    std::cerr << "\n";
+  }
   return c.dV;
 }
 

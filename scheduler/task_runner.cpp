@@ -42,7 +42,7 @@ PackingResult prepare_packing(const json& p, const EngineOptions& options) {
   write_scene_json(pk.scene, os);
   return {os.str(),
           {{"grains", pk.scene.grains.size()},
-           {"phi", phi_of_grains(pk.scene.box, pk.scene.grains.size(), p["dV"].get<double>())},
+           {"phi", pk.scene.grain_volume() / (pk.scene.box.volume() - p["dV"].get<double>())},
            {"phi_nominal", pk.scene.nominal_phi()},
            {"pressure", pk.pressure},
            {"Z", pk.contact_number},
@@ -51,7 +51,7 @@ PackingResult prepare_packing(const json& p, const EngineOptions& options) {
 
 TaskResult run_task(const TaskInput& input, const CheckpointSink& save_checkpoint, const std::atomic<bool>* stop) {
   const TaskRecord& task = input.task;
-  const CampaignSpec s = parse_campaign(json::parse(task.params), "task " + std::to_string(task.id));
+  const CampaignSpec s = parse_campaign(json::parse(task.params), "task " + std::to_string(task.id), SpecOrigin::stored);
   std::istringstream in(input.packing);
   Scene scene = read_scene_json(in, "packing " + task.packing_hash);
   scene.model.mu = task.mu;

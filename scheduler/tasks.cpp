@@ -83,7 +83,7 @@ TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
         r.sigma = pt.sigma;
         r.mu = pt.mu;
         r.seed = seed;
-        const CampaignSpec one = parse_campaign(t, "task");
+        const CampaignSpec one = parse_campaign(t, "task", SpecOrigin::stored);
         // Near the expected transitions runs go to T_max: those first.
         const double near = std::exp(-std::pow((pt.phi - 0.625) / 0.03, 2));
         r.priority = task_cost(one) * (0.5 + near);
@@ -102,10 +102,11 @@ PreparedPacking prepare_from_params(const json& p, const EngineOptions& options)
             {"protocols", {{"cycle", json::object()}}},
             {"axes", {{"phi", {p["phi"]}}, {"sigma", {0.0}}, {"mu", {p.value("mu", 0.0)}}, {"seeds", {p["seed"]}}}},
             {"engine", p["engine"]}};
-  const CampaignSpec s = parse_campaign(spec, "packing");
+  const CampaignSpec s = parse_campaign(spec, "packing", SpecOrigin::stored);
   ModelParams model = s.model;
   model.mu = p.value("mu", 0.0);
-  const std::size_t n = grains_for_phi(s.geometry, p["phi"].get<double>(), p["dV"].get<double>());
+  const std::size_t n =
+      grains_for_phi(s.geometry, p["phi"].get<double>(), p["dV"].get<double>(), s.preparation.sizes);
   const std::uint64_t seed = mix_seed(p["seed"].get<std::uint64_t>(), content_hash64(p.dump()));
   return prepare_packing(s.geometry, n, model, s.preparation, seed, options);
 }

@@ -16,6 +16,7 @@ jamfarm_test(test_scene_io jamfarm_engine)
 jamfarm_test(test_blowup jamfarm_engine)
 jamfarm_test(test_stability jamfarm_engine)
 jamfarm_test(test_preparation jamfarm_engine)
+jamfarm_test(test_plates jamfarm_engine)
 jamfarm_test(test_protocols jamfarm_protocols)
 jamfarm_test(test_protocol_tools jamfarm_protocols OpenMP::OpenMP_CXX)
 

@@ -23,6 +23,7 @@ using nlohmann::json;
 inline json tiny_spec() {
   return json::parse(R"({
     "name": "tiny", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+    "preparation": {"plates": {"kind": "lattice"}},
     "phi_calibration": {"mode": "fixed", "dV": -3.0},
     "protocols": {"creep": {"T_max": 3, "min_flow_time": 1}, "cycle": {"rate": 2e-3, "relax_max": 2}},
     "axes": {"phi": [0.58, 0.64], "sigma": [2e-3], "mu": [0.1], "seeds": 2}

@@ -201,6 +201,7 @@ TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
     Catalog c(db, Catalog::Access::read_write);
     const auto spec = parse_campaign(nlohmann::json::parse(R"({
       "name": "tiny-export", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+      "preparation": {"plates": {"kind": "lattice"}},
       "phi_calibration": {"mode": "fixed", "dV": -3.0},
       "protocols": {"creep": {"T_max": 3, "min_flow_time": 1}, "cycle": {"rate": 2e-3, "relax_max": 2}},
       "axes": {"phi": [0.56, 0.6, 0.64, 0.68], "sigma": [2e-3], "mu": [0.1], "seeds": 2}})"), "spec");

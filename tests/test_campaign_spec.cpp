@@ -143,5 +143,71 @@ TEST(CampaignSpec, TaskIdentityIsTheHashOfItsParameters) {
   EXPECT_EQ(hb.size(), ha.size() + 4u * 2);
 }
 
+TEST(CampaignSpec, PlatesAreRandomUnlessALatticeIsAskedFor) {
+  const CampaignSpec plain = parse_campaign(valid(), "x");
+  EXPECT_EQ(plain.preparation.plates.kind, PlateSpec::Kind::random);
+  EXPECT_EQ(plain.canonical["preparation"]["plates"]["kind"], "random");
+  json j = valid();
+  j["preparation"]["plates"] = {{"kind", "lattice"}, {"spacing", 1.2}};
+  const CampaignSpec lattice = parse_campaign(j, "x");
+  EXPECT_EQ(lattice.preparation.plates.kind, PlateSpec::Kind::lattice);
+  EXPECT_EQ(lattice.preparation.plates.spacing, 1.2);
+  // The lattice's canonical spelling is the first catalogs' flat keys.
+  EXPECT_FALSE(lattice.canonical["preparation"].contains("plates"));
+  EXPECT_EQ(lattice.canonical["preparation"]["plate_spacing"], 1.2);
+  json flat = valid();
+  flat["preparation"] = {{"plate_spacing", 1.2}};
+  EXPECT_EQ(parse_campaign(flat, "x").canonical, lattice.canonical);
+  json both = flat;
+  both["preparation"]["plates"] = {{"kind", "random"}};
+  expect_error(both, "$.preparation.plates: give the plates either here or");
+  json bad = valid();
+  bad["preparation"]["plates"] = {{"kind", "bumpy"}};
+  expect_error(bad, "$.preparation.plates.kind");
+  bad["preparation"]["plates"] = {{"kind", "random"}, {"thickness", 9}};
+  expect_error(bad, "$.preparation.plates.thickness");
+  bad["preparation"]["plates"] = {{"kind", "random"}, {"spacing", 1.2}};
+  expect_error(bad, "spacing");
+}
+
+TEST(CampaignSpec, SizeDispersityIsValidatedAndMonodisperseByDefault) {
+  EXPECT_TRUE(parse_campaign(valid(), "x").preparation.sizes.monodisperse());
+  EXPECT_FALSE(parse_campaign(valid(), "x").canonical["preparation"].contains("sizes"));
+  json j = valid();
+  j["preparation"]["sizes"] = {{"kind", "uniform"}, {"width", 0.1}};
+  const CampaignSpec u = parse_campaign(j, "x");
+  EXPECT_EQ(u.preparation.sizes.kind, GrainSizes::Kind::uniform);
+  EXPECT_EQ(u.canonical["preparation"]["sizes"]["width"], 0.1);
+  j["preparation"]["sizes"] = {{"kind", "uniform"}};
+  expect_error(j, "$.preparation.sizes: kind \"uniform\" needs \"width\"");
+  j["preparation"]["sizes"] = {{"kind", "uniform"}, {"width", 0.7}};
+  expect_error(j, "$.preparation.sizes.width");
+  j["preparation"]["sizes"] = {{"kind", "bidisperse"}, {"ratio", 5}};
+  expect_error(j, "$.preparation.sizes.ratio");
+  j["preparation"]["sizes"] = {{"kind", "bidisperse"}, {"width", 0.1}};
+  expect_error(j, "width");
+}
+
+TEST(CampaignSpec, AStoredSpecMeansWhatTheJamfarmThatWroteItMeant) {
+  json j = valid();
+  j["phi_calibration"] = {{"mode", "calibrate"}};
+  j["preparation"]["plates"] = {{"kind", "lattice"}};
+  const CampaignSpec now = parse_campaign(j, "x");
+  EXPECT_EQ(now.calibration.criterion, CalibrationSpec::Criterion::median);
+  EXPECT_EQ(now.creep_spec.solid_threshold, 0.5);
+  // A canonical spec of the first catalogs: no criterion, no solid_threshold.
+  json old = now.canonical;
+  old["phi_calibration"].erase("criterion");
+  old["protocols"]["creep"].erase("solid_threshold");
+  const CampaignSpec stored = parse_campaign(old, "catalog", SpecOrigin::stored);
+  EXPECT_EQ(stored.calibration.criterion, CalibrationSpec::Criterion::all_seeds);
+  EXPECT_GT(stored.creep_spec.solid_threshold, 1.0);  // layers not looked at
+  EXPECT_EQ(stored.preparation.plates.kind, PlateSpec::Kind::lattice);
+  EXPECT_EQ(stored.canonical, old);  // so its tasks keep their identities
+  EXPECT_EQ(plan_tasks(stored, 0.0).tasks.front().hash, plan_tasks(parse_campaign(old, "catalog", SpecOrigin::stored), 0.0).tasks.front().hash);
+  // And today's canonical spec reads back as itself.
+  EXPECT_EQ(parse_campaign(now.canonical, "catalog", SpecOrigin::stored).canonical, now.canonical);
+}
+
 }  // namespace
 }  // namespace jamfarm

@@ -44,7 +44,7 @@ TEST(RunOneArguments, AreValidatedWithClearMessages) {
 }
 
 TEST(RunOne, SmallCreepRunPrintsItsOutcomeAsJson) {
-  const Result r = run("run-one --phi 0.55 --sigma 2e-3 --mu 0.1 --lx 5 --ly 5 --lz 3 --nominal --T 1 --json");
+  const Result r = run("run-one --phi 0.55 --sigma 2e-3 --mu 0.1 --lx 5 --ly 5 --lz 3 --plates lattice --nominal --T 1 --json");
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* key : {"\"regime\"", "\"v_s\"", "\"v_s_err\"", "\"eta\"", "\"t_jam\"", "\"censored\"",
                           "\"displacement\"", "\"slip\"", "\"G\"", "\"Z\"", "\"P\"", "\"steps\"", "\"sim_time\"",

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "test_scenes.hpp"
 #include "catalog/catalog.hpp"
 #include "engine/preparation.hpp"
 #include "protocols/creep.hpp"
@@ -151,7 +152,7 @@ TEST(Catalog, FullDiskFailsTheWriteAndLosesNothingStored) {
 
 TEST(Checkpoint, ResumedCreepRunEqualsTheUninterruptedOneBitForBit) {
   const Box box{5, 5, 3, false};
-  Scene s = prepare_packing(box, grains_for_phi(box, 0.62), paper_model(0.1), {}, 5).scene;
+  Scene s = prepare_packing(box, grains_for_phi(box, 0.62), paper_model(0.1), testing::lattice_plates(), 5).scene;
   CreepSpec spec;
   spec.sigma = 2e-3;
   spec.stop.t_max = 4;

@@ -14,7 +14,7 @@ namespace {
 const Scene& sheared_packing() {
   static const Scene s = [] {
     Box box{6, 6, 4, false};
-    PreparationSpec spec;
+    PreparationSpec spec = testing::lattice_plates();
     spec.kinetic_threshold = 1e-4;  // need not be fully at rest: it is sheared next
     Scene sc = prepare_packing(box, grains_for_phi(box, 0.60), paper_model(0.3), spec, 3).scene;
     Engine e(sc);

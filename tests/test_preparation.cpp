@@ -1,6 +1,7 @@
 // The preparation protocol.
 #include <gtest/gtest.h>
 
+#include "test_scenes.hpp"
 #include "engine/engine.hpp"
 #include "engine/preparation.hpp"
 
@@ -11,7 +12,7 @@ TEST(Preparation, ReachesThePhiAtRest) {
   const Box box{6, 6, 4, false};
   const double phi = 0.58;
   const std::size_t n = grains_for_phi(box, phi);
-  const PreparedPacking p = prepare_packing(box, n, paper_model(0.1), {}, 42);
+  const PreparedPacking p = prepare_packing(box, n, paper_model(0.1), testing::lattice_plates(), 42);
   EXPECT_EQ(p.scene.grains.size(), n);
   EXPECT_NEAR(p.scene.nominal_phi(), phi, 0.5 / (box.volume() / (3.14159 / 6)));  // N is an integer
   double k = 0;
@@ -25,7 +26,7 @@ TEST(Preparation, ReachesThePhiAtRest) {
 
 TEST(Preparation, SameSeedSamePacking) {
   const Box box{6, 6, 4, false};
-  PreparationSpec quick;
+  PreparationSpec quick = testing::lattice_plates();
   quick.inflation_time = 0.5;
   quick.kinetic_threshold = 10;  // determinism, not rest, is tested here
   const auto a = prepare_packing(box, 100, paper_model(0.1), quick, 9);
@@ -41,11 +42,11 @@ TEST(Preparation, FrictionDuringInflationJamsLooserPackings) {
   // loose. This is why phi_J3 depends on the protocol.
   const Box box{6, 6, 4, false};
   const std::size_t n = grains_for_phi(box, 0.60);
-  PreparationSpec frictional;
+  PreparationSpec frictional = testing::lattice_plates();
   frictional.variant = PreparationSpec::Variant::friction;
   frictional.max_final_overlap = 0.1;
   const auto with = prepare_packing(box, n, paper_model(0.5), frictional, 4);
-  const auto without = prepare_packing(box, n, paper_model(0.5), {}, 4);
+  const auto without = prepare_packing(box, n, paper_model(0.5), testing::lattice_plates(), 4);
   EXPECT_EQ(with.scene.model.mu, 0.5);
   EXPECT_GT(with.pressure, 0.0);
   EXPECT_GT(with.contact_number, 1.0);
@@ -57,7 +58,7 @@ TEST(Preparation, FrictionDuringInflationJamsLooserPackings) {
 TEST(Preparation, UnreachablePhiIsAClearError) {
   const Box box{6, 6, 4, false};
   try {
-    prepare_packing(box, grains_for_phi(box, 0.80), paper_model(0.1), {}, 1);
+    prepare_packing(box, grains_for_phi(box, 0.80), paper_model(0.1), testing::lattice_plates(), 1);
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("above the densest packing"), std::string::npos) << e.what();

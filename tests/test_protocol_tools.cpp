@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "test_scenes.hpp"
 #include "engine/preparation.hpp"
 #include "engine/random.hpp"
 #include "protocols/block_average.hpp"
@@ -78,15 +80,54 @@ TEST(BondOrder, CrystalAndDisorder) {
   EXPECT_NEAR(o.q6, 0.5745, 1e-3);
   // A prepared (disordered) packing is far from it.
   const Box box{6, 6, 4, false};
-  const Scene p = prepare_packing(box, grains_for_phi(box, 0.6), paper_model(0.1), {}, 2).scene;
+  const Scene p = prepare_packing(box, grains_for_phi(box, 0.6), paper_model(0.1), testing::lattice_plates(), 2).scene;
   EXPECT_LT(bond_order_q6(p).q6, 0.2);
+}
+
+// FCC of nearest-neighbour distance 1 filling z in [z0, z0 + layers * sqrt2).
+void add_fcc(Scene& s, int cells_xy, int cells_z, double z0) {
+  const double a = std::sqrt(2.0);
+  for (int i = 0; i < cells_xy; ++i)
+    for (int j = 0; j < cells_xy; ++j)
+      for (int k = 0; k < cells_z; ++k)
+        for (const Vec3& b : {Vec3(0, 0, 0), Vec3(0.5, 0.5, 0), Vec3(0.5, 0, 0.5), Vec3(0, 0.5, 0.5)})
+          s.grains.add((Vec3(i, j, k) + b) * a + Vec3(0, 0, z0));
+}
+
+TEST(LocalOrder, CrystalIsSolidLikeAndAPreparedPackingIsNot) {
+  Scene fcc;
+  const double a = std::sqrt(2.0);
+  fcc.box = Box{4 * a, 4 * a, 4 * a, true};
+  add_fcc(fcc, 4, 4, 0);
+  const LocalOrder o = local_order(fcc, 4);
+  EXPECT_EQ(o.solid_fraction, 1.0);
+  EXPECT_EQ(o.max_layer_solid, 1.0);
+  const Box box{6, 6, 4, false};
+  const Scene p = prepare_packing(box, grains_for_phi(box, 0.6), paper_model(0.1), testing::lattice_plates(), 2).scene;
+  EXPECT_LT(local_order(p, 4).solid_fraction, 0.05);
+}
+
+TEST(LocalOrder, ACrystalGrownFromOneWallShowsInItsLayersNotInTheGlobalQ6) {
+  // A gap of 6 layers: two close-packed planes at the bottom, a random packing above.
+  const double a = std::sqrt(2.0);
+  const Box box{4 * a, 4 * a, 6, false};
+  Scene s = prepare_packing(box, grains_for_phi(box, 0.55), paper_model(0.1), testing::lattice_plates(), 4).scene;
+  Scene mixed;
+  mixed.box = box;
+  add_fcc(mixed, 4, 1, 0.5);  // two square planes, 0.5 and 1.2 D above the bottom face
+  for (std::size_t i = 0; i < s.grains.size(); ++i)
+    if (s.grains.x[i].z() > 2.6) mixed.grains.add(s.grains.x[i]);
+  const LocalOrder o = local_order(mixed, 6);
+  EXPECT_GT(o.max_layer_solid, 0.5);      // the bottom layers are crystalline
+  EXPECT_LT(bond_order_q6(mixed).q6, 0.25);  // which the global Q6 misses
 }
 
 TEST(PhiCalibration, FindsTheLargestUnjammedPackingAndSolvesForDv) {
   const Box box{5, 5, 3, false};
   CalibrationSpec spec;
   spec.seeds = {1};
-  const Calibration c = calibrate_phi(box, paper_model(0.1), {}, spec);
+  spec.criterion = CalibrationSpec::Criterion::all_seeds;
+  const Calibration c = calibrate_phi(box, paper_model(0.1), testing::lattice_plates(), spec);
   // phi(N_max) = phi_rcp by construction (SI Eq. S1).
   EXPECT_NEAR(phi_of_grains(box, c.n_max, c.dV), spec.phi_rcp, 1e-12);
   bool saw_max_unjammed = false, saw_next_jammed = false;
@@ -101,20 +142,50 @@ TEST(PhiCalibration, FindsTheLargestUnjammedPackingAndSolvesForDv) {
 
 TEST(PhiCalibration, SeedsInParallelGiveTheSerialResult) {
   const Box box{5, 5, 3, false};
+  for (auto criterion : {CalibrationSpec::Criterion::all_seeds, CalibrationSpec::Criterion::median}) {
+    CalibrationSpec spec;
+    spec.seeds = {1, 2, 3};
+    spec.criterion = criterion;
+    omp_set_num_threads(1);
+    const Calibration serial = calibrate_phi(box, paper_model(0.1), testing::lattice_plates(), spec);
+    omp_set_num_threads(3);
+    const Calibration parallel = calibrate_phi(box, paper_model(0.1), testing::lattice_plates(), spec);
+    EXPECT_EQ(serial.n_max, parallel.n_max);
+    EXPECT_EQ(serial.dV, parallel.dV);
+    EXPECT_EQ(serial.seed_n_max, parallel.seed_n_max);
+    ASSERT_EQ(serial.probes.size(), parallel.probes.size());
+    for (std::size_t k = 0; k < serial.probes.size(); ++k) {
+      EXPECT_EQ(serial.probes[k].n, parallel.probes[k].n);
+      EXPECT_EQ(serial.probes[k].seed, parallel.probes[k].seed);
+      EXPECT_EQ(serial.probes[k].jammed, parallel.probes[k].jammed);
+      EXPECT_EQ(serial.probes[k].max_pressure, parallel.probes[k].max_pressure);
+    }
+  }
+}
+
+TEST(PhiCalibration, TheMedianCriterionTakesTheMiddleSeedAndAllSeedsTheSmallest) {
+  const Box box{5, 5, 3, false};
   CalibrationSpec spec;
   spec.seeds = {1, 2, 3};
-  omp_set_num_threads(1);
-  const Calibration serial = calibrate_phi(box, paper_model(0.1), {}, spec);
-  omp_set_num_threads(3);
-  const Calibration parallel = calibrate_phi(box, paper_model(0.1), {}, spec);
-  EXPECT_EQ(serial.n_max, parallel.n_max);
-  EXPECT_EQ(serial.dV, parallel.dV);
-  ASSERT_EQ(serial.probes.size(), parallel.probes.size());
-  for (std::size_t k = 0; k < serial.probes.size(); ++k) {
-    EXPECT_EQ(serial.probes[k].n, parallel.probes[k].n);
-    EXPECT_EQ(serial.probes[k].jammed, parallel.probes[k].jammed);
-    EXPECT_EQ(serial.probes[k].max_pressure, parallel.probes[k].max_pressure);
+  const Calibration median = calibrate_phi(box, paper_model(0.1), testing::lattice_plates(), spec);
+  ASSERT_EQ(median.seed_n_max.size(), 3u);
+  std::vector<std::size_t> sorted = median.seed_n_max;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(median.n_max, sorted[1]);
+  // Each seed's N_max is its own largest unjammed N.
+  for (std::size_t k = 0; k < 3; ++k) {
+    bool unjammed = false, next_jammed = false;
+    for (const auto& p : median.probes) {
+      if (p.seed != spec.seeds[k]) continue;
+      if (p.n == median.seed_n_max[k] && !p.jammed) unjammed = true;
+      if (p.n == median.seed_n_max[k] + 1 && p.jammed) next_jammed = true;
+    }
+    EXPECT_TRUE(unjammed && next_jammed) << "seed " << spec.seeds[k];
   }
+  spec.criterion = CalibrationSpec::Criterion::all_seeds;
+  const Calibration all = calibrate_phi(box, paper_model(0.1), testing::lattice_plates(), spec);
+  EXPECT_EQ(all.n_max, sorted[0]);
+  EXPECT_GE(median.dV, all.dV);  // a larger N_max, a smaller volume open to the grains
 }
 
 }  // namespace

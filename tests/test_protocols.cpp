@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "test_scenes.hpp"
 #include "engine/preparation.hpp"
 #include "protocols/creep.hpp"
 #include "protocols/shear_modulus.hpp"
@@ -20,7 +21,7 @@ const Scene& packing(double phi, double mu) {
   auto key = std::make_pair(phi, mu);
   auto it = cache.find(key);
   if (it == cache.end())
-    it = cache.emplace(key, prepare_packing(kBox, grains_for_phi(kBox, phi), paper_model(mu), {}, 7).scene).first;
+    it = cache.emplace(key, prepare_packing(kBox, grains_for_phi(kBox, phi), paper_model(mu), testing::lattice_plates(), 7).scene).first;
   return it->second;
 }
 
@@ -95,7 +96,7 @@ TEST(Creep, RunCutAtTmaxIsCensored) {
 TEST(Creep, DecoupledPlateIsARunawayNotAFlow) {
   // A dilute gas barely touches the plate: under a step load the plate
   // accelerates until dt no longer resolves it.
-  const Scene gas = prepare_packing(kBox, grains_for_phi(kBox, 0.15), paper_model(0.1), {}, 3).scene;
+  const Scene gas = prepare_packing(kBox, grains_for_phi(kBox, 0.15), paper_model(0.1), testing::lattice_plates(), 3).scene;
   CreepSpec s = creep(2e-3, 20);
   s.ramp_time = 0;
   const RunOutcome o = run_creep(gas, s);

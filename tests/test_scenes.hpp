@@ -1,10 +1,19 @@
 #pragma once
 // Small scenes for the tests.
 #include "engine/plates.hpp"
+#include "engine/preparation.hpp"
 #include "engine/random.hpp"
 #include "engine/scene.hpp"
 
 namespace jamfarm::testing {
+
+// The preparation with the lattice plates the physics of the older tests was
+// calibrated for (nominal phi, dV of the lattice): what they assert holds there.
+inline PreparationSpec lattice_plates() {
+  PreparationSpec p;
+  p.plates.kind = PlateSpec::Kind::lattice;
+  return p;
+}
 
 // A plate-less box, periodic in x, y and z.
 inline Scene periodic_box(double l, const ModelParams& model) {

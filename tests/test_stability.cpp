@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "test_scenes.hpp"
 #include "engine/engine.hpp"
 #include "engine/preparation.hpp"
 
@@ -15,7 +16,7 @@ const Box kBox{6, 6, 4, false};
 constexpr double kDV = -4.56;  // the demo box's phi calibration
 
 Engine sheared(double phi, double dt) {
-  Scene s = prepare_packing(kBox, grains_for_phi(kBox, phi, kDV), paper_model(0.1), {}, 1).scene;
+  Scene s = prepare_packing(kBox, grains_for_phi(kBox, phi, kDV), paper_model(0.1), testing::lattice_plates(), 1).scene;
   s.model.dt = dt;
   return Engine(s);
 }
