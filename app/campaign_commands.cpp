@@ -48,6 +48,28 @@ int mpi_rank() { return 0; }
 // measured on the reference scene: bench/README.md).
 constexpr double kRate = 1.2e7;
 
+// What an adaptive spec asks for, and that the counts above are its first round.
+void print_adaptive_plan(const AdaptiveSpec& a) {
+  std::cout << "  adaptive: the above is round 0 (phi";
+  for (double x : initial_phi(a)) std::cout << " " << x;
+  std::cout << "); later rounds of at most " << a.round_tasks << " tasks, at most " << a.max_rounds
+            << " of them, proposed from the finished runs (docs/adaptive.md)\n";
+  for (const auto& t : a.targets) {
+    std::cout << "    sigma " << t.sigma << ", mu " << t.mu << ": locate";
+    for (Line l : kLines)
+      if (t.wants(l)) std::cout << " " << line_name(l) << " to +-" << t.precision_of(l);
+    std::cout << "\n";
+  }
+  std::cout << "    seeds " << a.seeds_min << " per new point, at most " << a.seeds_max << "; creep runs up to "
+            << a.t_max_limit << " tau\n    budget:";
+  if (a.budget.particle_steps > 0) std::cout << " " << a.budget.particle_steps << " particle-steps";
+  if (a.budget.core_hours > 0) std::cout << " " << a.budget.core_hours << " core-hours";
+  if (a.budget.tasks > 0) std::cout << " " << a.budget.tasks << " tasks";
+  if (a.budget.particle_steps <= 0 && a.budget.core_hours <= 0 && a.budget.tasks <= 0)
+    std::cout << " none (the rounds end when the lines are located, or stall, or at the round cap)";
+  std::cout << "\n";
+}
+
 void plan(const std::string& file) {
   const CampaignSpec spec = read_campaign(file);
   const TaskPlan p = plan_tasks(spec, spec.phi_mode == CampaignSpec::PhiMode::fixed ? spec.dV : 0.0);
@@ -71,11 +93,15 @@ void plan(const std::string& file) {
   std::cout << std::setprecision(3) << "  cost: at most " << cost + prep << " particle-steps, ~"
             << (cost + prep) / kRate / 3600 << " core-hours at " << kRate
             << " particle-steps/s (runs that jam or converge stop earlier)\n";
+  if (spec.adaptive) print_adaptive_plan(*spec.adaptive);
 }
 
 // Runs a validated campaign into its catalog (over MPI ranks when launched so),
 // reports, and says how to go on.
 void farm(const CampaignSpec& spec, const std::string& db, int threads, bool retry_failed, const Shard& shard) {
+  if (spec.adaptive && shard.count > 1)
+    throw std::invalid_argument("--shard: an adaptive campaign decides each round from all of its outcomes, so it "
+                                "cannot be split into shards: run it whole (over MPI ranks: mpirun ... jamfarm run)");
   install_signal_handlers();
   FarmOptions o;
   o.threads = threads;
@@ -103,6 +129,16 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
     std::cerr << "jamfarm: stopped on request; everything finished is stored. Resume with:\n  jamfarm resume --db "
               << db << "\n";
     throw Interrupted();
+  }
+  if (spec.adaptive) {
+    std::cerr << "jamfarm: adaptive: " << r.rounds << " rounds after the first; "
+              << (r.adaptive_stop.empty() ? std::string("not finished") : r.adaptive_stop) << "\n";
+    for (const auto& l : r.lines)
+      std::cerr << "jamfarm:   sigma " << l.sigma << " mu " << l.mu << " " << line_name(l.line) << ": "
+                << (l.ok ? std::to_string(l.phi_c) + " +- " + std::to_string(l.error) +
+                               (l.met() ? " (target met)" : " (target " + std::to_string(l.precision) + " not met)")
+                         : "not located (" + l.note + ")")
+                << "\n";
   }
   if (r.failed) std::cerr << "jamfarm: see the failures with: jamfarm status --db " << db << "\n";
 }
@@ -151,6 +187,44 @@ void merge(const std::string& into, const std::vector<std::string>& sources) {
                              "different code or settings");
 }
 
+// An adaptive campaign: the rounds, the estimates, what the next round adds.
+void print_adaptive_status(Catalog& catalog, int round) {
+  const auto spec_text = catalog.latest_spec();
+  if (!spec_text) return;
+  const CampaignSpec spec = parse_campaign(nlohmann::json::parse(*spec_text), "stored spec", SpecOrigin::stored);
+  if (!spec.adaptive) return;
+  std::map<int, std::pair<int, int>> by_round;  // round -> (tasks, finished)
+  for (const auto& t : catalog.round_tasks()) {
+    auto& [n, finished] = by_round[t.round];
+    ++n;
+    finished += t.status == "done" || t.status == "failed";
+  }
+  std::cout << "adaptive rounds:";
+  for (const auto& [r, c] : by_round) std::cout << " " << r << " (" << c.second << "/" << c.first << " finished)";
+  std::cout << "\n";
+  const bool complete = by_round.count(round) && by_round[round].second == by_round[round].first;
+  const RoundPlan next = next_round(spec, catalog);
+  std::cout << "  the lines from the finished runs:\n";
+  for (const auto& l : next.lines) {
+    std::cout << "    sigma " << l.sigma << " mu " << l.mu << " " << line_name(l.line) << ": ";
+    if (l.ok)
+      std::cout << std::setprecision(4) << l.phi_c << " +- " << l.error << (l.met() ? " (met" : " (target")
+                << " +-" << l.precision << ")\n";
+    else
+      std::cout << "not located (" << l.note << ")\n";
+  }
+  if (!complete) {
+    std::cout << "  round " << round << " is still running; its results decide round " << round + 1 << "\n";
+  } else if (next.stop != RoundPlan::Stop::none) {
+    std::cout << "  finished: " << to_string(next.stop) << ": " << next.stop_text << "\n";
+  } else {
+    std::map<std::string, int> reasons;
+    for (const auto& p : next.proposals) ++reasons[p.reason];
+    std::cout << "  round " << next.round << " would add " << next.proposals.size() << " runs (jamfarm resume):\n";
+    for (const auto& [why, n] : reasons) std::cout << "    " << n << " x " << why << "\n";
+  }
+}
+
 void status(const std::string& db) {
   Catalog catalog(db, Catalog::Access::read_only);
   const auto name = catalog.campaign_name();
@@ -170,6 +244,7 @@ void status(const std::string& db) {
   }
   std::cout << "  total: " << total["pending"] << " pending, " << total["running"] << " running, " << total["done"]
             << " done, " << total["failed"] << " failed\n";
+  if (auto round = catalog.last_round()) print_adaptive_status(catalog, *round);
   bool header = false;
   for (const auto& t : catalog.tasks())
     if (t.status == "failed") {

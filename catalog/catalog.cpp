@@ -73,13 +73,37 @@ Catalog::Catalog(const std::string& path, Access access)
                              ", this jamfarm reads up to " + std::to_string(kSchemaVersion) + ")");
   if (access == Access::read_write) {
     db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
-    ensure_settings();
+    ensure_later_tables();
   }
   db_.exec("PRAGMA foreign_keys=ON");
 }
 
-void Catalog::ensure_settings() {
+void Catalog::ensure_later_tables() {
   db_.exec("CREATE TABLE IF NOT EXISTS settings (key TEXT PRIMARY KEY, value TEXT NOT NULL)");
+  // Adaptive campaigns: each round, and the round and reason of every task it added.
+  db_.exec(R"SQL(
+CREATE TABLE IF NOT EXISTS rounds (
+  round INTEGER PRIMARY KEY,
+  summary TEXT NOT NULL,             -- the estimates the round was proposed from (JSON)
+  created TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS task_rounds (
+  task_id INTEGER PRIMARY KEY REFERENCES tasks(id),
+  round INTEGER NOT NULL,
+  reason TEXT NOT NULL
+);
+)SQL");
+  // The results view with the round and reason of each run (NULL for grid campaigns).
+  sql::Statement has(db_, "SELECT count(*) FROM pragma_table_info('results') WHERE name = 'round'");
+  has.step();
+  if (has.integer(0) == 0)
+    db_.exec(R"SQL(
+DROP VIEW IF EXISTS results;
+CREATE VIEW results AS
+  SELECT t.id AS task, t.protocol, t.phi, t.sigma, t.mu, t.seed, t.attempts, t.wall_seconds,
+         r.round, r.reason, o.*
+  FROM tasks t JOIN outcomes o ON o.task_id = t.id LEFT JOIN task_rounds r ON r.task_id = t.id;
+)SQL");
 }
 
 void Catalog::create_schema() {
@@ -137,13 +161,10 @@ CREATE TABLE series (
   task_id INTEGER PRIMARY KEY REFERENCES tasks(id),
   data TEXT NOT NULL                 -- {"columns": [...], "rows": [[...], ...]}, decimated
 );
-CREATE VIEW results AS
-  SELECT t.id AS task, t.protocol, t.phi, t.sigma, t.mu, t.seed, t.attempts, t.wall_seconds, o.*
-  FROM tasks t JOIN outcomes o ON o.task_id = t.id;
 )SQL");
   db_.exec("PRAGMA application_id = " + std::to_string(kApplicationId) + "; PRAGMA user_version = " +
            std::to_string(kSchemaVersion) + ";");
-  ensure_settings();
+  ensure_later_tables();
   t.commit();
 }
 
@@ -308,6 +329,81 @@ std::vector<StatusCount> Catalog::status_counts() {
   return out;
 }
 
+int Catalog::add_round(int round, const std::vector<TaskRecord>& tasks, const std::vector<std::string>& reasons,
+                       const nlohmann::json& summary) {
+  std::lock_guard lock(mutex_);
+  sql::Transaction t(db_);
+  sql::Statement r(db_, "INSERT INTO rounds(round, summary, created) VALUES (?, ?, ?)");
+  r.bind(1, round).bind(2, summary.dump()).bind(3, now_utc()).run();
+  sql::Statement ins(db_,
+                     "INSERT OR IGNORE INTO tasks(hash, params, protocol, packing_hash, phi, sigma, mu, seed, "
+                     "priority) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  sql::Statement tag(db_,
+                     "INSERT OR IGNORE INTO task_rounds(task_id, round, reason) "
+                     "SELECT id, ?, ? FROM tasks WHERE hash = ?");
+  int added = 0;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const TaskRecord& x = tasks[k];
+    ins.bind(1, x.hash).bind(2, x.params).bind(3, x.protocol).bind(4, x.packing_hash).bind(5, x.phi);
+    ins.bind(6, x.sigma).bind(7, x.mu).bind(8, x.seed).bind(9, x.priority);
+    ins.run();
+    added += db_.changes();
+    tag.bind(1, round).bind(2, reasons.at(k)).bind(3, x.hash).run();
+  }
+  t.commit();
+  return added;
+}
+
+std::optional<int> Catalog::last_round() {
+  std::lock_guard lock(mutex_);
+  if (!has_table("rounds")) return std::nullopt;
+  sql::Statement q(db_, "SELECT max(round) FROM rounds");
+  if (!q.step() || q.is_null(0)) return std::nullopt;
+  return static_cast<int>(q.integer(0));
+}
+
+std::vector<RoundTask> Catalog::round_tasks() {
+  std::lock_guard lock(mutex_);
+  std::vector<RoundTask> out;
+  if (!has_table("task_rounds")) return out;
+  sql::Statement q(db_,
+                   "SELECT r.task_id, r.round, r.reason, t.status FROM task_rounds r JOIN tasks t ON t.id = r.task_id "
+                   "ORDER BY r.round, r.task_id");
+  while (q.step()) out.push_back({q.integer(0), static_cast<int>(q.integer(1)), q.text(2), q.text(3)});
+  return out;
+}
+
+std::optional<nlohmann::json> Catalog::round_summary(int round) {
+  std::lock_guard lock(mutex_);
+  if (!has_table("rounds")) return std::nullopt;
+  sql::Statement q(db_, "SELECT summary FROM rounds WHERE round = ?");
+  q.bind(1, round);
+  if (!q.step()) return std::nullopt;
+  return nlohmann::json::parse(q.text(0));
+}
+
+Spent Catalog::spent() {
+  std::lock_guard lock(mutex_);
+  Spent s;
+  // Particle-steps of every finished run: its engine steps times its
+  // packing's grains (the plates' grains, a few percent more, not counted).
+  sql::Statement q(db_,
+                   "SELECT coalesce(sum(o.steps * p.grains), 0), coalesce(sum(t.wall_seconds), 0), count(*) "
+                   "FROM tasks t LEFT JOIN outcomes o ON o.task_id = t.id LEFT JOIN packings p ON p.hash = t.packing_hash");
+  q.step();
+  s.particle_steps = q.real(0);
+  s.core_hours = q.real(1) / 3600.0;
+  s.tasks = q.integer(2);
+  return s;
+}
+
+bool Catalog::has_table(const char* name) {
+  sql::Statement has(db_, "SELECT count(*) FROM sqlite_master WHERE name = ?");
+  has.bind(1, std::string(name));
+  has.step();
+  return has.integer(0) > 0;
+}
+
 void Catalog::claim_shard(const std::string& shard) {
   std::lock_guard lock(mutex_);
   sql::Transaction t(db_);
@@ -328,9 +424,7 @@ void Catalog::claim_shard(const std::string& shard) {
 std::string Catalog::shard() {
   std::lock_guard lock(mutex_);
   // A read-only open of a catalog never written since settings existed has no table.
-  sql::Statement has(db_, "SELECT count(*) FROM sqlite_master WHERE name = 'settings'");
-  has.step();
-  if (has.integer(0) == 0) return "0/1";
+  if (!has_table("settings")) return "0/1";
   sql::Statement q(db_, "SELECT value FROM settings WHERE key = 'shard'");
   return q.step() ? q.text(0) : "0/1";
 }

@@ -29,6 +29,21 @@ struct TaskRecord {
   std::string error;
 };
 
+// A task an adaptive round added, and why.
+struct RoundTask {
+  std::int64_t task = 0;
+  int round = 0;
+  std::string reason;
+  std::string status;
+};
+
+// What a campaign has cost so far.
+struct Spent {
+  double particle_steps = 0;  // of the finished runs: engine steps x grains
+  double core_hours = 0;      // wall time of every attempt, finished or not
+  std::int64_t tasks = 0;     // in the catalog
+};
+
 struct StatusCount {
   double sigma, mu;
   std::string status;
@@ -74,6 +89,15 @@ class Catalog {
 
   std::vector<StatusCount> status_counts();
 
+  // Adaptive campaigns. A round's tasks, their reasons and the estimates it
+  // was proposed from are stored in one transaction (a crash keeps all or none).
+  int add_round(int round, const std::vector<TaskRecord>& tasks, const std::vector<std::string>& reasons,
+                const nlohmann::json& summary);
+  std::optional<int> last_round();
+  std::vector<RoundTask> round_tasks();
+  std::optional<nlohmann::json> round_summary(int round);
+  Spent spent();
+
   // The share of the campaign this catalog holds ("0/1": all of it). The
   // first run fixes it; a run with another shard is an error, so shard
   // databases never mix.
@@ -85,7 +109,10 @@ class Catalog {
 
  private:
   void create_schema();
-  void ensure_settings();  // the settings table (added after schema 1 was frozen; created on demand)
+  // Tables added after schema 1 was frozen (settings, adaptive rounds),
+  // created on demand by a writer; readers of older files do without them.
+  void ensure_later_tables();
+  bool has_table(const char* name);
   sql::Db db_;
   std::mutex mutex_;
 };

@@ -218,7 +218,8 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
   CampaignSpec c;
   c.file = file;
   r.only_keys(j, "$", {"name", "description", "geometry", "model", "preparation", "phi_calibration", "protocols",
-                       "axes", "combine", "engine", "checkpoint_minutes"});
+                       "axes", "combine", "engine", "checkpoint_minutes", "adaptive"});
+  const json* adaptive = r.find(j, "adaptive");
   if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
     r.fail("$.name", "expected a non-empty string naming the campaign");
   c.name = j["name"];
@@ -325,15 +326,21 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
   {
     const json& a = j["axes"];
     r.only_keys(a, "$.axes", {"phi", "sigma", "mu", "seeds"});
-    for (const char* k : {"phi", "sigma", "mu", "seeds"})
-      if (!a.contains(k)) r.fail("$.axes", std::string("missing axis \"") + k + "\"");
+    for (const char* k : {"phi", "sigma", "mu", "seeds"}) {
+      // An adaptive campaign chooses its own phi and seeds after the first round.
+      const bool optional = adaptive && (std::string(k) == "phi" || std::string(k) == "seeds");
+      if (!a.contains(k) && !optional) r.fail("$.axes", std::string("missing axis \"") + k + "\"");
+    }
     c.zip = r.choice(j, "$", "combine", "product", {"product", "zip"}) == "zip";
-    c.phi = read_axis(r, a["phi"], "$.axes.phi", 0, 0.7405, true, c.zip);
+    if (adaptive && c.zip) r.fail("$.combine", "an adaptive campaign combines its axes as a product");
+    if (a.contains("phi")) c.phi = read_axis(r, a["phi"], "$.axes.phi", 0, 0.7405, true, c.zip);
     const bool needs_stress = c.creep || c.modulus;
     c.sigma = read_axis(r, a["sigma"], "$.axes.sigma", 0, 1.0, needs_stress, c.zip);
     c.mu = read_axis(r, a["mu"], "$.axes.mu", 0, 10.0, false, c.zip);
-    const json& s = a["seeds"];
-    if (s.is_number_integer()) {
+    const json& s = a.contains("seeds") ? a["seeds"] : json(0);
+    if (!a.contains("seeds")) {
+      // filled in from the adaptive section below
+    } else if (s.is_number_integer()) {
       const long n = r.integer(s, "$.axes.seeds", 1, 100000);
       for (long k = 1; k <= n; ++k) c.seeds.push_back(k);
     } else if (s.is_array()) {
@@ -358,6 +365,29 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
       if (!seen.insert({p.phi, p.sigma, p.mu}).second)
  r.fail("$.axes", "duplicate point (phi " + json(p.phi).dump() + ", sigma " + json(p.sigma).dump() + ", mu " +
                              json(p.mu).dump() + ")");
+  }
+  if (adaptive) {
+    c.adaptive = read_adaptive(r, *adaptive, c.sigma, c.mu, c.creep_spec.stop.t_max);
+    bool j1 = false, j2 = false, j3 = false;
+    for (const auto& x : c.adaptive->targets) {
+      j1 = j1 || x.wants(Line::J1);
+      j2 = j2 || x.wants(Line::J2);
+      j3 = j3 || x.wants(Line::J3);
+    }
+    if ((j1 || j2) && !c.creep) r.fail("$.protocols", "locating phi_J1 or phi_J2 needs the creep protocol");
+    if (j1 && !c.creep_spec.stop.watch_for_jam)
+      r.fail("$.protocols.creep.watch_for_jam", "locating phi_J1 needs creep runs that watch for a jam (true)");
+    if (j3 && !c.cycle) r.fail("$.protocols", "locating phi_J3 needs the cycle protocol");
+    // The first round: the axes' phi and seeds if given, else the section's.
+    if (c.phi.empty()) c.phi = initial_phi(*c.adaptive);
+    for (double x : c.phi) {
+      if (x < c.adaptive->phi_min || x > c.adaptive->phi_max)
+        r.fail("$.axes.phi", json(x).dump() + " is outside the adaptive range $.adaptive.phi");
+      if (on_phi_grid(x) != x)
+        r.fail("$.axes.phi", json(x).dump() + " is not on the adaptive phi grid (multiples of 1e-4)");
+    }
+    if (c.seeds.empty())
+      for (long k = 1; k <= c.adaptive->seeds_min; ++k) c.seeds.push_back(k);
   }
   if (const json* e = r.find(j, "engine")) {
     r.only_keys(*e, "$.engine", {"skin", "max_overlap", "max_step_displacement", "sort_every"});
@@ -413,6 +443,7 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
   canon["engine"] = {{"skin", c.engine.skin}, {"max_overlap", c.engine.max_overlap},
                      {"max_step_displacement", c.engine.max_step_displacement}, {"sort_every", c.engine.sort_every}};
   canon["checkpoint_minutes"] = c.checkpoint_minutes;
+  if (c.adaptive) canon["adaptive"] = adaptive_json(*c.adaptive);
   c.canonical = canon;
   return c;
 }

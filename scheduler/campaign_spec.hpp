@@ -3,6 +3,7 @@
 // protocols, in which geometry. Read from JSON and validated completely before
 // anything runs (docs/campaign-spec.md lists every field).
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 #include "engine/preparation.hpp"
 #include "protocols/phi_calibration.hpp"
 #include "protocols/protocol_spec.hpp"
+#include "scheduler/adaptive_spec.hpp"
 
 namespace jamfarm {
 
@@ -28,6 +30,9 @@ struct CampaignSpec {
   std::vector<double> phi, sigma, mu;
   std::vector<long> seeds;
   bool zip = false;  // combine the axes element by element instead of the full product
+  // Adaptive campaigns: the axes' phi and seeds are the first round (filled
+  // in from the section when absent); later rounds are proposed (adaptive.hpp).
+  std::optional<AdaptiveSpec> adaptive;
   EngineOptions engine;
   double checkpoint_minutes = 5;  // wall time between checkpoints of a long run
   nlohmann::json canonical;       // the whole spec with every default filled in

@@ -64,13 +64,27 @@ double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptio
 }  // namespace
 
 FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o) {
-  FarmPlan f;
   catalog.register_campaign(spec.name, spec.canonical.dump(), content_hash(spec.canonical.dump()), o.code_version);
   catalog.claim_shard(o.shard.text());
-  f.dV = calibrated_dV(spec, catalog, o);
-  TaskPlan plan = plan_tasks(spec, f.dV);
+  const double dV = calibrated_dV(spec, catalog, o);
+  TaskPlan plan = plan_tasks(spec, dV);
   std::erase_if(plan.tasks, [&](const TaskRecord& t) { return !o.shard.holds(t.hash); });
-  f.new_tasks = catalog.add_tasks(plan.tasks);
+  int added = 0;
+  if (spec.adaptive && !catalog.last_round()) {
+    // An adaptive campaign's grid is its round 0.
+    const std::vector<std::string> reasons(plan.tasks.size(), "round 0: the initial grid");
+    added = catalog.add_round(0, plan.tasks, reasons, {{"round", 0}, {"grid", spec.phi}});
+  } else if (!spec.adaptive) {
+    added = catalog.add_tasks(plan.tasks);
+  }
+  FarmPlan f = runnable_plan(catalog, o, plan.packings);
+  f.dV = dV;
+  f.new_tasks = added;
+  return f;
+}
+
+FarmPlan runnable_plan(Catalog& catalog, const FarmOptions& o, const std::map<std::string, json>& packing_params) {
+  FarmPlan f;
   f.todo = catalog.runnable(o.retry_failed);
   std::sort(f.todo.begin(), f.todo.end(), [](const TaskRecord& a, const TaskRecord& b) {
     return a.priority != b.priority ? a.priority > b.priority : a.id < b.id;
@@ -78,7 +92,7 @@ FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions
   std::set<std::string> seen;
   for (const auto& t : f.todo)
     if (seen.insert(t.packing_hash).second && !catalog.packing(t.packing_hash)) f.missing_packings.push_back(t.packing_hash);
-  f.packing_params = plan.packings;
+  f.packing_params = packing_params;
   for (const auto& t : f.todo)  // tasks of earlier spec versions carry their packing in their params
     if (!f.packing_params.count(t.packing_hash)) {
       const json p = json::parse(t.params);
@@ -91,13 +105,10 @@ FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions
   return f;
 }
 
-FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o) {
-  FarmReport report;
-  const FarmPlan plan = plan_farm(spec, catalog, o);
-  report.dV = plan.dV;
-  report.new_tasks = plan.new_tasks;
-  report.total = static_cast<int>(plan.todo.size());
+void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, const FarmPlan& plan,
+              FarmReport& report) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
+  report.total += static_cast<int>(plan.todo.size());
 
   // Stage 1: every packing the tasks need, each prepared once.
   std::map<std::string, std::string> packing_error;
@@ -108,7 +119,7 @@ FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOp
     if (o.stop && o.stop->load()) continue;
     const json& p = plan.packing_params.at(missing[k]);
     try {
-      const PackingResult pk = prepare_packing(p, spec.engine);
+      const PackingResult pk = o.executor ? o.executor->prepare(p, spec.engine) : prepare_packing(p, spec.engine);
       catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
     } catch (const std::exception& e) {
       std::lock_guard lock(error_mutex);
@@ -117,9 +128,10 @@ FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOp
   }
 
   // Stage 2: the runs, most expensive first.
-  Progress progress(report.total, o.progress);
+  Progress progress(static_cast<int>(plan.todo.size()), o.progress);
   std::mutex report_mutex;
   const auto& todo = plan.todo;
+  int done = 0, failed = 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < todo.size(); ++k) {
     const TaskRecord& t = todo[k];
@@ -137,9 +149,9 @@ FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOp
         throw std::runtime_error("the packing cannot be prepared: " + it->second);
       const auto packing = catalog.packing(t.packing_hash);
       if (!packing) throw std::runtime_error("its packing " + t.packing_hash + " is not in the catalog");
-      const TaskResult r = run_task(
-          {t, *packing, catalog.checkpoint(t.id)},
-          [&](const std::string& bytes, double time) { catalog.store_checkpoint(t.id, bytes, time); }, o.stop);
+      const TaskInput input{t, *packing, catalog.checkpoint(t.id)};
+      const CheckpointSink sink = [&](const std::string& bytes, double time) { catalog.store_checkpoint(t.id, bytes, time); };
+      const TaskResult r = o.executor ? o.executor->run(input, sink, o.stop) : run_task(input, sink, o.stop);
       interrupted = r.interrupted;
       if (!interrupted) {
         catalog.finish(t.id, r.outcome, r.series, seconds());
@@ -154,13 +166,28 @@ FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOp
       }
     }
     std::lock_guard lock(report_mutex);
-    if (interrupted) ++report.interrupted;
-    else if (ok) ++report.done;
-    else ++report.failed;
-    progress.update(report.done, report.failed);
+    if (interrupted) {
+      ++report.interrupted;
+    } else if (ok) {
+      ++report.done;
+      ++done;
+    } else {
+      ++report.failed;
+      ++failed;
+    }
+    progress.update(done, failed);
     if (o.after_task) o.after_task(report.done + report.failed);
   }
   report.stopped = o.stop && o.stop->load();
+}
+
+FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o) {
+  FarmReport report;
+  const FarmPlan plan = plan_farm(spec, catalog, o);
+  report.dV = plan.dV;
+  report.new_tasks = plan.new_tasks;
+  run_plan(spec, catalog, o, plan, report);
+  if (spec.adaptive && !report.stopped) run_rounds(spec, catalog, o, plan.dV, report);
   return report;
 }
 

@@ -8,12 +8,15 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "catalog/catalog.hpp"
+#include "scheduler/adaptive.hpp"
 #include "scheduler/campaign_spec.hpp"
 #include "scheduler/shard.hpp"
+#include "scheduler/task_runner.hpp"
 
 namespace jamfarm {
 
@@ -27,12 +30,19 @@ struct FarmOptions {
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT): hand out nothing new, checkpoint, return
   // Test hook: called after each task commits (with the count so far).
   std::function<void(int)> after_task;
+  // What prepares packings and runs tasks (default: the engine; tests: a fake).
+  TaskExecutor* executor = nullptr;
+  int bootstrap = 200;  // adaptive campaigns: replicas of the estimates each round is proposed from
 };
 
 struct FarmReport {
   int total = 0, done = 0, failed = 0, skipped = 0, interrupted = 0, new_tasks = 0;
   double dV = 0;
   bool stopped = false;
+  // Adaptive campaigns: the rounds made, why they ended, the lines' estimates then.
+  int rounds = 0;
+  std::string adaptive_stop;
+  std::vector<LineStatus> lines;
 };
 
 // What a farm has to do, read from the catalog after registering the spec,
@@ -45,8 +55,26 @@ struct FarmPlan {
   std::map<std::string, nlohmann::json> packing_params;  // ... and their canonical parameters
 };
 FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options);
+// The catalog's runnable tasks (and the packings they still need).
+FarmPlan runnable_plan(Catalog& catalog, const FarmOptions& options,
+                       const std::map<std::string, nlohmann::json>& packing_params);
+// Prepares the plan's packings and runs its tasks, adding to the report.
+void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options, const FarmPlan& plan,
+              FarmReport& report);
 
+// Runs the campaign: its grid, or an adaptive campaign's rounds until they stop.
 FarmReport run_campaign(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options);
+
+// Adaptive campaigns (adaptive_farm.cpp): once the last round is complete,
+// proposes, stores and runs the next, until the campaign stops (converged,
+// budget, caps, stalled) or is stopped on request.
+void run_rounds(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options, double dV, FarmReport& report);
+// One step of that loop: the next round proposed and stored, and its plan;
+// nothing when the campaign stops (report.adaptive_stop says why).
+std::optional<FarmPlan> add_next_round(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& options,
+                                       double dV, FarmReport& report);
+// The next round as it would be proposed from the catalog now (status, plan).
+RoundPlan next_round(const CampaignSpec& spec, Catalog& catalog, int bootstrap = 200);
 
 // This machine's name, as recorded with each task it runs.
 std::string host_name();

@@ -122,14 +122,8 @@ class Coordinator {
     const FarmPlan plan = plan_farm(spec_, catalog_, o_);
     report_.dV = plan.dV;
     report_.new_tasks = plan.new_tasks;
-    report_.total = static_cast<int>(plan.todo.size());
-    todo_ = plan.todo;
-    packing_params_ = plan.packing_params;
-    packings_to_give_.assign(plan.missing_packings.begin(), plan.missing_packings.end());
-    const std::set<std::string> missing(plan.missing_packings.begin(), plan.missing_packings.end());
-    for (const auto& t : todo_)
-      if (!missing.count(t.packing_hash)) packing_ready_.insert(t.packing_hash);
-    given_.assign(todo_.size(), false);
+    load(plan);
+    adaptive_ = spec_.adaptive.has_value();
     Progress progress(report_.total, o_.progress);
 
     int byes = 0;
@@ -172,6 +166,33 @@ class Coordinator {
     std::string host;
   };
 
+  // The tasks (and packings) of a plan to hand out: the campaign's, or an
+  // adaptive round's.
+  void load(const FarmPlan& plan) {
+    report_.total += static_cast<int>(plan.todo.size());
+    todo_ = plan.todo;
+    packing_params_ = plan.packing_params;
+    packings_to_give_.assign(plan.missing_packings.begin(), plan.missing_packings.end());
+    const std::set<std::string> missing(plan.missing_packings.begin(), plan.missing_packings.end());
+    for (const auto& t : todo_)
+      if (!missing.count(t.packing_hash)) packing_ready_.insert(t.packing_hash);
+    given_.assign(todo_.size(), false);
+    first_open_ = 0;
+  }
+
+  // Everything given: an adaptive campaign proposes its next round once the
+  // results of this one are all in (rank 0 decides, from the catalog).
+  bool next_round_loaded() {
+    if (!adaptive_ || stopping_ || outstanding_ > 0) return false;
+    auto plan = add_next_round(spec_, catalog_, o_, report_.dV, report_);
+    if (!plan) {
+      adaptive_ = false;
+      return false;
+    }
+    load(*plan);
+    return true;
+  }
+
   void begin_stop() {
     if (stopping_) return;
     stopping_ = true;
@@ -188,10 +209,12 @@ class Coordinator {
       } else if (!packings_to_give_.empty()) {
         const std::string hash = packings_to_give_.front();
         packings_to_give_.pop_front();
+        ++outstanding_;
         outbox_.send(a.rank, kWork, {{"kind", "packing"}, {"hash", hash}, {"params", packing_params_.at(hash)}});
       } else if (auto k = next_task()) {
         const TaskRecord& t = todo_[*k];
         given_[*k] = true;
+        ++outstanding_;
         catalog_.start(t.id, a.host);
         const auto packing = catalog_.packing(t.packing_hash);
         const auto cp = catalog_.checkpoint(t.id);
@@ -201,6 +224,8 @@ class Coordinator {
         h["has_checkpoint"] = cp.has_value();
         outbox_.send(a.rank, kWork, h, cp.value_or(std::string()));
       } else if (all_given()) {
+        if (next_round_loaded()) continue;  // serve the new round to this asker
+        if (adaptive_ && !stopping_) return;  // the round's last results decide the next: wait
         outbox_.send(a.rank, kDone, json::object());
       } else {
         return;  // the remaining tasks wait for packings in preparation
@@ -235,6 +260,7 @@ class Coordinator {
 
   void on_result(const Message& m) {
     const json& h = m.header;
+    --outstanding_;
     if (h["kind"] == "packing") {
       const std::string hash = h["hash"];
       if (h["ok"].get<bool>()) {
@@ -275,6 +301,8 @@ class Coordinator {
   std::deque<Asker> asking_;
   std::set<int> gone_;  // workers that said bye
   bool stopping_ = false;
+  bool adaptive_ = false;   // more rounds may follow
+  int outstanding_ = 0;     // packings and tasks given whose result is not in
 };
 
 // ---- workers ------------------------------------------------------------------

@@ -40,4 +40,12 @@ using CheckpointSink = std::function<void(const std::string& bytes, double sim_t
 // and when `stop` is set. Throws with the reason on failure.
 TaskResult run_task(const TaskInput& input, const CheckpointSink& save, const std::atomic<bool>* stop);
 
+// Who does the farm's work: the engine (the functions above) unless a test
+// puts a stand-in with known answers in its place.
+struct TaskExecutor {
+  virtual ~TaskExecutor() = default;
+  virtual PackingResult prepare(const nlohmann::json& packing_params, const EngineOptions& options) = 0;
+  virtual TaskResult run(const TaskInput& input, const CheckpointSink& save, const std::atomic<bool>* stop) = 0;
+};
+
 }  // namespace jamfarm

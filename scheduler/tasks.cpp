@@ -51,6 +51,43 @@ double task_cost(const CampaignSpec& s) {
   return particles * t / dt;
 }
 
+TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec::Point& pt, long seed,
+                         const std::string& protocol, std::optional<double> creep_t_max) {
+  const json& c = spec.canonical;
+  TaskPlan::Task out;
+  out.packing = packing_params(spec, dV, pt.phi, pt.mu, seed);
+  const std::string pk_hash = content_hash(out.packing.dump());
+  json protocol_params = c["protocols"][protocol];
+  if (creep_t_max && protocol == "creep") protocol_params["T_max"] = *creep_t_max;
+  // The task: a one-point campaign with the phi calibration fixed.
+  json t{{"name", "task"},
+         {"geometry", c["geometry"]},
+         {"model", c["model"]},
+         {"preparation", c["preparation"]},
+         {"phi_calibration", {{"mode", "fixed"}, {"dV", dV}}},
+         {"protocols", {{protocol, protocol_params}}},
+         {"axes", {{"phi", {pt.phi}}, {"sigma", {pt.sigma}}, {"mu", {pt.mu}}, {"seeds", {seed}}}},
+         {"engine", c["engine"]},
+         {"checkpoint_minutes", c["checkpoint_minutes"]}};
+  // checkpoint_minutes changes when, not what: it is no part of the identity.
+  json identity = t;
+  identity.erase("checkpoint_minutes");
+  TaskRecord& r = out.record;
+  r.hash = content_hash(identity.dump());
+  r.params = t.dump();
+  r.protocol = protocol;
+  r.packing_hash = pk_hash;
+  r.phi = pt.phi;
+  r.sigma = pt.sigma;
+  r.mu = pt.mu;
+  r.seed = seed;
+  const CampaignSpec one = parse_campaign(t, "task", SpecOrigin::stored);
+  // Near the expected transitions runs go to T_max: those first.
+  const double near = std::exp(-std::pow((pt.phi - 0.625) / 0.03, 2));
+  r.priority = task_cost(one) * (0.5 + near);
+  return out;
+}
+
 TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
   TaskPlan plan;
   const json& c = spec.canonical;
@@ -58,36 +95,9 @@ TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
     for (long seed : spec.seeds)
       for (const char* protocol : {"creep", "cycle", "modulus"}) {
         if (!c["protocols"].contains(protocol)) continue;
-        const json pk = packing_params(spec, dV, pt.phi, pt.mu, seed);
-        const std::string pk_hash = content_hash(pk.dump());
-        plan.packings[pk_hash] = pk;
-        // The task: a one-point campaign with the phi calibration fixed.
-        json t{{"name", "task"},
-               {"geometry", c["geometry"]},
-               {"model", c["model"]},
-               {"preparation", c["preparation"]},
-               {"phi_calibration", {{"mode", "fixed"}, {"dV", dV}}},
-               {"protocols", {{protocol, c["protocols"][protocol]}}},
-               {"axes", {{"phi", {pt.phi}}, {"sigma", {pt.sigma}}, {"mu", {pt.mu}}, {"seeds", {seed}}}},
-               {"engine", c["engine"]},
-               {"checkpoint_minutes", c["checkpoint_minutes"]}};
-        // checkpoint_minutes changes when, not what: it is no part of the identity.
-        json identity = t;
-        identity.erase("checkpoint_minutes");
-        TaskRecord r;
-        r.hash = content_hash(identity.dump());
-        r.params = t.dump();
-        r.protocol = protocol;
-        r.packing_hash = pk_hash;
-        r.phi = pt.phi;
-        r.sigma = pt.sigma;
-        r.mu = pt.mu;
-        r.seed = seed;
-        const CampaignSpec one = parse_campaign(t, "task", SpecOrigin::stored);
-        // Near the expected transitions runs go to T_max: those first.
-        const double near = std::exp(-std::pow((pt.phi - 0.625) / 0.03, 2));
-        r.priority = task_cost(one) * (0.5 + near);
-        plan.tasks.push_back(r);
+        TaskPlan::Task t = make_task(spec, dV, pt, seed, protocol);
+        plan.packings[t.record.packing_hash] = t.packing;
+        plan.tasks.push_back(std::move(t.record));
       }
   return plan;
 }

@@ -5,6 +5,7 @@
 // re-read (parse_campaign) and run without the spec it came from.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,17 @@ nlohmann::json calibration_params(const CampaignSpec& spec);
 struct TaskPlan {
   std::vector<TaskRecord> tasks;
   std::map<std::string, nlohmann::json> packings;  // packing hash -> its canonical parameters
+  struct Task {
+    TaskRecord record;
+    nlohmann::json packing;  // its packing's canonical parameters
+  };
 };
+// Every task of the spec's grid (of an adaptive spec: its first round).
 TaskPlan plan_tasks(const CampaignSpec& spec, double dV);
+// One task of the spec at a point, seed and protocol; a creep run's T_max may
+// differ from the spec's (adaptive rounds ask for longer runs).
+TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec::Point& point, long seed,
+                         const std::string& protocol, std::optional<double> creep_t_max = std::nullopt);
 
 // The prepared packing of a packing's canonical parameters (deterministic:
 // the preparation seed derives from them).

@@ -33,6 +33,7 @@ target_compile_definitions(test_farm PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>
 add_dependencies(test_farm jamfarm)
 jamfarm_test(test_aggregator jamfarm_aggregator jamfarm_scheduler)
 jamfarm_test(test_shard jamfarm_scheduler)
+jamfarm_test(test_adaptive jamfarm_scheduler)
 
 # The MPI farm, through mpirun (only in builds with MPI).
 if(JAMFARM_WITH_MPI)

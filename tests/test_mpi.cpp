@@ -142,5 +142,30 @@ TEST(MpiFarm, AKilledWorkerLosesNothingCommitted) {
   EXPECT_EQ(outcome_table(db), reference);
 }
 
+// Adaptive rounds under MPI: rank 0 decides each round from the catalog, as
+// the OpenMP farm does, so both give the same tasks, rounds and outcomes.
+TEST(MpiFarm, AdaptiveRoundsGiveTheOpenMPFarmsTasks) {
+  json s = tiny_spec();
+  s["name"] = "tiny-adaptive";
+  s["axes"].erase("phi");
+  s["axes"].erase("seeds");
+  s["protocols"]["creep"]["watch_for_jam"] = true;
+  s["adaptive"] = {{"lines", {"J2"}}, {"precision", 0.002}, {"phi", {{"from", 0.56}, {"to", 0.64}}},
+                   {"initial_points", 3}, {"seeds", {{"min", 1}, {"max", 4}}}, {"round_tasks", 4}, {"max_rounds", 2}};
+  const std::string spec = write_spec(s, "mpi_adaptive");
+  const std::string omp = temp_db("mpi_adaptive_omp"), mpi = temp_db("mpi_adaptive");
+  run_farm(s, omp, 2);
+  ASSERT_EQ(wait_exit(launch(mpirun(3, "run " + spec + " --db " + mpi))), 0);
+  EXPECT_EQ(outcome_table(mpi), outcome_table(omp));
+  Catalog a(omp, Catalog::Access::read_only), b(mpi, Catalog::Access::read_only);
+  const auto ra = a.round_tasks(), rb = b.round_tasks();
+  ASSERT_EQ(ra.size(), rb.size());
+  EXPECT_GT(ra.back().round, 0);
+  for (std::size_t k = 0; k < ra.size(); ++k) {
+    EXPECT_EQ(ra[k].round, rb[k].round);
+    EXPECT_EQ(ra[k].reason, rb[k].reason);
+  }
+}
+
 }  // namespace
 }  // namespace jamfarm

@@ -1,0 +1,395 @@
+#include "scheduler/adaptive.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "aggregator/lines.hpp"
+#include "aggregator/points.hpp"
+
+namespace jamfarm {
+
+using nlohmann::json;
+
+const char* to_string(RoundPlan::Stop s) {
+  switch (s) {
+    case RoundPlan::Stop::none: return "none";
+    case RoundPlan::Stop::converged: return "converged";
+    case RoundPlan::Stop::budget: return "budget";
+    case RoundPlan::Stop::task_cap: return "task cap";
+    case RoundPlan::Stop::round_cap: return "round cap";
+    case RoundPlan::Stop::stalled: return "stalled";
+  }
+  return "?";
+}
+
+json RoundPlan::summary() const {
+  json l = json::array();
+  for (const auto& s : lines)
+    l.push_back({{"sigma", s.sigma}, {"mu", s.mu}, {"line", line_name(s.line)}, {"ok", s.ok}, {"note", s.note},
+                 {"phi_c", s.phi_c}, {"error", s.error}, {"precision", s.precision}, {"met", s.met()},
+                 {"exponent", s.exponent}, {"exponent_err", s.exponent_err}, {"chi2_dof", s.chi2_dof}});
+  return {{"round", round}, {"lines", l}, {"proposals", proposals.size()}, {"stop", to_string(stop)},
+          {"stop_text", stop_text}};
+}
+
+std::vector<PlacedTask> placed_tasks(const std::vector<TaskRecord>& tasks) {
+  std::vector<PlacedTask> out;
+  for (const auto& t : tasks) out.push_back({t.phi, t.sigma, t.mu, t.protocol, t.seed});
+  return out;
+}
+
+namespace {
+
+std::string fmt(double x, int digits = 4) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << x;
+  return os.str();
+}
+
+// Region order along phi: the lines lie between consecutive regions.
+int region_rank(const std::string& r) {
+  if (r == "Flow") return 0;
+  if (r == "Flow & Jam") return 1;
+  if (r == "Slip & Jam") return 2;
+  if (r == "Jam") return 3;
+  return -1;
+}
+
+// The proposals of one target (sigma, mu), gathered rule by rule in priority
+// order; seeds are allocated after the ones already placed at each point.
+class TargetPlanner {
+ public:
+  TargetPlanner(const CampaignSpec& spec, const AdaptiveTarget& target, const std::vector<RunRecord>& runs,
+                const std::vector<PlacedTask>& placed, int bootstrap)
+      : spec_(spec), a_(*spec.adaptive), t_(target), runs_(runs) {
+    for (const auto& p : placed)
+      if (p.sigma == t_.sigma && p.mu == t_.mu) {
+        auto& seeds = seeds_[{p.phi, p.protocol}];
+        seeds.insert(p.seed);
+        phis_.insert(p.phi);
+      }
+    points_ = summarize_points(runs_);
+    LineOptions lo;
+    lo.bootstrap = bootstrap;
+    lo.slip_tolerance = spec.creep_spec.slip_tolerance;
+    lines_ = fit_lines(runs_, lo);
+  }
+
+  std::vector<LineStatus> status() const {
+    std::vector<LineStatus> out;
+    for (Line l : kLines) {
+      if (!t_.wants(l)) continue;
+      const LineFit& f = fit(l);
+      LineStatus s;
+      s.sigma = t_.sigma;
+      s.mu = t_.mu;
+      s.line = l;
+      s.ok = f.ok;
+      s.note = f.ok ? "" : f.reason;
+      s.phi_c = f.phi_c;
+      s.error = f.phi_c_err;
+      s.precision = t_.precision_of(l);
+      s.exponent = f.exponent;
+      s.exponent_err = f.exponent_err;
+      s.chi2_dof = f.chi2_dof;
+      out.push_back(s);
+    }
+    return out;
+  }
+
+  // Every rule, in priority order: region boundaries, then each unmet line.
+  std::vector<Proposal> plan() {
+    bracket_regions();
+    if (wants_unmet(Line::J2)) plan_j2();
+    if (wants_unmet(Line::J1)) plan_j1();
+    if (wants_unmet(Line::J3)) plan_j3();
+    return out_;
+  }
+
+ private:
+  const LineFit& fit(Line l) const { return l == Line::J1 ? lines_.j1 : l == Line::J2 ? lines_.j2 : lines_.j3; }
+  bool wants_unmet(Line l) const {
+    if (!t_.wants(l)) return false;
+    const LineFit& f = fit(l);
+    return !(f.ok && f.phi_c_err <= t_.precision_of(l));
+  }
+  bool has_protocol(const char* p) const { return spec_.canonical["protocols"].contains(p); }
+  double creep_t_max() const { return spec_.creep_spec.stop.t_max; }
+
+  // Seeds placed (or proposed) at a point for a protocol.
+  int count(double phi, const std::string& protocol) const {
+    auto it = seeds_.find({phi, protocol});
+    return it == seeds_.end() ? 0 : static_cast<int>(it->second.size());
+  }
+
+  // Adds up to n runs at phi (snapped to the grid, within the range).
+  void add(double phi, const std::string& protocol, int n, const std::string& reason,
+           std::optional<double> t_max = std::nullopt) {
+    phi = std::clamp(on_phi_grid(phi), a_.phi_min, a_.phi_max);
+    auto& seeds = seeds_[{phi, protocol}];
+    n = std::min(n, a_.seeds_max - static_cast<int>(seeds.size()));
+    if (t_max && *t_max <= creep_t_max()) t_max.reset();
+    for (int k = 0; k < n; ++k) {
+      long seed = 1;
+      while (seeds.count(seed)) ++seed;
+      seeds.insert(seed);
+      out_.push_back({phi, t_.sigma, t_.mu, protocol, seed, t_max, reason});
+    }
+    phis_.insert(phi);
+  }
+  // A new phi between a and b (their midpoint) when they are further apart
+  // than `resolution` and the midpoint is not already placed.
+  bool new_phi_between(double a, double b, double resolution, double& mid) const {
+    if (!(b - a > resolution) || b - a < 2 * AdaptiveSpec::kPhiGrid) return false;
+    mid = on_phi_grid(0.5 * (a + b));
+    return !phis_.count(mid);
+  }
+  // The creep (and cycle, where slip is measured) runs of a new phi.
+  void add_point(double phi, const std::string& reason, bool with_cycle, std::optional<double> t_max = std::nullopt) {
+    if (has_protocol("creep")) add(phi, "creep", a_.seeds_min, reason, t_max);
+    if (with_cycle && has_protocol("cycle")) add(phi, "cycle", a_.seeds_min, reason);
+  }
+  // Fills [lo, hi] towards `needed` distinct phi: midpoints of the widest
+  // gaps between the phi placed there (and the ends).
+  void fill(double lo, double hi, int needed, double resolution, const std::string& reason, bool with_cycle,
+            std::optional<double> t_max = std::nullopt) {
+    for (int k = 0; k < needed; ++k) {
+      std::vector<double> at{lo, hi};
+      for (double p : phis_)
+        if (p > lo && p < hi) at.push_back(p);
+      std::sort(at.begin(), at.end());
+      double best = 0, mid = 0;
+      for (std::size_t i = 1; i < at.size(); ++i) {
+        double m = 0;
+        if (at[i] - at[i - 1] > best && new_phi_between(at[i - 1], at[i], resolution, m)) {
+          best = at[i] - at[i - 1];
+          mid = m;
+        }
+      }
+      if (best == 0) return;
+      add_point(mid, reason, with_cycle, t_max);
+    }
+  }
+  // The longest creep run at a point so far (its censoring time), tau.
+  double run_length(double phi) const {
+    double t = creep_t_max();
+    for (const auto& r : runs_)
+      if (r.protocol == "creep" && r.phi == phi && r.censored) t = std::max(t, r.t_end);
+    return t;
+  }
+  double longer(double phi) const { return std::min(2 * run_length(phi), a_.t_max_limit); }
+
+  // Region boundaries: bisect consecutive points of different regions while
+  // they are further apart than the precision of a wanted line between them.
+  void bracket_regions() {
+    std::vector<const PointSummary*> with_region;
+    for (const auto& p : points_)
+      if (region_rank(p.region) >= 0) with_region.push_back(&p);
+    for (std::size_t k = 1; k < with_region.size(); ++k) {
+      const PointSummary& a = *with_region[k - 1];
+      const PointSummary& b = *with_region[k];
+      const int ra = region_rank(a.region), rb = region_rank(b.region);
+      if (ra == rb) continue;
+      // The lines between regions ra and rb: J(min+1) .. J(max).
+      double resolution = 1;
+      bool slip_line = false;
+      for (int r = std::min(ra, rb) + 1; r <= std::max(ra, rb); ++r) {
+        const Line l = static_cast<Line>(r - 1);
+        if (!wants_unmet(l)) continue;
+        resolution = std::min(resolution, t_.precision_of(l));
+        slip_line = slip_line || l == Line::J3;
+      }
+      double mid = 0;
+      if (resolution < 1 && new_phi_between(a.phi, b.phi, resolution, mid))
+        add_point(mid, "bracket " + a.region + " | " + b.region + " (phi " + fmt(a.phi) + " - " + fmt(b.phi) + ")",
+                  slip_line && std::max(ra, rb) >= 2);
+    }
+  }
+
+  // phi_J2: eta = B (phi_J2 - phi)^-gamma needs flows, the closer to the
+  // divergence the more they pin it.
+  void plan_j2() {
+    std::vector<double> flowing;
+    double lowest_stuck = a_.phi_max;  // the lowest phi above every flow where nothing flowed steadily
+    for (const auto& p : points_)
+      if (p.eta) flowing.push_back(p.phi);
+    const double top_flow = flowing.empty() ? a_.phi_min : flowing.back();
+    for (const auto& p : points_)
+      if (p.creep_runs > 0 && !p.eta && p.phi > top_flow) lowest_stuck = std::min(lowest_stuck, p.phi);
+    const LineFit& f = lines_.j2;
+    const double prec = t_.precision_of(Line::J2);
+    if (flowing.size() < 4) {
+      fill(a_.phi_min, lowest_stuck, 4 - static_cast<int>(flowing.size()), prec,
+           "J2: eta needs 4 flowing phi, has " + std::to_string(flowing.size()), false);
+      return;
+    }
+    double mid = 0;
+    const double edge = f.ok ? std::min(f.phi_c, lowest_stuck) : lowest_stuck;
+    if (new_phi_between(top_flow, edge, prec, mid))
+      add_point(mid, f.ok ? "J2: flows closer to the divergence (phi_J2 " + fmt(f.phi_c) + " +- " + fmt(f.phi_c_err) + ")"
+                          : "J2: the fit " + f.reason + ": flows closer to where they stop",
+                false);
+    // More seeds at the two highest flowing phi: the steepest part of eta.
+    for (std::size_t k = flowing.size() >= 2 ? flowing.size() - 2 : 0; k < flowing.size(); ++k)
+      add(flowing[k], "creep", a_.seeds_min,
+          "J2: more seeds where eta is steepest" +
+              (f.ok ? " (error " + fmt(f.phi_c_err) + " > " + fmt(prec) + ")" : std::string(" (") + f.reason + ")"));
+  }
+
+  // phi_J1: t_jam = A (phi - phi_J1)^-alpha over the Flow & Jam points; the
+  // mean jamming time of a point is known to 1 / sqrt(jams).
+  void plan_j1() {
+    std::vector<const PointSummary*> fj;
+    double top_flow = a_.phi_min, above = a_.phi_max;
+    for (const auto& p : points_)
+      if (p.region == "Flow & Jam" && p.t_jam) fj.push_back(&p);
+    const double lowest_fj = fj.empty() ? a_.phi_max : fj.front()->phi;
+    for (const auto& p : points_) {
+      if (p.region == "Flow" && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
+      if ((p.region == "Slip & Jam" || p.region == "Jam") && p.phi > top_flow) above = std::min(above, p.phi);
+    }
+    const double prec = t_.precision_of(Line::J1);
+    const LineFit& f = lines_.j1;
+    if (fj.size() < 4) {
+      const std::string why = "J1: t_jam needs 4 Flow & Jam phi, has " + std::to_string(fj.size());
+      fill(top_flow, above, 4 - static_cast<int>(fj.size()), prec, why, false, longer(top_flow));
+      // Jams there may take longer than the runs: watch the highest flow longer.
+      if (fj.empty()) add(top_flow, "creep", a_.seeds_min, why + ": longer runs at the highest flow", longer(top_flow));
+      return;
+    }
+    // Closer to the divergence from above: between the highest flow and the
+    // lowest Flow & Jam phi, with longer runs (t_jam grows there).
+    double mid = 0;
+    if (new_phi_between(top_flow, lowest_fj, prec, mid))
+      add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
+    // Enough jams at each point for the target: the error falls as 1/sqrt(jams).
+    const double factor = f.ok ? std::pow(f.phi_c_err / prec, 2) : 2.0;
+    for (const PointSummary* p : fj) {
+      const int jams = p->jammed();
+      const int wanted = static_cast<int>(std::ceil(jams * std::max(factor, 1.25)));
+      const double rate = std::max(p->jam_fraction, 0.1);  // jams per run
+      const int runs = static_cast<int>(std::ceil((wanted - jams) / rate));
+      const bool censored_mostly = p->jam_fraction < 1.0 / 3.0;
+      add(p->phi, "creep", std::min(runs, 2 * a_.seeds_min),
+          "J1: t_jam at phi " + fmt(p->phi) + " from " + std::to_string(jams) + " jams toward " +
+              std::to_string(wanted) + (censored_mostly ? ", longer runs" : ""),
+          censored_mostly ? std::optional<double>(longer(p->phi)) : std::nullopt);
+    }
+  }
+
+  // phi_J3: Delta L of the stress cycles where the packing does not flow,
+  // bracketed where it vanishes, or its inflection when it never does.
+  void plan_j3() {
+    const double tol = spec_.creep_spec.slip_tolerance, prec = t_.precision_of(Line::J3);
+    std::vector<double> slipping, vanished, stuck_without_cycle;
+    double top_cycle = 0;
+    for (const auto& p : points_) {
+      if (slip_point(p)) {
+        (p.slip->value > tol ? slipping : vanished).push_back(p.phi);
+        top_cycle = std::max(top_cycle, p.phi);
+      } else if (!p.slip && (p.region == "Slip & Jam" || p.region == "Jam")) {
+        stuck_without_cycle.push_back(p.phi);
+      }
+    }
+    for (std::size_t k = 0; k < stuck_without_cycle.size() && k < 4; ++k)
+      add(stuck_without_cycle[k], "cycle", a_.seeds_min, "J3: cycles where the packing does not flow");
+    const LineFit& f = lines_.j3;
+    double mid = 0;
+    if (vanished.empty()) {
+      // Delta L has not vanished: look higher (the inflection needs the crossover too).
+      if (top_cycle > 0 && new_phi_between(top_cycle, a_.phi_max, prec, mid))
+        add_point(mid, "J3: Delta L has not vanished up to phi " + fmt(top_cycle), true);
+      else if (top_cycle > 0 && top_cycle < a_.phi_max && !phis_.count(a_.phi_max))
+        add_point(a_.phi_max, "J3: Delta L at the top of the range", true);
+    } else {
+      // Bracket: the highest slipping phi below the lowest vanished one.
+      const double v = *std::min_element(vanished.begin(), vanished.end());
+      double s = 0;
+      for (double x : slipping)
+        if (x < v) s = std::max(s, x);
+      if (s > 0 && new_phi_between(s, v, prec, mid)) add_point(mid, "J3: bracket where Delta L vanishes", true);
+    }
+    if (slipping.size() < 4 && !slipping.empty() && !(f.ok && f.method == "inflection")) {
+      // Below the slipping phi, down to the lowest phi that does not flow.
+      double from = slipping.front();
+      for (const auto& p : points_)
+        if ((p.region == "Slip & Jam" || p.region == "Jam") && p.phi < from) from = p.phi;
+      fill(from, slipping.back(), 4 - static_cast<int>(slipping.size()), prec,
+           "J3: Delta L needs 4 slipping phi, has " + std::to_string(slipping.size()), true);
+    }
+    if (f.ok && f.phi_c_err > prec)
+      for (std::size_t k = slipping.size() >= 2 ? slipping.size() - 2 : 0; k < slipping.size(); ++k)
+        add(slipping[k], "cycle", a_.seeds_min,
+            "J3: more cycles near phi_J3 (error " + fmt(f.phi_c_err) + " > " + fmt(prec) + ")");
+  }
+
+  const CampaignSpec& spec_;
+  const AdaptiveSpec& a_;
+  const AdaptiveTarget& t_;
+  std::vector<RunRecord> runs_;
+  std::vector<PointSummary> points_;
+  PhaseLines lines_;
+  std::map<std::pair<double, std::string>, std::set<long>> seeds_;
+  std::set<double> phis_;
+  std::vector<Proposal> out_;
+};
+
+}  // namespace
+
+RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vector<RunRecord>& runs,
+                        const std::vector<PlacedTask>& placed, const Spent& spent, int bootstrap) {
+  if (!spec.adaptive) throw std::invalid_argument("propose_round: the campaign is not adaptive");
+  const AdaptiveSpec& a = *spec.adaptive;
+  RoundPlan plan;
+  plan.round = next_round;
+  std::vector<std::vector<Proposal>> per_target;
+  for (const AdaptiveTarget& t : a.targets) {
+    std::vector<RunRecord> mine;
+    for (const auto& r : runs)
+      if (r.sigma == t.sigma && r.mu == t.mu) mine.push_back(r);
+    TargetPlanner planner(spec, t, mine, placed, bootstrap);
+    const auto status = planner.status();
+    plan.lines.insert(plan.lines.end(), status.begin(), status.end());
+    per_target.push_back(planner.plan());
+  }
+  const bool converged = std::all_of(plan.lines.begin(), plan.lines.end(), [](const LineStatus& s) { return s.met(); });
+  auto stop = [&](RoundPlan::Stop why, const std::string& text) {
+    plan.stop = why;
+    plan.stop_text = text;
+    plan.proposals.clear();
+    return plan;
+  };
+  if (converged) return stop(RoundPlan::Stop::converged, "every targeted line is located to its precision");
+  const auto& b = a.budget;
+  if (b.particle_steps > 0 && spent.particle_steps >= b.particle_steps)
+    return stop(RoundPlan::Stop::budget, "the budget of " + fmt(b.particle_steps, 3) + " particle-steps is spent (" +
+                                             fmt(spent.particle_steps, 3) + ")");
+  if (b.core_hours > 0 && spent.core_hours >= b.core_hours)
+    return stop(RoundPlan::Stop::budget, "the budget of " + fmt(b.core_hours, 3) + " core-hours is spent (" +
+                                             fmt(spent.core_hours, 3) + ")");
+  if (b.tasks > 0 && spent.tasks >= b.tasks)
+    return stop(RoundPlan::Stop::task_cap, "the cap of " + std::to_string(b.tasks) + " tasks is reached");
+  if (next_round > a.max_rounds)
+    return stop(RoundPlan::Stop::round_cap, "the last of " + std::to_string(a.max_rounds) + " rounds is done");
+  // Each target's share of the round, in its rules' priority order.
+  const int unmet_targets = static_cast<int>(std::count_if(per_target.begin(), per_target.end(),
+                                                           [](const auto& v) { return !v.empty(); }));
+  long room = a.round_tasks;
+  if (b.tasks > 0) room = std::min<long>(room, b.tasks - spent.tasks);
+  const long share = unmet_targets > 0 ? std::max<long>(1, room / unmet_targets) : 0;
+  for (auto& v : per_target)
+    for (std::size_t k = 0; k < v.size() && static_cast<long>(k) < share; ++k) plan.proposals.push_back(v[k]);
+  if (plan.proposals.empty()) {
+    std::string why = "no run left to propose (seeds at their maximum, phi at the grid's resolution); unmet:";
+    for (const auto& s : plan.lines)
+      if (!s.met()) why += std::string(" ") + line_name(s.line) + (s.ok ? " error " + fmt(s.error) : " (" + s.note + ")");
+    return stop(RoundPlan::Stop::stalled, why);
+  }
+  return plan;
+}
+
+}  // namespace jamfarm

@@ -1,0 +1,63 @@
+#pragma once
+// Adaptive campaigns: from the outcomes of the completed rounds only, the
+// aggregator's estimates of each targeted line, and the runs of the next
+// round placed where they reduce those lines' errors. A pure function of its
+// inputs (no clock, no thread order), so a resumed or re-run campaign
+// proposes the same tasks. The rules are stated in docs/adaptive.md.
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aggregator/runs.hpp"
+#include "catalog/catalog.hpp"
+#include "scheduler/campaign_spec.hpp"
+
+namespace jamfarm {
+
+// A run of the next round.
+struct Proposal {
+  double phi = 0, sigma = 0, mu = 0;
+  std::string protocol;              // creep or cycle
+  long seed = 0;
+  std::optional<double> creep_t_max;  // a longer creep run than the spec's
+  std::string reason;                // why it was added (stored with the task)
+};
+
+// A task already in the catalog (any status): where, which protocol, which seed.
+struct PlacedTask {
+  double phi = 0, sigma = 0, mu = 0;
+  std::string protocol;
+  long seed = 0;
+};
+
+// The current estimate of one targeted line.
+struct LineStatus {
+  double sigma = 0, mu = 0;
+  Line line = Line::J1;
+  bool ok = false;           // the aggregator located it
+  std::string note;          // when not ok: what is missing
+  double phi_c = 0, error = 0, precision = 0;
+  double exponent = 0, exponent_err = 0, chi2_dof = 0;
+  bool met() const { return ok && error <= precision; }
+};
+
+struct RoundPlan {
+  int round = 0;                       // the round these proposals would make
+  std::vector<LineStatus> lines;       // every targeted line, from the completed rounds
+  std::vector<Proposal> proposals;     // empty when the campaign stops
+  enum class Stop { none, converged, budget, task_cap, round_cap, stalled } stop = Stop::none;
+  std::string stop_text;               // why it stops, for the user
+  nlohmann::json summary() const;      // stored with the round
+};
+const char* to_string(RoundPlan::Stop s);
+
+// The next round of an adaptive spec, from the runs of the completed rounds
+// (every finished run in the catalog), the tasks already placed and what the
+// campaign has spent. `bootstrap`: replicas of the aggregator's error bars.
+RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vector<RunRecord>& runs,
+                        const std::vector<PlacedTask>& placed, const Spent& spent, int bootstrap = 200);
+
+std::vector<PlacedTask> placed_tasks(const std::vector<TaskRecord>& tasks);
+
+}  // namespace jamfarm

@@ -1,0 +1,81 @@
+#pragma once
+// A stand-in for the engine with known lines (phi_J1, phi_J2, phi_J3 and
+// their exponents): each run's outcome is drawn from the laws of the paper
+// with noise, seeded by the run's identity, so a farm with it is as
+// deterministic as the real one and takes microseconds per run.
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/random.hpp"
+#include "scheduler/campaign_spec.hpp"
+#include "scheduler/task_runner.hpp"
+#include "scheduler/tasks.hpp"
+
+namespace jamfarm::testing {
+
+struct SyntheticLines {
+  double j1 = 0.600, j2 = 0.620, j3 = 0.640;
+  double alpha = 1.75, gamma = 0.75, beta = 1.6;
+  double t_jam_at_1 = 0.0158;  // A: mean t_jam = A (phi - phi_J1)^-alpha, tau (50 tau at 0.01 above)
+  double eta_amplitude = 1e-4;  // B: eta = B (phi_J2 - phi)^-gamma
+  double slip_amplitude = 1e3;  // C: Delta L = C (phi_J3 - phi)^beta, D
+  double noise = 0.03;          // relative scatter of eta and Delta L between seeds
+};
+
+class SyntheticExecutor : public TaskExecutor {
+ public:
+  explicit SyntheticExecutor(SyntheticLines lines = {}) : l_(lines) {}
+
+  PackingResult prepare(const nlohmann::json&, const EngineOptions&) override {
+    return {"{}", {{"grains", 100}, {"phi", 0.0}, {"phi_nominal", 0.0}, {"pressure", 0.0}, {"Z", 0.0}, {"steps", 0}}};
+  }
+
+  TaskResult run(const TaskInput& in, const CheckpointSink&, const std::atomic<bool>*) override {
+    const TaskRecord& t = in.task;
+    const CampaignSpec s = parse_campaign(nlohmann::json::parse(t.params), "task", SpecOrigin::stored);
+    Random rng(content_hash64(t.hash));
+    auto gauss = [&] {
+      double g = 0;
+      for (int k = 0; k < 12; ++k) g += rng.uniform();
+      return g - 6.0;
+    };
+    const double phi = t.phi, h = s.geometry.lz, dt = s.model.dt;
+    nlohmann::json o{{"protocol", t.protocol}, {"sigma", t.sigma}, {"ordered", false}, {"censored", false}};
+    if (t.protocol == "cycle") {
+      const double slip = phi < l_.j3 ? l_.slip_amplitude * std::pow(l_.j3 - phi, l_.beta) * (1 + l_.noise * gauss())
+                                      : 0.002 * rng.uniform();
+      o["regime"] = "none";
+      o["slip"] = phi < l_.j2 ? 50.0 : slip;  // a cycle through a flow travels far
+      o["steps"] = 1000;
+      return {false, o, nlohmann::json::object()};
+    }
+    const double t_max = s.creep_spec.stop.t_max;
+    if (phi < l_.j2) {
+      const double eta = l_.eta_amplitude * std::pow(l_.j2 - phi, -l_.gamma) * (1 + l_.noise * gauss());
+      double t_jam = 1e300;
+      if (phi > l_.j1) t_jam = -l_.t_jam_at_1 * std::pow(phi - l_.j1, -l_.alpha) * std::log(1 - rng.uniform());
+      o["eta"] = eta;
+      o["v_s"] = t.sigma * h / eta;
+      if (t_jam < t_max) {
+        o["regime"] = "flow_then_jam";
+        o["t_jam"] = t_jam;
+        o["t_end"] = t_jam + 1;
+      } else {
+        o["regime"] = "flow";
+        o["censored"] = true;
+        o["t_end"] = t_max;
+      }
+    } else {
+      o["regime"] = phi < l_.j3 ? "slip_then_jam" : "jam";
+      o["t_jam"] = 0.5 + rng.uniform();
+      o["t_end"] = o["t_jam"].get<double>() + 1;
+    }
+    o["steps"] = static_cast<long>(o["t_end"].get<double>() / dt);
+    return {false, o, nlohmann::json::object()};
+  }
+
+ private:
+  SyntheticLines l_;
+};
+
+}  // namespace jamfarm::testing

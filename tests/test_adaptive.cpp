@@ -1,0 +1,172 @@
+// Adaptive campaigns on a stand-in engine with known lines: the loop finds
+// them to its stated precision, deterministically, through stops and
+// resumes; a budget that runs out is reported as such.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "aggregator/runs.hpp"
+#include "farm_fixtures.hpp"
+#include "scheduler/adaptive.hpp"
+#include "scheduler/farm.hpp"
+#include "synthetic_executor.hpp"
+
+namespace jamfarm {
+namespace {
+
+using nlohmann::json;
+using testing::SyntheticExecutor;
+using testing::SyntheticLines;
+
+json adaptive_spec() {
+  return json::parse(R"({
+    "name": "adaptive-synthetic", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+    "phi_calibration": {"mode": "nominal"},
+    "protocols": {"creep": {"T_max": 30, "watch_for_jam": true}, "cycle": {}},
+    "axes": {"sigma": [2e-3], "mu": [0.1]},
+    "adaptive": {"lines": ["J1", "J2", "J3"], "precision": 0.003, "phi": {"from": 0.56, "to": 0.68},
+                 "initial_points": 7, "seeds": {"min": 4, "max": 48}, "round_tasks": 48, "max_rounds": 20}
+  })");
+}
+
+struct Outcome {
+  FarmReport report;
+  std::vector<TaskRecord> tasks;
+  std::vector<RoundTask> rounds;
+};
+
+Outcome run_adaptive(const json& j, const std::string& db, int threads, const std::atomic<bool>* stop = nullptr,
+                 std::function<void(int)> after = {}) {
+  SyntheticExecutor exec;
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.code_version = "test";
+  o.executor = &exec;
+  o.threads = threads;
+  o.bootstrap = 60;
+  o.stop = stop;
+  o.after_task = std::move(after);
+  Outcome r;
+  r.report = run_campaign(parse_campaign(j, "spec"), c, o);
+  r.tasks = c.tasks();
+  r.rounds = c.round_tasks();
+  return r;
+}
+
+const LineStatus& line(const FarmReport& r, Line l) {
+  for (const auto& s : r.lines)
+    if (s.line == l) return s;
+  throw std::runtime_error("line not reported");
+}
+
+TEST(Adaptive, FindsKnownLinesToItsPrecision) {
+  const std::string db = testing::temp_db("adaptive_known");
+  const Outcome r = run_adaptive(adaptive_spec(), db, 2);
+  const SyntheticLines truth;
+  EXPECT_NE(r.report.adaptive_stop.find("converged"), std::string::npos) << r.report.adaptive_stop;
+  for (auto [l, value] : {std::pair{Line::J1, truth.j1}, std::pair{Line::J2, truth.j2}, std::pair{Line::J3, truth.j3}}) {
+    const LineStatus& s = line(r.report, l);
+    ASSERT_TRUE(s.ok) << line_name(l) << ": " << s.note;
+    EXPECT_LE(s.error, 0.003) << line_name(l);
+    // The estimate sits within three of its error bars of the truth.
+    EXPECT_NEAR(s.phi_c, value, 3 * std::max(s.error, 1e-3)) << line_name(l) << " +- " << s.error;
+  }
+  EXPECT_GE(r.report.rounds, 1);
+  // Every task after the first round carries its round and reason.
+  int later = 0;
+  for (const auto& t : r.rounds) {
+    EXPECT_FALSE(t.reason.empty());
+    later += t.round > 0;
+  }
+  EXPECT_GT(later, 0);
+  EXPECT_EQ(r.rounds.size(), r.tasks.size());
+}
+
+TEST(Adaptive, OneAndTwoThreadsAndAStoppedThenResumedRunGiveTheSameCatalog) {
+  const Outcome one = run_adaptive(adaptive_spec(), testing::temp_db("adaptive_one"), 1);
+  const Outcome two = run_adaptive(adaptive_spec(), testing::temp_db("adaptive_two"), 2);
+  // Stopped in the middle of a later round, then resumed (twice).
+  const std::string db = testing::temp_db("adaptive_stopped");
+  std::atomic<bool> stop{false};
+  const std::size_t grid = 7 * 4 * 2;
+  const Outcome first = run_adaptive(adaptive_spec(), db, 2, &stop, [&](int n) {
+    if (n >= static_cast<int>(grid) + 10) stop = true;
+  });
+  EXPECT_TRUE(first.report.stopped);
+  stop = false;
+  const Outcome second = run_adaptive(adaptive_spec(), db, 1, &stop, [&](int n) {
+    if (n >= 25) stop = true;
+  });
+  stop = false;
+  const Outcome resumed = run_adaptive(adaptive_spec(), db, 2);
+  for (const Outcome* r : {&two, &resumed}) {
+    ASSERT_EQ(r->tasks.size(), one.tasks.size());
+    for (std::size_t k = 0; k < one.tasks.size(); ++k) {
+      EXPECT_EQ(r->tasks[k].hash, one.tasks[k].hash) << k;
+      EXPECT_EQ(r->tasks[k].status, one.tasks[k].status) << k;
+    }
+    ASSERT_EQ(r->rounds.size(), one.rounds.size());
+    for (std::size_t k = 0; k < one.rounds.size(); ++k) {
+      EXPECT_EQ(r->rounds[k].round, one.rounds[k].round);
+      EXPECT_EQ(r->rounds[k].reason, one.rounds[k].reason);
+    }
+    EXPECT_EQ(r->report.adaptive_stop, one.report.adaptive_stop);
+  }
+}
+
+TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
+  json j = adaptive_spec();
+  j["adaptive"]["budget"] = {{"tasks", 80}};
+  const Outcome r = run_adaptive(j, testing::temp_db("adaptive_budget"), 2);
+  EXPECT_NE(r.report.adaptive_stop.find("task cap"), std::string::npos) << r.report.adaptive_stop;
+  EXPECT_LE(r.tasks.size(), 80u);
+  // What was not reached says so: not located, or an error above the target.
+  int unmet = 0;
+  for (const auto& s : r.report.lines) unmet += !s.met();
+  EXPECT_GT(unmet, 0);
+}
+
+TEST(Adaptive, SpecErrorsNameTheField) {
+  auto error_of = [](const json& j) {
+    try {
+      parse_campaign(j, "spec.json");
+    } catch (const SpecError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J4"};
+  EXPECT_NE(error_of(j).find("$.adaptive.lines[0]"), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["adaptive"].erase("phi");
+  EXPECT_NE(error_of(j).find("$.adaptive: missing \"phi\""), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["protocols"]["creep"]["watch_for_jam"] = false;
+  EXPECT_NE(error_of(j).find("$.protocols.creep.watch_for_jam"), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["protocols"].erase("cycle");
+  EXPECT_NE(error_of(j).find("phi_J3 needs the cycle protocol"), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["adaptive"]["precision"] = {{"J5", 0.01}};
+  EXPECT_NE(error_of(j).find("$.adaptive.precision"), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["adaptive"]["seeds"] = {{"min", 8}, {"max", 4}};
+  EXPECT_NE(error_of(j).find("$.adaptive.seeds.max"), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["adaptive"]["targets"] = {{{"sigma", 1e-3}, {"mu", 0.1}, {"lines", {"J2"}}}};
+  EXPECT_NE(error_of(j).find("is not a point of the axes"), std::string::npos) << error_of(j);
+  j = adaptive_spec();
+  j["axes"]["phi"] = {0.61234};
+  EXPECT_NE(error_of(j).find("grid"), std::string::npos) << error_of(j);
+  // A valid one: its first round is the section's grid.
+  const CampaignSpec s = parse_campaign(adaptive_spec(), "spec.json");
+  EXPECT_EQ(s.phi.size(), 7u);
+  EXPECT_EQ(s.phi.front(), 0.56);
+  EXPECT_EQ(s.phi.back(), 0.68);
+  EXPECT_EQ(s.seeds.size(), 4u);
+}
+
+}  // namespace
+}  // namespace jamfarm
