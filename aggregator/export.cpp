@@ -197,7 +197,7 @@ void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, Ex
   d.close();
   Gnuplot g(dir, name, r);
   auto& s = g.script();
-  const std::string ylabel = j1 ? "mean t_jam (tau)" : f.line == "phi_J2" ? "eta (k_n tau / D^2)" : "Delta L (D)";
+  const std::string ylabel = j1 ? "mean t_jam (tau)" : f.line == "phi_J2" ? "eta (k_n tau / D)" : "Delta L (D)";
   const std::string xlabel = j1 ? "phi - phi_J1" : f.line == "phi_J2" ? "phi_J2 - phi" : "phi_J3 - phi";
   const double p = f.line == "phi_J3" ? f.exponent : -f.exponent;
   s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << f.line << " = " << num(f.phi_c)

@@ -11,6 +11,7 @@
 #include "aggregator/export.hpp"
 #include "catalog/catalog.hpp"
 #include "catalog/merge.hpp"
+#include "catalog/writer_lock.hpp"
 #include "scheduler/farm.hpp"
 #include "scheduler/mpi_launch.hpp"
 #include "scheduler/tasks.hpp"
@@ -118,6 +119,7 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
     if (mpi_rank() != 0) return;  // rank 0 reports
 #endif
   } else {
+    const WriterLock lock(db);
     Catalog catalog(db, Catalog::Access::read_write);
     r = run_campaign(spec, catalog, o);
   }
@@ -140,7 +142,10 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
                          : "not located (" + l.note + ")")
                 << "\n";
   }
-  if (r.failed) std::cerr << "jamfarm: see the failures with: jamfarm status --db " << db << "\n";
+  if (r.failed) {
+    std::cerr << "jamfarm: " << r.failed << " tasks failed; see why with: jamfarm status --db " << db << "\n";
+    throw TasksFailed();
+  }
 }
 
 void run(const std::string& file, const std::string& db, int threads, bool retry_failed, const std::string& shard) {
@@ -169,6 +174,7 @@ void resume(const std::string& db, int threads, bool retry_failed) {
 }
 
 void merge(const std::string& into, const std::vector<std::string>& sources) {
+  const WriterLock lock(into);
   Catalog target(into, Catalog::Access::read_write);
   std::size_t conflicts = 0;
   for (const auto& source : sources) {

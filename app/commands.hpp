@@ -13,13 +13,20 @@ namespace jamfarm::app {
 
 void add_bench_command(CLI::App& app);
 void add_run_one_command(CLI::App& app);
-// Thrown when a farm stopped on request (a signal) with everything stored:
-// main exits with kExitInterrupted, so a job script can tell "resume me"
+// Exit codes (README, docs/cluster.md): 0 done; 1 an error (the message says
+// what); 2 a command-line mistake; 3 stopped on request (a signal) with
+// everything stored: resume; 4 the campaign ran, but some tasks failed (each
+// with its reason in `jamfarm status`).
+constexpr int kExitError = 1, kExitUsage = 2, kExitInterrupted = 3, kExitTasksFailed = 4;
+// Thrown when a farm stopped on request, so a job script can tell "resume me"
 // from an error.
 struct Interrupted : std::runtime_error {
   Interrupted() : std::runtime_error("stopped on request") {}
 };
-constexpr int kExitInterrupted = 3;
+// Thrown when a farm ended with failed tasks (after reporting them).
+struct TasksFailed : std::runtime_error {
+  TasksFailed() : std::runtime_error("some tasks failed") {}
+};
 
 // `mpi_session`: the MPI job this process is a rank of, or null.
 void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session);

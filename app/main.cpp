@@ -38,13 +38,22 @@ int main(int argc, char** argv) {
   jamfarm::app::add_campaign_commands(app, session);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "jamfarm: error: " << e.what() << "\n(jamfarm --help, or jamfarm COMMAND --help, lists the options)\n";
+    return jamfarm::app::kExitUsage;
   } catch (const jamfarm::app::Interrupted&) {
     return jamfarm::app::kExitInterrupted;
+  } catch (const jamfarm::app::TasksFailed&) {
+    return jamfarm::app::kExitTasksFailed;
   } catch (const std::exception& e) {
     std::cerr << "jamfarm: error: " << e.what() << "\n";
-    return 1;
+    return jamfarm::app::kExitError;
   }
   return 0;
 }

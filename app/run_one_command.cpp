@@ -67,7 +67,7 @@ void run_one(const RunOneArgs& a) {
                 << " gap (SI Eq. S1); pass --dv to skip this next time\n";
       const Calibration c = calibrate_phi(box, model, prep, {}, options);
       dv = c.dV;
-      std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), --dv " << dv << "\n";
+      std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), --dv " << nlohmann::json(dv).dump() << " (exact: reuse it to skip calibrating)\n";
     }
     const std::size_t n = grains_for_phi(box, a.phi, dv, prep.sizes);
     info["grains"] = n;

@@ -74,6 +74,10 @@ Catalog::Catalog(const std::string& path, Access access)
   if (access == Access::read_write) {
     db_.exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL;");
     ensure_later_tables();
+  } else {
+    // A reader of a file an older jamfarm wrote sees today's view too (a
+    // temporary one, in memory: the file is not touched).
+    db_.exec("CREATE TEMP VIEW results AS " + results_view_sql());
   }
   db_.exec("PRAGMA foreign_keys=ON");
 }
@@ -93,17 +97,27 @@ CREATE TABLE IF NOT EXISTS task_rounds (
   reason TEXT NOT NULL
 );
 )SQL");
-  // The results view with the round and reason of each run (NULL for grid campaigns).
-  sql::Statement has(db_, "SELECT count(*) FROM pragma_table_info('results') WHERE name = 'round'");
+  // The results view of today's jamfarm replaces a file's older one.
+  sql::Statement has(db_, "SELECT count(*) FROM pragma_table_info('results') WHERE name = 'wall_slip'");
   has.step();
-  if (has.integer(0) == 0)
-    db_.exec(R"SQL(
-DROP VIEW IF EXISTS results;
-CREATE VIEW results AS
-  SELECT t.id AS task, t.protocol, t.phi, t.sigma, t.mu, t.seed, t.attempts, t.wall_seconds,
-         r.round, r.reason, o.*
-  FROM tasks t JOIN outcomes o ON o.task_id = t.id LEFT JOIN task_rounds r ON r.task_id = t.id;
-)SQL");
+  if (has.integer(0) == 0) db_.exec("DROP VIEW IF EXISTS results; CREATE VIEW results AS " + results_view_sql());
+}
+
+std::string Catalog::results_view_sql() {
+  // The round and reason of each run (NULL for grid campaigns, and in files
+  // without the adaptive tables), and the outcome fields added since schema 1
+  // (NULL for older runs).
+  const bool rounds = has_table("task_rounds");
+  return std::string(
+             "SELECT t.id AS task, t.protocol, t.phi, t.sigma, t.mu, t.seed, t.attempts, t.wall_seconds, ") +
+         (rounds ? "r.round, r.reason, " : "NULL AS round, NULL AS reason, ") +
+         "o.*, "
+         "json_extract(o.json, '$.solid_fraction_max') AS solid_fraction_max, "
+         "json_extract(o.json, '$.layer_solid_max') AS layer_solid_max, "
+         "json_extract(o.json, '$.ordered_at') AS ordered_at, "
+         "json_extract(o.json, '$.profile.wall_slip') AS wall_slip "
+         "FROM tasks t JOIN outcomes o ON o.task_id = t.id" +
+         (rounds ? " LEFT JOIN task_rounds r ON r.task_id = t.id" : "");
 }
 
 void Catalog::create_schema() {

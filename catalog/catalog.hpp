@@ -113,6 +113,7 @@ class Catalog {
   // created on demand by a writer; readers of older files do without them.
   void ensure_later_tables();
   bool has_table(const char* name);
+  std::string results_view_sql();  // the `results` view of this jamfarm (docs/catalog.md)
   sql::Db db_;
   std::mutex mutex_;
 };

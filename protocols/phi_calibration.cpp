@@ -25,6 +25,7 @@ struct Prober {
       p.jammed = p.max_pressure > spec.pressure_threshold;
     } catch (const std::invalid_argument&) {
       p.jammed = true;  // the grains do not fit: far above jamming
+      p.fits = false;
     }
     if (on_probe) {
 #pragma omp critical(jamfarm_calibration_probe)
@@ -72,6 +73,7 @@ Calibration calibrate_phi(const Box& box, const ModelParams& model, const Prepar
       for (std::size_t k = 0; k < each.size() && !probe.jammed; ++k) {
         probe.max_pressure = std::max(probe.max_pressure, each[k].max_pressure);
         probe.jammed = each[k].jammed;
+        probe.fits = each[k].fits;
       }
       c.probes.push_back(probe);
       return probe.jammed;

@@ -32,6 +32,7 @@ struct CalibrationProbe {
   std::size_t n;
   bool jammed;
   double max_pressure;  // over the seeds, kn/D
+  bool fits = true;     // false: the grains could not be packed at all (jammed, far above)
 };
 
 struct Calibration {

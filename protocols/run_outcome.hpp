@@ -37,7 +37,7 @@ struct RunOutcome {
   double h = 0;           // gap, D (strain = displacement / h)
   // Steady flow (creep; absent when there was none).
   std::optional<double> v_s, v_s_err;  // D/tau
-  std::optional<double> eta, eta_err;  // sigma / (v_s / h), kn tau / D^2
+  std::optional<double> eta, eta_err;  // sigma / (v_s / h), kn tau / D (sigma in kn/D, v_s / h in 1/tau)
   std::optional<double> steady_from, steady_to;  // tau: the window v_s is measured on
   // Jamming.
   std::optional<double> t_jam;          // tau, absent when censored

@@ -34,7 +34,10 @@ double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptio
     if (!o.progress) return;
     std::cerr << "jamfarm: calibration: N = " << p.n;
     if (spec.calibration.criterion == CalibrationSpec::Criterion::median) std::cerr << " (seed " << p.seed << ")";
-    std::cerr << (p.jammed ? " jammed" : " unjammed") << ", pressure " << p.max_pressure << " kn/D" << std::endl;
+    if (!p.fits)
+      std::cerr << " jammed (the grains do not fit)" << std::endl;
+    else
+      std::cerr << (p.jammed ? " jammed" : " unjammed") << ", pressure " << p.max_pressure << " kn/D" << std::endl;
   };
   const Calibration c =
       calibrate_phi(spec.geometry, spec.model, spec.preparation, spec.calibration, spec.engine, listen);
@@ -49,7 +52,7 @@ double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptio
   if (!c.seed_n_max.empty()) result["seed_n_max"] = c.seed_n_max;
   catalog.store_calibration(hash, params.dump(), result);
   if (o.progress) {
-    std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), dV = " << c.dV
+    std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), dV = " << nlohmann::json(c.dV).dump()
               << " D^3";
     if (!c.seed_n_max.empty()) {
       std::cerr << " (median of the seeds' N_max:";
@@ -114,21 +117,30 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   std::map<std::string, std::string> packing_error;
   std::mutex error_mutex;
   const auto& missing = plan.missing_packings;
+  {
+    Progress prepared("packings", static_cast<int>(missing.size()), o.progress);
+    int ready = 0;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (std::size_t k = 0; k < missing.size(); ++k) {
-    if (o.stop && o.stop->load()) continue;
-    const json& p = plan.packing_params.at(missing[k]);
-    try {
-      const PackingResult pk = o.executor ? o.executor->prepare(p, spec.engine) : prepare_packing(p, spec.engine);
-      catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
-    } catch (const std::exception& e) {
+    for (std::size_t k = 0; k < missing.size(); ++k) {
+      if (o.stop && o.stop->load()) continue;
+      const json& p = plan.packing_params.at(missing[k]);
+      bool ok = true;
+      try {
+        const PackingResult pk = o.executor ? o.executor->prepare(p, spec.engine) : prepare_packing(p, spec.engine);
+        catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
+      } catch (const std::exception& e) {
+        std::lock_guard lock(error_mutex);
+        packing_error[missing[k]] = e.what();
+        ok = false;
+      }
       std::lock_guard lock(error_mutex);
-      packing_error[missing[k]] = e.what();
+      ready += ok;
+      prepared.update(ready, static_cast<int>(packing_error.size()));
     }
   }
 
   // Stage 2: the runs, most expensive first.
-  Progress progress(static_cast<int>(plan.todo.size()), o.progress);
+  Progress progress("tasks", static_cast<int>(plan.todo.size()), o.progress);
   std::mutex report_mutex;
   const auto& todo = plan.todo;
   int done = 0, failed = 0;

@@ -1,5 +1,7 @@
 #include "scheduler/mpi_farm.hpp"
 
+#include "catalog/writer_lock.hpp"
+
 #include <mpi.h>
 
 #include <chrono>
@@ -124,7 +126,7 @@ class Coordinator {
     report_.new_tasks = plan.new_tasks;
     load(plan);
     adaptive_ = spec_.adaptive.has_value();
-    Progress progress(report_.total, o_.progress);
+    Progress progress("tasks", report_.total, o_.progress);
 
     int byes = 0;
     while (byes < session_.size() - 1) {
@@ -469,6 +471,7 @@ FarmReport run_campaign(const Session& session, const CampaignSpec& spec, const 
   // An error on rank 0 (a catalog of another campaign, a full disk) ends the
   // job: the workers wait for rank 0, and the catalog keeps what it committed.
   try {
+    const WriterLock lock(db_path);
     Catalog catalog(db_path, Catalog::Access::read_write);
     return Coordinator(session, spec, catalog, options).run();
   } catch (const std::exception& e) {

@@ -52,4 +52,25 @@ TEST(RunOne, SmallCreepRunPrintsItsOutcomeAsJson) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key;
 }
 
+TEST(ExitCodes, UsageErrorsTwoFailedTasksFourDoneZero) {
+  Result r = run("run --bogus");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("jamfarm: error:"), std::string::npos) << r.output;
+  EXPECT_EQ(run("plan").status, 2);
+  EXPECT_EQ(run("--version").status, 0);
+  EXPECT_EQ(run("run /nonexistent/spec.json --db /tmp/x.db").status, 1);
+  // A campaign whose one task fails (its phi cannot be packed: the dV given
+  // makes it far denser than any packing) ran, but exits 4.
+  const std::string dir = ::testing::TempDir();
+  const std::string spec = dir + "jamfarm_cli_failing.json", db = dir + "jamfarm_cli_failing.db";
+  std::remove(db.c_str());
+  std::ofstream(spec) << R"({"name": "failing", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+    "preparation": {"plates": {"kind": "lattice"}}, "phi_calibration": {"mode": "fixed", "dV": -20},
+    "protocols": {"creep": {"T_max": 1}}, "axes": {"phi": [0.7], "sigma": [2e-3], "mu": [0.1], "seeds": 1}})";
+  r = run("run " + spec + " --db " + db + " --threads 1");
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_NE(r.output.find("1 tasks failed"), std::string::npos) << r.output;
+  EXPECT_EQ(run("status --db " + db).status, 0);
+}
+
 }  // namespace

@@ -250,5 +250,35 @@ TEST(Farm, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(dup.integer(0), 8);
 }
 
+// One writer per catalog: a second run or resume is refused with the
+// holder named, and loses nothing; the lock dies with its holder (kill -9).
+TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
+  const std::string spec_file = temp_path("writer_spec", ".json");
+  json spec = tiny_spec();
+  spec["protocols"]["creep"]["T_max"] = 12;
+  spec["protocols"]["creep"]["watch_for_jam"] = true;
+  std::ofstream(spec_file) << spec.dump();
+  const std::string db = temp_db("writer"), bin = JAMFARM_BIN;
+  const std::string out = temp_path("writer_second", ".txt");
+  const pid_t first = launch("exec " + bin + " run " + spec_file + " --db " + db + " --threads 1");
+  for (int i = 0; i < 300 && !fs::exists(db + ".lock"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (const char* second : {" run ", " resume "}) {
+    const std::string args = std::string(second) == " run " ? " run " + spec_file + " --db " + db : " resume --db " + db;
+    const int status = std::system((bin + args + " > " + out + " 2>&1").c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 1) << second;
+    std::ifstream in(out);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("is being written by jamfarm pid " + std::to_string(first)), std::string::npos) << text;
+  }
+  kill(first, SIGKILL);
+  waitpid(first, nullptr, 0);
+  // The lock went with it: resume runs, and the campaign ends complete.
+  ASSERT_EQ(wait_exit(launch("exec " + bin + " resume --db " + db + " --threads 2")), 0);
+  Catalog c(db, Catalog::Access::read_only);
+  for (const auto& t : c.tasks()) EXPECT_EQ(t.status, "done");
+  EXPECT_EQ(integrity(db), "ok");
+}
+
 }  // namespace
 }  // namespace jamfarm
