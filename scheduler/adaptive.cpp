@@ -101,13 +101,30 @@ class TargetPlanner {
     return out;
   }
 
-  // Every rule, in priority order: region boundaries, then each unmet line.
+  // Every rule group (region boundaries, then each unmet line), their
+  // proposals interleaved one by one, so that a round cut short by its cap
+  // still serves every line.
   std::vector<Proposal> plan() {
-    bracket_regions();
-    if (wants_unmet(Line::J2)) plan_j2();
-    if (wants_unmet(Line::J1)) plan_j1();
-    if (wants_unmet(Line::J3)) plan_j3();
-    return out_;
+    std::vector<std::vector<Proposal>> groups;
+    auto group = [&](auto rule) {
+      out_.clear();
+      rule();
+      groups.push_back(std::move(out_));
+    };
+    group([&] { bracket_regions(); });
+    if (wants_unmet(Line::J2)) group([&] { plan_j2(); });
+    if (wants_unmet(Line::J1)) group([&] { plan_j1(); });
+    if (wants_unmet(Line::J3)) group([&] { plan_j3(); });
+    std::vector<Proposal> all;
+    for (std::size_t k = 0;; ++k) {
+      bool any = false;
+      for (const auto& g : groups)
+        if (k < g.size()) {
+          all.push_back(g[k]);
+          any = true;
+        }
+      if (!any) return all;
+    }
   }
 
  private:
@@ -144,7 +161,7 @@ class TargetPlanner {
   // A new phi between a and b (their midpoint) when they are further apart
   // than `resolution` and the midpoint is not already placed.
   bool new_phi_between(double a, double b, double resolution, double& mid) const {
-    if (!(b - a > resolution) || b - a < 2 * AdaptiveSpec::kPhiGrid) return false;
+    if (!(b - a > resolution + 1e-9) || b - a < 2 * AdaptiveSpec::kPhiGrid) return false;
     mid = on_phi_grid(0.5 * (a + b));
     return !phis_.count(mid);
   }
@@ -266,11 +283,13 @@ class TargetPlanner {
     double mid = 0;
     if (new_phi_between(top_flow, lowest_fj, prec, mid))
       add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
-    // Enough jams at each point for the target: the error falls as 1/sqrt(jams).
+    // Enough jams at each point for the target: the error falls as 1/sqrt(jams)
+    // (and a fit that fails needs at least a 50% error, 4 jams, everywhere).
     const double factor = f.ok ? std::pow(f.phi_c_err / prec, 2) : 2.0;
     for (const PointSummary* p : fj) {
       const int jams = p->jammed();
-      const int wanted = static_cast<int>(std::ceil(jams * std::max(factor, 1.25)));
+      int wanted = static_cast<int>(std::ceil(jams * std::max(factor, 1.25)));
+      if (!f.ok) wanted = std::max(wanted, 4);
       const double rate = std::max(p->jam_fraction, 0.1);  // jams per run
       const int runs = static_cast<int>(std::ceil((wanted - jams) / rate));
       const bool censored_mostly = p->jam_fraction < 1.0 / 3.0;
