@@ -1,5 +1,7 @@
 // jamfarm run-one: one run of one protocol from the command line.
+#include <cmath>
 #include <fstream>
+#include <tuple>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -18,7 +20,7 @@ namespace jamfarm::app {
 namespace {
 struct RunOneArgs {
   double phi = 0.60, sigma = 2e-3, mu = 0.1;
-  unsigned long seed = 1;
+  long seed = 1;
   std::string protocol = "creep", prep = "no-friction", plates = "random", scene_file, series_file;
   double size_width = 0;  // uniform size dispersity, D (0: monodisperse)
   double t_max = 100, ramp = 0.5, rate = 1e-4, skin = 0.4;
@@ -39,6 +41,17 @@ void validate(const RunOneArgs& a) {
   if (!(a.ramp >= 0)) bad("--ramp: must be >= 0 tau");
   if (!(a.rate > 0)) bad("--rate: must be > 0 (kn/D per tau)");
   if (!(a.size_width >= 0 && a.size_width < 0.5)) bad("--dispersity: the half-width must be in [0, 0.5) D");
+  if (!(a.sigma <= 1)) bad("--sigma: at most 1 kn/D (overlaps of a diameter; the paper's range is 1e-4 to 1e-1)");
+  if (!(a.t_max <= 1e7)) bad("--T: at most 1e7 tau");
+  for (const auto& [name, l, lo] : {std::tuple{"--lx", a.lx, 3.0}, std::tuple{"--ly", a.ly, 3.0}, std::tuple{"--lz", a.lz, 1.0}})
+    if (!(l >= lo && l <= 1000)) bad(std::string(name) + ": the box length must be in [" + std::to_string(lo).substr(0, 3) + ", 1000] D");
+  // The grain count before anything is allocated (about 4e5 bytes per 1000 grains).
+  const double grains = a.phi * a.lx * a.ly * a.lz / 0.5236;
+  if (grains > 2e6) bad("the box holds ~" + std::to_string(static_cast<long>(grains)) + " grains, more than the 2e6 run-one takes");
+  if (a.seed < 0) bad("--seed: expected an integer >= 0");
+  if (!std::isfinite(a.dv) || std::abs(a.dv) >= a.lx * a.ly * a.lz)
+    bad("--dv: expected a finite plate protrusion smaller than the box volume (D^3)");
+  if (!(a.skin > 0 && a.skin <= 2)) bad("--skin: expected a neighbour skin in (0, 2] D");
 }
 
 void run_one(const RunOneArgs& a) {
@@ -75,7 +88,7 @@ void run_one(const RunOneArgs& a) {
     info["phi"] = phi_of_grains(box, n, dv, prep.sizes);
     info["phi_nominal"] = phi_of_grains(box, n, 0, prep.sizes);
     info["plates"] = a.plates;
-    packing = prepare_packing(box, n, model, prep, a.seed, options).scene;
+    packing = prepare_packing(box, n, model, prep, static_cast<std::uint64_t>(a.seed), options).scene;
   }
   RunOutcome out;
   if (a.protocol == "creep") {

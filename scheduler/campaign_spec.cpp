@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -16,6 +17,8 @@ namespace {
 
 using nlohmann::json;
 constexpr double kBig = 1e300;
+constexpr double kLongestRun = 1e7;  // tau: 1e11 steps, years of a core
+constexpr double kMostTasks = 1e6;   // a campaign larger than this is refused before anything is enumerated
 
 // An axis: a number, a list, or {"from", "to", "step"} / {"from", "to", "count"}.
 std::vector<double> read_axis(const SpecReader& r, const json& j, const std::string& path, double lo, double hi,
@@ -56,7 +59,7 @@ std::vector<double> read_axis(const SpecReader& r, const json& j, const std::str
 }
 
 void read_stop(const SpecReader& r, const json& j, const std::string& p, StopRules& s) {
-  s.t_max = r.number(j, p, "T_max", s.t_max, 0, kBig, true);
+  s.t_max = r.number(j, p, "T_max", s.t_max, 0, kLongestRun, true);
   s.jam_velocity = r.number(j, p, "jam_velocity", s.jam_velocity, 0, kBig, true);
   s.jam_kinetic = r.number(j, p, "jam_kinetic", s.jam_kinetic, 0, kBig, true);
   s.jam_dwell = r.number(j, p, "jam_dwell", s.jam_dwell, 0, kBig, true);
@@ -202,14 +205,27 @@ const char* to_string(CalibrationSpec::Criterion c) {
 }
 
 CampaignSpec read_campaign(const std::string& path) {
+  if (std::filesystem::is_directory(path)) throw SpecError(path + ": is a directory, not a campaign spec (a JSON file)");
   std::ifstream in(path);
   if (!in) throw SpecError(path + ": cannot open the campaign spec");
+  // A key given twice in one object is an error (JSON keeps one silently).
+  std::vector<std::set<std::string>> keys;
+  std::string duplicate;
+  const json::parser_callback_t check = [&](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) keys.emplace_back();
+    if (event == json::parse_event_t::object_end && !keys.empty()) keys.pop_back();
+    if (event == json::parse_event_t::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second &&
+        duplicate.empty())
+      duplicate = parsed.get<std::string>();
+    return true;
+  };
   json j;
   try {
-    j = json::parse(in);
-  } catch (const json::parse_error& e) {
+    j = json::parse(in, check);
+  } catch (const json::exception& e) {  // syntax, and numbers out of range (1e400)
     throw SpecError(path + ": not valid JSON: " + e.what());
   }
+  if (!duplicate.empty()) throw SpecError(path + ": the key \"" + duplicate + "\" appears twice in one object");
   return parse_campaign(j, path);
 }
 
@@ -249,6 +265,7 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
     auto& s = c.preparation;
     s.variant = preparation_variant_from_string(r.choice(*p, pp, "variant", "no-friction", {"no-friction", "friction"}));
     s.initial_diameter = r.number(*p, pp, "initial_diameter", s.initial_diameter, 0, 1, true);
+    if (s.initial_diameter >= 1) r.fail(pp + ".initial_diameter", "must be below 1 (a fraction of the final diameter)");
     s.inflation_time = r.number(*p, pp, "inflation_time", s.inflation_time, 0, kBig, true);
     s.damping = r.number(*p, pp, "damping", s.damping, 0, kBig);
     s.kinetic_threshold = r.number(*p, pp, "kinetic_threshold", s.kinetic_threshold, 0, kBig, true);
@@ -363,8 +380,22 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
     std::set<std::tuple<double, double, double>> seen;
     for (const auto& p : c.points())
       if (!seen.insert({p.phi, p.sigma, p.mu}).second)
- r.fail("$.axes", "duplicate point (phi " + json(p.phi).dump() + ", sigma " + json(p.sigma).dump() + ", mu " +
+        r.fail("$.axes", "duplicate point (phi " + json(p.phi).dump() + ", sigma " + json(p.sigma).dump() + ", mu " +
                              json(p.mu).dump() + ")");
+  }
+  {
+    // The size of the grid, counted before anything is enumerated.
+    const double points = c.zip ? static_cast<double>(c.phi.size())
+                                : static_cast<double>(c.phi.size()) * static_cast<double>(c.sigma.size()) *
+                                      static_cast<double>(c.mu.size());
+    const double tasks = points * static_cast<double>(std::max<std::size_t>(c.seeds.size(), 1)) *
+                         (static_cast<int>(c.creep) + static_cast<int>(c.cycle) + static_cast<int>(c.modulus));
+    if (tasks > kMostTasks) {
+      std::ostringstream os;
+      os << "the axes give " << tasks << " tasks (points x seeds x protocols), more than the " << kMostTasks
+         << " one campaign may hold: split it into several campaigns, or use an adaptive section";
+      r.fail("$.axes", os.str());
+    }
   }
   if (adaptive) {
     c.adaptive = read_adaptive(r, *adaptive, c.sigma, c.mu, c.creep_spec.stop.t_max);

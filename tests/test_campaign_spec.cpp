@@ -2,6 +2,9 @@
 // names the file, the JSON path and what was expected.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "scheduler/campaign_spec.hpp"
 #include "scheduler/spec_reader.hpp"
 #include "scheduler/tasks.hpp"
@@ -141,6 +144,35 @@ TEST(CampaignSpec, TaskIdentityIsTheHashOfItsParameters) {
   for (const auto& t : b.tasks) hb.insert(t.hash);
   for (const auto& h : ha) EXPECT_TRUE(hb.count(h));  // extending adds tasks, keeps the old ones
   EXPECT_EQ(hb.size(), ha.size() + 4u * 2);
+}
+
+TEST(CampaignSpec, FilesThatAreNotSpecsAndSizesBeyondTheLimitsAreClearErrors) {
+  const std::string dir = ::testing::TempDir() + "jamfarm_spec_dir";
+  std::filesystem::create_directories(dir);
+  auto message = [](const std::string& path) {
+    try {
+      read_campaign(path);
+    } catch (const SpecError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message(dir).find(dir + ": is a directory"), std::string::npos) << message(dir);
+  const std::string dup = ::testing::TempDir() + "jamfarm_dup.json", big = ::testing::TempDir() + "jamfarm_big.json";
+  std::ofstream(dup) << R"({"name": "a", "protocols": {"creep": {"T_max": 1, "T_max": 2}}, "axes": {}})";
+  EXPECT_NE(message(dup).find(dup + ": the key \"T_max\" appears twice"), std::string::npos) << message(dup);
+  std::ofstream(big) << R"({"name": "a", "protocols": {"creep": {}}, "axes": {"phi": [1e400]}})";
+  EXPECT_NE(message(big).find(big + ": not valid JSON"), std::string::npos) << message(big);
+  json j = valid();
+  j["axes"]["phi"] = {{"from", 0.5}, {"to", 0.7}, {"count", 1000}};
+  j["axes"]["sigma"] = {{"from", 1e-3}, {"to", 0.1}, {"count", 1000}};
+  expect_error(j, "$.axes: the axes give");
+  j = valid();
+  j["protocols"]["creep"]["T_max"] = 1e300;
+  expect_error(j, "$.protocols.creep.T_max");
+  j = valid();
+  j["preparation"]["initial_diameter"] = 1;
+  expect_error(j, "$.preparation.initial_diameter: must be below 1");
 }
 
 TEST(CampaignSpec, PlatesAreRandomUnlessALatticeIsAskedFor) {

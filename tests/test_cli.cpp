@@ -41,6 +41,13 @@ TEST(RunOneArguments, AreValidatedWithClearMessages) {
   expect_error("run-one --scene /nonexistent.json", "/nonexistent.json");
   expect_error("run-one --dv 3 --nominal", "excludes");
   expect_error("bogus", "subcommand");
+  expect_error("run-one --lx 5 --ly 5 --lz -1 --nominal --T 2", "--lz");
+  expect_error("run-one --lx 1e5 --ly 1e5 --nominal", "--lx");
+  expect_error("run-one --lx nan --nominal", "--lx");
+  expect_error("run-one --dv 1e9", "--dv");
+  expect_error("run-one --seed -1 --nominal", "--seed");
+  expect_error("run-one --sigma 2 --nominal", "--sigma");
+  expect_error("run-one --T 1e300 --nominal", "--T");
 }
 
 TEST(RunOne, SmallCreepRunPrintsItsOutcomeAsJson) {
