@@ -250,6 +250,12 @@ void status(const std::string& db) {
   }
   std::cout << "  total: " << total["pending"] << " pending, " << total["running"] << " running, " << total["done"]
             << " done, " << total["failed"] << " failed\n";
+  const auto writer = WriterLock::holder(db);
+  if (writer)
+    std::cout << "  being written by " << *writer << "\n";
+  else if (total["running"] > 0)
+    std::cout << "  the " << total["running"] << " running tasks are stale: the process that ran them is gone "
+              << "(stopped or killed); jamfarm resume --db " << db << " runs them again (from their checkpoints)\n";
   if (auto round = catalog.last_round()) print_adaptive_status(catalog, *round);
   bool header = false;
   for (const auto& t : catalog.tasks())

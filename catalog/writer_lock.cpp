@@ -47,6 +47,20 @@ WriterLock::WriterLock(const std::string& catalog_path) : path_(catalog_path + "
   }
 }
 
+std::optional<std::string> WriterLock::holder(const std::string& catalog_path) {
+  const std::string path = catalog_path + ".lock";
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;  // never locked (or by a jamfarm before the lock existed)
+  std::optional<std::string> out;
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+    char buf[512] = {0};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    out = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("another process");
+  }
+  ::close(fd);  // also drops the shared lock, if it was taken
+  return out;
+}
+
 WriterLock::~WriterLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock (the file stays: removing it would race a new locker)
 }

@@ -5,6 +5,7 @@
 // dies with its process, so a run killed with -9 leaves nothing to clean up.
 // (flock is local to a host: on a network filesystem two hosts may not see
 // each other's locks; docs/cluster.md keeps catalogs on one node.)
+#include <optional>
 #include <string>
 
 namespace jamfarm {
@@ -17,6 +18,9 @@ class WriterLock {
   WriterLock(const WriterLock&) = delete;
   WriterLock& operator=(const WriterLock&) = delete;
   const std::string& path() const { return path_; }
+  // Who writes the catalog now ("jamfarm pid 123 on host since ..."), or
+  // nothing when no process holds the lock (tasks it left running are stale).
+  static std::optional<std::string> holder(const std::string& catalog_path);
 
  private:
   std::string path_;

@@ -271,8 +271,19 @@ TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("is being written by jamfarm pid " + std::to_string(first)), std::string::npos) << text;
   }
+  auto status_text = [&] {
+    std::system((bin + " status --db " + db + " > " + out + " 2>&1").c_str());
+    std::ifstream in(out);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_NE(status_text().find("being written by jamfarm pid " + std::to_string(first)), std::string::npos);
   kill(first, SIGKILL);
   waitpid(first, nullptr, 0);
+  // status tells the tasks it left running from live ones.
+  const std::string after = status_text();
+  EXPECT_EQ(after.find("being written by"), std::string::npos) << after;
+  if (after.find(" 0 running") == std::string::npos)
+    EXPECT_NE(after.find("running tasks are stale"), std::string::npos) << after;
   // The lock went with it: resume runs, and the campaign ends complete.
   ASSERT_EQ(wait_exit(launch("exec " + bin + " resume --db " + db + " --threads 2")), 0);
   Catalog c(db, Catalog::Access::read_only);
