@@ -288,9 +288,31 @@ void query(const std::string& db, const std::string& where, const std::vector<st
       cols += (cols.empty() ? "" : ", ") + c;
     }
   }
+  if (where.find(';') != std::string::npos)
+    throw std::invalid_argument("--where: one SQL condition on the results, without ';'");
+  {
+    // A condition on the results view's rows, not a way into the rest of the
+    // file: no subqueries, no compound SELECTs.
+    std::string lower = " " + where + " ";
+    for (char& c : lower) c = static_cast<char>(std::isalnum(static_cast<unsigned char>(c)) || c == '_' ? std::tolower(c) : ' ');
+    for (const char* word : {" select ", " union ", " with ", " pragma ", " attach "})
+      if (lower.find(word) != std::string::npos)
+        throw std::invalid_argument(std::string("--where: a condition on the results columns only (no") + word +
+                                    "clause); for anything else, sqlite3 " + db + " (docs/catalog.md)");
+  }
   const std::string sqltext = "SELECT " + cols + " FROM results" + (where.empty() ? "" : " WHERE " + where) +
                               " ORDER BY sigma, mu, phi, protocol, seed";
-  sql::Statement q(catalog.db(), sqltext);
+  std::optional<sql::Statement> prepared;
+  try {
+    prepared.emplace(catalog.db(), sqltext);
+  } catch (const sql::SqliteError& e) {
+    // Name the columns there are (the results view, docs/catalog.md).
+    std::string valid;
+    sql::Statement info(catalog.db(), "SELECT name FROM pragma_table_info('results')");
+    while (info.step()) valid += (valid.empty() ? "" : ", ") + info.text(0);
+    throw std::invalid_argument(std::string("query: ") + e.what() + " (the results columns: " + valid + ")");
+  }
+  sql::Statement& q = *prepared;
   std::vector<std::vector<std::string>> rows;
   nlohmann::json js = nlohmann::json::array();
   std::vector<std::string> names;

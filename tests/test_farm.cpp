@@ -250,6 +250,33 @@ TEST(Farm, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(dup.integer(0), 8);
 }
 
+// query: a condition on the results only; a wrong column lists the right ones.
+TEST(Query, ConditionsOnTheResultsOnlyAndWrongColumnsListTheValidOnes) {
+  const std::string db = temp_db("query");
+  run_farm(tiny_spec(), db, 2);
+  const std::string bin = JAMFARM_BIN, out = temp_path("query_out", ".txt");
+  auto run = [&](const std::string& args, int& status) {
+    status = WEXITSTATUS(std::system((bin + " query --db " + db + " " + args + " > " + out + " 2>&1").c_str()));
+    std::ifstream in(out);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  int status = 0;
+  std::string text = run("--where \"phi > 0.6 AND protocol = 'creep'\" --format csv", status);
+  EXPECT_EQ(status, 0) << text;
+  EXPECT_NE(text.find("0.64"), std::string::npos) << text;
+  text = run("--where \"tjam > 1\"", status);
+  EXPECT_EQ(status, 1);
+  EXPECT_NE(text.find("no such column: tjam"), std::string::npos) << text;
+  EXPECT_NE(text.find("t_jam"), std::string::npos) << text;  // the valid ones, listed
+  for (const char* bad : {"\"1=1; DROP TABLE tasks\"", "\"0 UNION SELECT sql FROM sqlite_master\"",
+                          "\"phi IN (SELECT phi FROM tasks)\""}) {
+    text = run(std::string("--where ") + bad, status);
+    EXPECT_EQ(status, 1) << bad << ": " << text;
+  }
+  Catalog c(db, Catalog::Access::read_only);
+  EXPECT_EQ(c.tasks().size(), 8u);
+}
+
 // One writer per catalog: a second run or resume is refused with the
 // holder named, and loses nothing; the lock dies with its holder (kill -9).
 TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
