@@ -36,6 +36,14 @@ std::string plot_item(const fs::path& file, const std::string& how) {
 }
 
 std::string tag(double sigma, double mu) { return "sigma" + num(sigma) + "_mu" + num(mu); }
+// A value for a title: d digits after the point (not the 8 significant of num).
+std::string fixed(double v, int d) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(d);
+  os << v;
+  return os.str();
+}
 
 json line_json(const LineFit& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
@@ -200,9 +208,9 @@ void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, Ex
   const std::string ylabel = j1 ? "mean t_jam (tau)" : f.line == "phi_J2" ? "eta (k_n tau / D)" : "Delta L (D)";
   const std::string xlabel = j1 ? "phi - phi_J1" : f.line == "phi_J2" ? "phi_J2 - phi" : "phi_J3 - phi";
   const double p = f.line == "phi_J3" ? f.exponent : -f.exponent;
-  s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << f.line << " = " << num(f.phi_c)
-    << " +- " << num(f.phi_c_err) << ", exponent " << num(f.exponent) << " +- " << num(f.exponent_err)
-    << ", chi2/dof " << num(f.chi2_dof) << "' font ',9'\n"
+  s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << f.line << " = "
+    << fixed(f.phi_c, 4) << " +- " << fixed(f.phi_c_err, 4) << ", exponent " << fixed(f.exponent, 2) << " +- "
+    << fixed(f.exponent_err, 2) << ", chi2/dof " << fixed(f.chi2_dof, 2) << "' font ',10'\n"
     << "set logscale xy\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset grid\nset key top right\n"
     << "f(x) = " << f.amplitude << " * x**(" << p << ")\n"
     << "plot '" << (dir / (name + ".dat")).string() << "' using 1:2:3 with yerrorbars pt 7 title 'points (mean, error)', "
@@ -210,9 +218,112 @@ void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, Ex
   g.render();
 }
 
+// Fig. 1b, 1c and S3 (right) against phi itself, drawn from the points
+// whether or not a fit stands (with the fit and phi_c overlaid when one does):
+// mean t_jam (open triangles: the lower bound where no run jammed), eta, and
+// Delta L where the packing does not flow.
+void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts, const PhaseLines& l,
+                      double slip_tolerance, ExportReport& r) {
+  struct Quantity {
+    const char* what;
+    const char* label;
+    const LineFit* fit;
+  };
+  for (const Quantity& q : {Quantity{"tjam", "mean t_jam (tau)", &l.j1}, Quantity{"eta", "eta (k_n tau / D)", &l.j2},
+                            Quantity{"slip", "Delta L (D)", &l.j3}}) {
+    const std::string w = q.what;
+    std::ostringstream rows, bounds;
+    for (const auto& p : pts) {
+      if (p.sigma != l.sigma || p.mu != l.mu) continue;
+      if (w == "tjam" && p.t_jam) rows << p.phi << ' ' << p.t_jam->value << ' ' << p.t_jam->error << '\n';
+      if (w == "tjam" && !p.t_jam && p.creep_runs > 0 && p.t_jam_lower_bound > 0)
+        bounds << p.phi << ' ' << p.t_jam_lower_bound << '\n';
+      if (w == "eta" && p.eta) rows << p.phi << ' ' << p.eta->value << ' ' << p.eta->error << '\n';
+      if (w == "slip" && slip_point(p))
+        rows << p.phi << ' ' << std::max(p.slip->value, 0.1 * slip_tolerance) << ' ' << p.slip->error << '\n';
+    }
+    if (rows.str().empty() && bounds.str().empty()) continue;
+    const std::string name = w + "_vs_phi_" + tag(l.sigma, l.mu);
+    const fs::path data = dir / (name + ".dat"), lower = dir / (name + "_bound.dat");
+    std::ofstream(data) << rows.str();
+    std::ofstream(lower) << bounds.str();
+    Gnuplot g(dir, name, r);
+    auto& s = g.script();
+    s << "set title '" << q.label << " against phi, sigma = " << l.sigma << ", mu = " << l.mu;
+    if (q.fit->ok) s << ": " << q.fit->line << " = " << fixed(q.fit->phi_c, 4) << " +- " << fixed(q.fit->phi_c_err, 4);
+    s << "'\nset logscale y\nset xlabel 'phi'\nset ylabel '" << q.label << "'\nset grid\nset key top left box opaque\n";
+    if (q.fit->ok) s << "set arrow from " << q.fit->phi_c << ", graph 0 to " << q.fit->phi_c << ", graph 1 nohead dt 2\n";
+    std::vector<std::string> items;
+    if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title 'points (mean, error)'"));
+    if (!bounds.str().empty())
+      items.push_back(plot_item(lower, "using 1:2 with points pt 8 ps 1.5 title 'no jam yet: lower bound'"));
+    if (q.fit->ok && q.fit->method == "power law") {
+      const double p = q.fit->line == "phi_J3" ? q.fit->exponent : -q.fit->exponent;
+      s << "f(x) = " << q.fit->amplitude << " * abs(x - " << q.fit->phi_c << ")**(" << p << ")\n";
+      const bool above = q.fit->line == "phi_J1";
+      s << "set samples 400\n";
+      items.push_back(std::string("[") + (above ? num(q.fit->phi_c + 1e-4) : "") + ":" +
+                      (above ? "" : num(q.fit->phi_c - 1e-4)) + "] f(x) lw 2 title 'fit'");
+    }
+    s << "plot ";
+    for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");
+    g.render();
+  }
+}
+
+// SI Fig. S3 (left): the top plate's displacement against the applied stress
+// through each stress cycle (one seed per phi), the residual being Delta L;
+// at the phi where the packing does not flow (a cycle through a flow travels
+// without bound), or at every phi when there is none such.
+void plot_cycles(const fs::path& dir, Catalog& catalog, const std::vector<PointSummary>& pts, double sigma, double mu,
+                 ExportReport& r) {
+  std::set<double> stuck;
+  for (const auto& p : pts)
+    if (p.sigma == sigma && p.mu == mu && slip_point(p)) stuck.insert(p.phi);
+  std::vector<std::pair<double, json>> curves;
+  {
+    std::lock_guard lock(catalog.mutex());
+    sql::Statement q(catalog.db(),
+                     "SELECT t.phi, s.data FROM tasks t JOIN series s ON s.task_id = t.id WHERE t.protocol = 'cycle' "
+                     "AND t.sigma = ? AND t.mu = ? ORDER BY t.phi, t.seed");
+    q.bind(1, sigma).bind(2, mu);
+    while (q.step())
+      if ((stuck.empty() || stuck.count(q.real(0))) && (curves.empty() || curves.back().first != q.real(0))) {
+        json data = json::parse(q.text(1));
+        if (data.contains("cycle_curve")) curves.push_back({q.real(0), std::move(data["cycle_curve"])});
+      }
+  }
+  if (curves.empty()) return;
+  if (curves.size() > 10) {
+    std::vector<std::pair<double, json>> spread;
+    for (std::size_t k = 0; k < 10; ++k) spread.push_back(curves[k * (curves.size() - 1) / 9]);
+    curves = std::move(spread);
+  }
+  const std::string name = "cycles_" + tag(sigma, mu);
+  std::ofstream d(dir / (name + ".dat"));
+  for (const auto& [phi, c] : curves) {
+    d << "# phi " << phi << "\n";
+    for (const auto& p : c) d << p[0] << ' ' << p[1] << '\n';
+    d << "\n\n";
+  }
+  d.close();
+  Gnuplot g(dir, name, r);
+  auto& s = g.script();
+  s << "set title 'Stress cycles, sigma = " << sigma << ", mu = " << mu
+    << " (SI Fig. S3): the residual displacement is Delta L'\nset xlabel 'applied stress (k_n/D)'\n"
+    << "set ylabel 'plate displacement (D)'\nset grid\nset key top left box opaque\nplot ";
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    s << "'" << (dir / (name + ".dat")).string() << "' index " << k << " using 1:2 with lines lw 1.5 title 'phi "
+      << fixed(curves[k].first, 4) << "'" << (k + 1 < curves.size() ? ", " : "\n");
+  g.render();
+}
+
 void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, const PhaseLines& l, ExportReport& r) {
   const std::string name = "structure_" + tag(l.sigma, l.mu);
-  // One file per state; columns phi Z Zerr P Perr G Gerr (G = 0 when flowing).
+  // One file per state; columns phi Z Zerr P Perr G Gerr (G = 0 when
+  // flowing, drawn only when some modulus was measured).
+  bool any_g = false;
+  for (const auto& p : pts) any_g = any_g || (p.sigma == l.sigma && p.mu == l.mu && p.G);
   std::string files[2];
   for (int jammed = 0; jammed < 2; ++jammed) {
     std::ostringstream rows;
@@ -221,7 +332,7 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
       const auto& z = jammed ? p.Z_jammed : p.Z_flowing;
       const auto& pr = jammed ? p.P_jammed : p.P_flowing;
       if (!z || !pr) continue;
-      const double g = jammed ? (p.G ? p.G->value : NAN) : 0.0, ge = jammed && p.G ? p.G->error : 0.0;
+      const double g = jammed ? (p.G ? p.G->value : NAN) : (any_g ? 0.0 : NAN), ge = jammed && p.G ? p.G->error : 0.0;
       rows << p.phi << ' ' << z->value << ' ' << z->error << ' ' << pr->value << ' ' << pr->error << ' ' << g << ' '
            << ge << '\n';
     }
@@ -233,15 +344,12 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
   if (files[0].empty() && files[1].empty()) return;
   Gnuplot g(dir, name, r);
   auto& s = g.script();
-  s << "set multiplot layout 3,1 title 'Mechanical properties, sigma = " << l.sigma << ", mu = " << l.mu
-    << " (circles: flowing, diamonds: jammed; dashed phi_J1, dotted phi_J2, solid phi_J3)'\nset grid\nunset key\n"
-    << "set xlabel 'phi'\n";
-  for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) {
-    if (!f->ok) continue;
-    const char* dash = f == &l.j1 ? "dt 2" : f == &l.j2 ? "dt 3" : "dt 1";
-    s << "set arrow from " << f->phi_c << ", graph 0 to " << f->phi_c << ", graph 1 nohead " << dash << "\n";
-  }
+  s << "set multiplot layout " << (any_g ? 3 : 2) << ",1 title \"Mechanical properties, sigma = " << l.sigma
+    << ", mu = " << l.mu << (any_g ? "" : " (G not measured: no modulus runs)")
+    << "\\ncircles flowing, diamonds jammed; lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid\" font ',10'\n"
+    << "set grid\nunset key\nset xlabel 'phi'\n";
   for (const auto& [col, label] : std::vector<std::pair<int, std::string>>{{2, "Z"}, {4, "P (k_n/D)"}, {6, "G (k_n/D)"}}) {
+    if (col == 6 && !any_g) break;
     s << "set ylabel '" << label << "'\nplot ";
     bool first = true;
     for (int k = 0; k < 2; ++k) {
@@ -404,6 +512,8 @@ ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, 
     for (double mu : mus) plot_phase_diagram(dir, r.points, r.lines, mu, r);
     for (const auto& l : r.lines) {
       for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) plot_fit(dir, *f, l.sigma, l.mu, r);
+      plot_against_phi(dir, r.points, l, o.lines.slip_tolerance, r);
+      plot_cycles(dir, catalog, r.points, l.sigma, l.mu, r);
       plot_structure(dir, r.points, l, r);
       plot_time_courses(dir, catalog, l.sigma, l.mu, r);
     }
