@@ -152,17 +152,36 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
                         double mu, ExportReport& r) {
   const std::string name = "phase_diagram_mu" + num(mu);
   std::set<double> sigmas;
-  std::vector<std::string> items;  // one plot item per non-empty series, each in its own file
+  for (const auto& p : pts)
+    if (p.mu == mu && !p.region.empty()) sigmas.insert(p.sigma);
+  // Each point's region shaded over its share of its sigma row: from the
+  // midpoints to its neighbours in 1/phi, and a band around sigma.
+  const double band = sigmas.size() > 1 ? std::pow(*sigmas.rbegin() / *sigmas.begin(), 0.5 / (sigmas.size() - 1)) : 1.3;
+  std::vector<std::string> shades, items;  // one plot item per non-empty series, each in its own file
   for (int k = 0; k < 4; ++k) {
-    std::ostringstream rows;
-    for (const auto& p : pts)
-      if (p.mu == mu && p.region == kRegionStyle[k][0]) {
-        rows << 1.0 / p.phi << ' ' << p.sigma << '\n';
-        sigmas.insert(p.sigma);
+    std::ostringstream rows, boxes;
+    for (double sg : sigmas) {
+      std::vector<const PointSummary*> row;
+      for (const auto& p : pts)
+        if (p.mu == mu && p.sigma == sg && !p.region.empty()) row.push_back(&p);
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        if (row[i]->region != kRegionStyle[k][0]) continue;
+        const double x = 1.0 / row[i]->phi;
+        const double left = i + 1 < row.size() ? 0.5 * (x + 1.0 / row[i + 1]->phi) : x - 0.5 * (1.0 / row[i - (i > 0)]->phi - x);
+        const double right = i > 0 ? 0.5 * (x + 1.0 / row[i - 1]->phi) : x + 0.5 * (x - 1.0 / row[std::min(i + 1, row.size() - 1)]->phi);
+        rows << x << ' ' << sg << '\n';
+        boxes << x << ' ' << sg << ' ' << std::min(left, right) << ' ' << std::max(left, right) << ' ' << sg / band << ' '
+              << sg * band << '\n';
       }
+    }
     if (rows.str().empty()) continue;
     const fs::path f = dir / (name + "_region" + std::to_string(k) + ".dat");
+    const fs::path b = dir / (name + "_shade" + std::to_string(k) + ".dat");
     std::ofstream(f) << rows.str();
+    std::ofstream(b) << boxes.str();
+    const std::string colour = std::string(kRegionStyle[k][1]).substr(std::string(kRegionStyle[k][1]).find("lc"));
+    shades.push_back(plot_item(b, "using 1:2:3:4:5:6 with boxxyerror fs transparent solid 0.25 noborder " + colour +
+                                      " notitle"));
     items.push_back(plot_item(f, std::string("using 1:2 with points ") + kRegionStyle[k][1] + " title '" +
                                      kRegionStyle[k][0] + "'"));
   }
@@ -182,15 +201,18 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
   }
   Gnuplot g(dir, name, r);
   auto& s = g.script();
-  s << "set title 'Jamming phase diagram, mu = " << mu << "'\nset xlabel '1/phi'\nset ylabel 'sigma (k_n/D)'\n"
-    << "set key outside right\nset grid\n";
-  if (sigmas.size() > 1) s << "set logscale y\n";
-  else if (!sigmas.empty()) {
+  s << "set title 'Jamming phase diagram, mu = " << mu << " (shading: the region of each point)'\n"
+    << "set xlabel '1/phi'\nset ylabel 'sigma (k_n/D)'\nset key top right box opaque\nset grid front\nset format y '%g'\n";
+  if (sigmas.size() > 1) {
+    s << "set logscale y\nset yrange [" << *sigmas.begin() / (band * band) << ":" << *sigmas.rbegin() * band * band
+      << "]\n";
+  } else if (!sigmas.empty()) {
     const double sg = *sigmas.begin();
-    s << "set yrange [" << 0.5 * sg << ":" << 1.5 * sg << "]\n";
+    s << "set yrange [" << sg / (band * band) << ":" << sg * band * band << "]\n";
   }
-  s << "plot ";
-  for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");
+  s << "set offsets graph 0.02, graph 0.02, 0, 0\nplot ";
+  shades.insert(shades.end(), items.begin(), items.end());
+  for (std::size_t k = 0; k < shades.size(); ++k) s << shades[k] << (k + 1 < shades.size() ? ", " : "\n");
   g.render();
 }
 

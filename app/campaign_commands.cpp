@@ -109,7 +109,7 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   o.retry_failed = retry_failed;
   o.progress = true;
   o.host = host_name();
-  o.code_version = JAMFARM_VERSION;
+  o.code_version = JAMFARM_VERSION " " JAMFARM_COMMIT;
   o.shard = shard;
   o.stop = &g_stop;
   FarmReport r;

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
 #endif
   CLI::App app{"jamfarm: the jamming phase diagram of frictional grains"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", JAMFARM_VERSION);
+  app.set_version_flag("--version", "jamfarm " JAMFARM_VERSION " (commit " JAMFARM_COMMIT ")");
   jamfarm::app::add_bench_command(app);
   jamfarm::app::add_run_one_command(app);
   jamfarm::app::add_campaign_commands(app, session);
