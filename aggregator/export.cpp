@@ -217,7 +217,7 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
 }
 
 void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, ExportReport& r) {
-  if (!f.ok || f.method != "power law") return;
+  if (!f.ok || f.method == "inflection") return;
   const bool j1 = f.line == "phi_J1";
   const std::string what = j1 ? "tjam" : f.line == "phi_J2" ? "eta" : "slip";
   const std::string name = "fit_" + what + "_" + tag(sigma, mu);
@@ -279,7 +279,7 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title 'points (mean, error)'"));
     if (!bounds.str().empty())
       items.push_back(plot_item(lower, "using 1:2 with points pt 8 ps 1.5 title 'no jam yet: lower bound'"));
-    if (q.fit->ok && q.fit->method == "power law") {
+    if (q.fit->ok && q.fit->method != "inflection") {
       const double p = q.fit->line == "phi_J3" ? q.fit->exponent : -q.fit->exponent;
       s << "f(x) = " << q.fit->amplitude << " * abs(x - " << q.fit->phi_c << ")**(" << p << ")\n";
       const bool above = q.fit->line == "phi_J1";

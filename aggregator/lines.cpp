@@ -111,6 +111,21 @@ LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, c
     if (method < 0) method = vanished ? 0 : 1;
   }
   const bool use_inflection = name == "phi_J3" && method == 1;
+  // The bound the definition sets: no steady flow above phi_J2; Delta L = 0 above phi_J3.
+  double max_gap = 0.5;
+  if (!d.phi.empty() && name != "phi_J1") {
+    const double edge = *std::max_element(d.phi.begin(), d.phi.end());
+    std::optional<double> above;
+    for (const auto& p : pts) {
+      if (p.phi <= edge) continue;
+      const bool stops = name == "phi_J2" ? p.creep_runs > 0 && !p.eta : slip_point(p) && p.slip->value <= o.slip_tolerance;
+      if (stops && (!above || p.phi < *above)) above = p.phi;
+    }
+    if (above) {
+      f.bound = *above;
+      max_gap = *above - edge;
+    }
+  }
   f.data = d;
   f.phi_used = d.phi;
   f.points = static_cast<int>(d.phi.size());
@@ -121,9 +136,10 @@ LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, c
     p = inflection(pts);
     f.points = p.points;
   } else {
-    p = fit_power_law(d, side);
+    p = fit_power_law(d, side, max_gap);
   }
   f.ok = p.ok;
+  f.at_bound = p.ok && p.at_bound;
   f.reason = p.reason;
   f.phi_c = p.phi_c;
   f.exponent = name == "phi_J3" ? p.exponent : -p.exponent;  // alpha, gamma quoted positive
@@ -175,6 +191,13 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     spread(pc[f->line], f->phi_c_err);
     spread(ex[f->line], f->exponent_err);
     spread(am[f->line], f->amplitude_err);
+    // Held at the bracket's end: the data alone place it beyond, the
+    // definition at most there; the bracket is the honest error.
+    if (f->at_bound && f->bound && !f->data.phi.empty()) {
+      const double edge = *std::max_element(f->data.phi.begin(), f->data.phi.end());
+      f->phi_c_err = std::max(f->phi_c_err, 0.5 * (*f->bound - edge));
+      f->method = "power law, held at the bracket";
+    }
     if (f->bootstrap_ok < o.bootstrap / 2) {
       f->ok = false;
       f->reason = "unstable: only " + std::to_string(f->bootstrap_ok) + " of " + std::to_string(o.bootstrap) +

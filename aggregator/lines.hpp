@@ -8,6 +8,7 @@
 //          keeps Delta L > 0, the inflection point of Delta L(phi) (a cubic fit).
 // Errors by bootstrap over seeds: the runs of every point are resampled with
 // replacement, the points summarised and the line fitted again.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,12 @@ struct LineFit {
   double exponent = 0, exponent_err = 0;  // alpha, gamma (both > 0 as quoted) or beta
   double amplitude = 0, amplitude_err = 0;
   double chi2_dof = 0;
+  // Where the line's definition bounds it by the data (phi_J2 below the
+  // lowest phi that never flows, phi_J3 below the lowest where Delta L has
+  // vanished), the bracket; a fit that would cross it is held there, and its
+  // error is then at least half the bracket.
+  std::optional<double> bound;
+  bool at_bound = false;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
   std::vector<double> phi_used;

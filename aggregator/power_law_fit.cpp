@@ -15,8 +15,11 @@ struct Prepared {
   std::vector<double> phi, logy, w;  // w = 1 / sigma_log
   double edge;                        // the data point nearest phi_c
   double sign;                        // +1: phi_c below the data, -1: above
-  double gap(double q) const { return std::exp(q); }
+  double max_gap;                     // the gap stays below it: gap = max_gap / (1 + max_gap / exp(q))
+  double gap(double q) const { return max_gap / (1.0 + max_gap * std::exp(-q)); }
   double phi_c(double q) const { return edge - sign * gap(q); }
+  // The q of a gap (its inverse), for the starting grid.
+  double q_of(double g) const { return std::log(g / (1.0 - g / max_gap)); }
 };
 
 // Residuals r_i = w_i (log y_i - a - p log|phi_i - phi_c|), x = (a, p, q).
@@ -52,7 +55,7 @@ double linear_fit(const Prepared& d, double pc, double& a, double& p) {
 
 }  // namespace
 
-PowerLaw fit_power_law(const FitData& data, CriticalSide side) {
+PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   PowerLaw out;
   out.points = static_cast<int>(data.phi.size());
   if (data.phi.size() < 4) {
@@ -60,6 +63,7 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side) {
     return out;
   }
   Prepared d;
+  d.max_gap = std::max(max_gap, 2e-4);
   d.sign = side == CriticalSide::below_data ? 1.0 : -1.0;
   d.edge = side == CriticalSide::below_data ? *std::min_element(data.phi.begin(), data.phi.end())
                                             : *std::max_element(data.phi.begin(), data.phi.end());
@@ -72,10 +76,12 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side) {
     d.logy.push_back(std::log(data.y[i]));
     d.w.push_back(1.0 / std::max(data.err[i] / data.y[i], 1e-3));
   }
-  // Start: the best linear fit over a grid of gaps from 1e-4 to 0.3.
+  // Start: the best linear fit over a grid of gaps from 1e-4 to 0.3 (or the bound).
   double best = std::numeric_limits<double>::infinity(), q0 = 0, a0 = 0, p0 = 0;
+  const double top = std::min(0.3, 0.999 * d.max_gap);
   for (int k = 0; k <= 80; ++k) {
-    const double q = std::log(1e-4) + (std::log(0.3) - std::log(1e-4)) * k / 80.0;
+    const double g = std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / 80.0);
+    const double q = d.q_of(g);
     double a, p;
     const double c2 = linear_fit(d, d.phi_c(q), a, p);
     if (c2 < best) {
@@ -92,15 +98,18 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side) {
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals>> lm(nd);
   lm.setMaxfev(2000);
   const auto status = lm.minimize(x);
+  // Held at a bound the gap's parameter runs off to infinity: that is the answer, not a failure.
+  const bool ran_to_bound = max_gap < 0.5 && x.allFinite() && d.gap(x[2]) > 0.98 * d.max_gap;
   if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
-      status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation || !x.allFinite()) {
+      (status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation && !ran_to_bound) || !x.allFinite()) {
     out.reason = "the fit did not converge (Levenberg-Marquardt status " + std::to_string(static_cast<int>(status)) + ")";
     return out;
   }
-  if (d.gap(x[2]) > 0.5) {
+  if (d.gap(x[2]) > 0.49) {
     out.reason = "the fit puts phi_c more than 0.5 away from the data: no divergence seen";
     return out;
   }
+  out.at_bound = d.gap(x[2]) > 0.98 * d.max_gap;
   Eigen::VectorXd r(d.phi.size());
   f(x, r);
   out.ok = true;

@@ -5,7 +5,10 @@
 // phi_c is kept on its side of the data (below it for t_jam's divergence at
 // phi_J1, above it for eta at phi_J2 and Delta L at phi_J3) by fitting
 // log(gap), the distance from the nearest data point. A grid over the gap
-// with linear fits gives the starting point.
+// with linear fits gives the starting point. The gap may also be bounded
+// (max_gap): where the definition of a line bounds it by the data (no steady
+// flow is ever seen above phi_J2), a divergence the fit would put further
+// away is held at the bound, and the result says so (at_bound).
 #include <string>
 #include <vector>
 
@@ -26,9 +29,10 @@ struct PowerLaw {
   double phi_c = 0, exponent = 0, amplitude = 0;
   double chi2_dof = 0;     // goodness of fit
   int points = 0;
+  bool at_bound = false;   // phi_c held at edge + max_gap: the data alone put it further
 };
 
-PowerLaw fit_power_law(const FitData& data, CriticalSide side);
+PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap = 0.5);
 double evaluate(const PowerLaw& f, double phi);
 
 }  // namespace jamfarm

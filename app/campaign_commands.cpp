@@ -380,9 +380,10 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
         continue;
       }
       std::cout << f->phi_c << " +- " << f->phi_c_err;
-      if (f->method == "power law")
+      if (f->method != "inflection")
         std::cout << ", " << (f->line == "phi_J1" ? "alpha " : f->line == "phi_J2" ? "gamma " : "beta ") << f->exponent
-                  << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points)";
+                  << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points"
+                  << (f->at_bound ? "; held at the bracket's end " + std::to_string(*f->bound) : std::string()) << ")";
       else
         std::cout << " (" << f->method << ")";
       std::cout << "\n";

@@ -192,6 +192,37 @@ TEST(Lines, TooFewPointsAreReportedNotFitted) {
   EXPECT_FALSE(l.j3.ok);
 }
 
+TEST(Lines, ADivergenceBeyondTheLastFlowIsHeldThereWithTheBracketAsError) {
+  // eta that would diverge only at 0.70, but nothing flows from 0.62 on:
+  // phi_J2 (above which no steady flow is seen) is at most 0.62.
+  Random rng(11);
+  std::vector<RunRecord> runs;
+  for (double phi : {0.56, 0.57, 0.58, 0.59, 0.60, 0.62, 0.64})
+    for (long seed = 1; seed <= 6; ++seed) {
+      RunRecord r = creep_run(phi, seed);
+      if (phi < 0.61) {
+        r.regime = "flow";
+        r.eta = 1e-4 / (0.70 - phi) * (1 + 0.02 * gaussian(rng));
+        r.v_s = 1;
+        r.censored = true;
+        r.t_end = 50;
+      } else {
+        r.regime = "slip_then_jam";
+        r.t_jam = 1;
+      }
+      runs.push_back(r);
+    }
+  LineOptions o;
+  o.bootstrap = 50;
+  const PhaseLines l = fit_lines(runs, o);
+  ASSERT_TRUE(l.j2.ok) << l.j2.reason;
+  EXPECT_TRUE(l.j2.at_bound);
+  EXPECT_NEAR(l.j2.phi_c, 0.62, 1e-3);
+  EXPECT_GE(l.j2.phi_c_err, 0.01 - 1e-9);  // half the bracket 0.60 - 0.62
+  ASSERT_TRUE(l.j2.bound);
+  EXPECT_EQ(*l.j2.bound, 0.62);
+}
+
 TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_export_" + std::to_string(getpid()));
   fs::remove_all(dir);
