@@ -250,6 +250,13 @@ void status(const std::string& db) {
   }
   std::cout << "  total: " << total["pending"] << " pending, " << total["running"] << " running, " << total["done"]
             << " done, " << total["failed"] << " failed\n";
+  for (const auto& c : catalog.calibrations()) {
+    // dV exactly as stored: give it to "fixed" mode (or run-one --dv) to reuse it.
+    std::cout << "  phi calibration: N_max " << c["n_max"] << " (nominal phi " << c["phi_nominal_max"] << "), dV "
+              << c["dV"].dump() << " D^3, criterion " << c.value("criterion", "all_seeds");
+    if (c.contains("seed_n_max")) std::cout << ", each seed's N_max " << c["seed_n_max"].dump();
+    std::cout << "\n";
+  }
   const auto writer = WriterLock::holder(db);
   if (writer)
     std::cout << "  being written by " << *writer << "\n";

@@ -218,6 +218,14 @@ std::optional<nlohmann::json> Catalog::calibration(const std::string& hash) {
   return nlohmann::json::parse(q.text(0));
 }
 
+std::vector<nlohmann::json> Catalog::calibrations() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT result FROM calibrations ORDER BY created, hash");
+  std::vector<nlohmann::json> out;
+  while (q.step()) out.push_back(nlohmann::json::parse(q.text(0)));
+  return out;
+}
+
 void Catalog::store_calibration(const std::string& hash, const std::string& params, const nlohmann::json& result) {
   std::lock_guard lock(mutex_);
   sql::Statement ins(db_, "INSERT OR IGNORE INTO calibrations(hash, params, result, created) VALUES (?, ?, ?, ?)");

@@ -70,6 +70,7 @@ class Catalog {
   std::optional<std::string> latest_spec();
 
   std::optional<nlohmann::json> calibration(const std::string& hash);
+  std::vector<nlohmann::json> calibrations();  // every stored result, oldest first
   void store_calibration(const std::string& hash, const std::string& params, const nlohmann::json& result);
 
   std::optional<std::string> packing(const std::string& hash);  // scene JSON

@@ -309,8 +309,9 @@ TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
   // status tells the tasks it left running from live ones.
   const std::string after = status_text();
   EXPECT_EQ(after.find("being written by"), std::string::npos) << after;
-  if (after.find(" 0 running") == std::string::npos)
+  if (after.find(" 0 running") == std::string::npos) {
     EXPECT_NE(after.find("running tasks are stale"), std::string::npos) << after;
+  }
   // The lock went with it: resume runs, and the campaign ends complete.
   ASSERT_EQ(wait_exit(launch("exec " + bin + " resume --db " + db + " --threads 2")), 0);
   Catalog c(db, Catalog::Access::read_only);
