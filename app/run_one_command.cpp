@@ -1,5 +1,7 @@
 // jamfarm run-one: one run of one protocol from the command line.
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <tuple>
 #include <iostream>
@@ -14,6 +16,7 @@
 #include "protocols/phi_calibration.hpp"
 #include "protocols/shear_modulus.hpp"
 #include "protocols/stress_cycle.hpp"
+#include "scheduler/tasks.hpp"
 
 namespace jamfarm::app {
 
@@ -54,6 +57,54 @@ void validate(const RunOneArgs& a) {
   if (!(a.skin > 0 && a.skin <= 2)) bad("--skin: expected a neighbour skin in (0, 2] D");
 }
 
+// The phi calibration of a set-up (SI Eq. S1), from a per-user cache when
+// this set-up was calibrated before ($XDG_CACHE_HOME/jamfarm, else
+// ~/.cache/jamfarm), with the time it will take said up front otherwise.
+double cached_calibration(const Box& box, const ModelParams& model, const PreparationSpec& prep,
+                          const EngineOptions& options) {
+  const CalibrationSpec spec;
+  nlohmann::json key{{"box", {box.lx, box.ly, box.lz}},
+                     {"plates", {to_string(prep.plates.kind), prep.plates.thickness, prep.plates.source_phi,
+                                 prep.plates.spacing, prep.plates.jitter_xy, prep.plates.jitter_z}},
+                     {"sizes", {to_string(prep.sizes.kind), prep.sizes.width, prep.sizes.ratio, prep.sizes.fraction}},
+                     {"model", {model.kn, model.kt, model.gamma_n, model.gamma_t, model.dt}},
+                     {"preparation", {prep.initial_diameter, prep.inflation_time, prep.damping, prep.kinetic_threshold}},
+                     {"calibration", {spec.phi_rcp, spec.seeds, to_string(spec.criterion), spec.pressure_threshold}},
+                     {"skin", options.skin}};
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const std::filesystem::path dir = xdg && *xdg ? std::filesystem::path(xdg) / "jamfarm"
+                                    : home && *home ? std::filesystem::path(home) / ".cache" / "jamfarm"
+                                                   : std::filesystem::path();
+  const std::filesystem::path file = dir.empty() ? dir : dir / ("calibration-" + content_hash(key.dump()) + ".json");
+  if (!file.empty() && std::filesystem::exists(file)) {
+    try {
+      const nlohmann::json c = nlohmann::json::parse(std::ifstream(file));
+      std::cerr << "jamfarm: phi calibration of this set-up from " << file.string() << ": N_max " << c["n_max"]
+                << ", dV " << c["dV"].dump() << " D^3\n";
+      return c["dV"].get<double>();
+    } catch (const std::exception&) {
+      // A damaged cache entry: calibrate again and overwrite it.
+    }
+  }
+  // About 12 preparations per seed, each ~inflation + a few tau of relaxation.
+  const double grains = 0.64 * box.volume() / 0.5236;
+  const double minutes = 12.0 * static_cast<double>(spec.seeds.size()) * grains *
+                         (prep.inflation_time + 4.0) / model.dt / 1.0e7 / 60.0;
+  std::cerr << "jamfarm: calibrating phi for a " << box.lx << " x " << box.ly << " x " << box.lz
+            << " gap (SI Eq. S1): about " << std::max(1.0, std::round(minutes)) << " core-minutes, once per set-up "
+            << "(cached" << (file.empty() ? " nowhere: no HOME" : " in " + dir.string()) << ")\n";
+  const Calibration c = calibrate_phi(box, model, prep, spec, options);
+  std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), --dv "
+            << nlohmann::json(c.dV).dump() << "\n";
+  if (!file.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    std::ofstream(file) << nlohmann::json{{"n_max", c.n_max}, {"dV", c.dV}, {"key", key}}.dump() << "\n";
+  }
+  return c.dV;
+}
+
 void run_one(const RunOneArgs& a) {
   validate(a);
   const ModelParams model = paper_model(a.mu);
@@ -75,13 +126,7 @@ void run_one(const RunOneArgs& a) {
       prep.sizes.width = a.size_width;
     }
     double dv = a.dv;
-    if (!a.dv_given && !a.nominal) {
-      std::cerr << "jamfarm: calibrating phi for a " << a.lx << " x " << a.ly << " x " << a.lz
-                << " gap (SI Eq. S1); pass --dv to skip this next time\n";
-      const Calibration c = calibrate_phi(box, model, prep, {}, options);
-      dv = c.dV;
-      std::cerr << "jamfarm: N_max = " << c.n_max << " (nominal phi " << c.phi_nominal_max << "), --dv " << nlohmann::json(dv).dump() << " (exact: reuse it to skip calibrating)\n";
-    }
+    if (!a.dv_given && !a.nominal) dv = cached_calibration(box, model, prep, options);
     const std::size_t n = grains_for_phi(box, a.phi, dv, prep.sizes);
     info["grains"] = n;
     info["dV"] = dv;
