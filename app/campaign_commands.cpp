@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "app/commands.hpp"
 #include "aggregator/export.hpp"
@@ -23,7 +24,8 @@ namespace jamfarm::app {
 
 namespace {
 
-// The one piece of process-wide state: a signal asked the farm to stop.
+// Process-wide state of the program (not of the library): a signal asked the
+// farm to stop, and the MPI session below.
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
@@ -80,7 +82,7 @@ void plan(const std::string& file) {
     cost += task_cost(parse_campaign(nlohmann::json::parse(t.params), "task", SpecOrigin::stored));
     ++by_protocol[t.protocol];
   }
-  const double grains = 0.64 * spec.geometry.volume() / 0.5236;
+  const double grains = 0.64 * spec.geometry.volume() / (std::numbers::pi / 6);
   const double prep = static_cast<double>(p.packings.size()) * grains * 1.2e5;  // ~1.2e5 steps each
   std::cout << "campaign \"" << spec.name << "\" (" << file << ")\n"
             << "  " << spec.points().size() << " points (phi x sigma x mu" << (spec.zip ? ", zipped" : "") << ") x "

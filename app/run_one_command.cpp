@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <tuple>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -49,7 +50,7 @@ void validate(const RunOneArgs& a) {
   for (const auto& [name, l, lo] : {std::tuple{"--lx", a.lx, 3.0}, std::tuple{"--ly", a.ly, 3.0}, std::tuple{"--lz", a.lz, 1.0}})
     if (!(l >= lo && l <= 1000)) bad(std::string(name) + ": the box length must be in [" + std::to_string(lo).substr(0, 3) + ", 1000] D");
   // The grain count before anything is allocated (about 4e5 bytes per 1000 grains).
-  const double grains = a.phi * a.lx * a.ly * a.lz / 0.5236;
+  const double grains = a.phi * a.lx * a.ly * a.lz / (std::numbers::pi / 6);
   if (grains > 2e6) bad("the box holds ~" + std::to_string(static_cast<long>(grains)) + " grains, more than the 2e6 run-one takes");
   if (a.seed < 0) bad("--seed: expected an integer >= 0");
   if (!std::isfinite(a.dv) || std::abs(a.dv) >= a.lx * a.ly * a.lz)
@@ -88,7 +89,7 @@ double cached_calibration(const Box& box, const ModelParams& model, const Prepar
     }
   }
   // About 12 preparations per seed, each ~inflation + a few tau of relaxation.
-  const double grains = 0.64 * box.volume() / 0.5236;
+  const double grains = 0.64 * box.volume() / (std::numbers::pi / 6);
   const double minutes = 12.0 * static_cast<double>(spec.seeds.size()) * grains *
                          (prep.inflation_time + 4.0) / model.dt / 1.0e7 / 60.0;
   std::cerr << "jamfarm: calibrating phi for a " << box.lx << " x " << box.ly << " x " << box.lz

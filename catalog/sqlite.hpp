@@ -65,9 +65,6 @@ class Statement {
   std::int64_t integer(int i) const { return sqlite3_column_int64(stmt_, i); }
   std::string text(int i) const;
   std::string blob(int i) const;
-  std::optional<double> optional_real(int i) const {
-    return is_null(i) ? std::nullopt : std::optional<double>(real(i));
-  }
 
  private:
   Db& db_;

@@ -92,7 +92,8 @@ int CellList::neighbors(int c, std::array<Neighbor, 27>& out) const {
     if (jz < 0 || jz >= n_[2]) {
       if (!periodic_z_ || n_[2] < 3) continue;
       // Crossing the low face: the neighbour's particles sit at the top, so the
-      // separation x_i - x_j needs -lz added, and vice versa.
+      // separation x_i - x_j ~ -lz needs +lz added (the image code negates
+      // the crossing, as for x below), and vice versa.
       sz = jz < 0 ? -1 : 1;
       jz = (jz + n_[2]) % n_[2];
     }

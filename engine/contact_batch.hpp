@@ -25,8 +25,6 @@ struct ContactBatch {
   alignas(64) double cx[kCapacity], cy[kCapacity], cz[kCapacity];  // n x F_t
   alignas(64) double overlap[kCapacity], sliding[kCapacity];
 
-  bool full() const { return size == kCapacity; }
-
   // The law over the whole batch (contact_batch.cpp: compiled for several
   // instruction sets, the best one chosen at run time; all give the same
   // numbers, as there is no fused multiply-add and no reassociation).

@@ -174,7 +174,10 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
     } catch (const std::exception& e) {
       try {
         catalog.fail(t.id, e.what(), seconds());
-      } catch (const std::exception&) {
+      } catch (const std::exception& f) {
+        // The task stays 'running' (resume retries it); say why it is not marked failed.
+        std::cerr << "jamfarm: task " << t.id << " failed (" << e.what() << ") and the catalog could not record it: "
+                  << f.what() << "\n";
       }
     }
     std::lock_guard lock(report_mutex);

@@ -108,10 +108,12 @@ TaskResult run_task(const TaskInput& input, const CheckpointSink& save_checkpoin
     CycleSpec spec = s.cycle_spec;
     spec.sigma = task.sigma;
     out = run_stress_cycle(scene, spec, s.engine);
-  } else {
+  } else if (task.protocol == "modulus") {
     ModulusSpec spec = s.modulus_spec;
     spec.creep.sigma = task.sigma;
     out = run_shear_modulus(scene, spec, s.engine);
+  } else {
+    throw std::runtime_error("unknown protocol \"" + task.protocol + "\" (expected creep, cycle or modulus)");
   }
   result.series = series_json(out);
   result.outcome = outcome_to_json(out);

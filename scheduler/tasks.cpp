@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "engine/random.hpp"
 
@@ -41,7 +42,10 @@ json packing_params(const CampaignSpec& spec, double dV, double phi, double mu, 
 
 double task_cost(const CampaignSpec& s) {
   const double area_grains = s.geometry.lx * s.geometry.ly;
-  const double particles = 0.65 * s.geometry.volume() / 0.5236 + 2 * area_grains * 0.56;
+  // Grains near jamming and two plates of ~0.56 grains per D^2 (or 1.25 for
+  // random plates, a slab 1 D thick of a packing at 0.64).
+  const double plate_density = s.preparation.plates.kind == PlateSpec::Kind::random ? 1.25 : 0.56;
+  const double particles = 0.65 * s.geometry.volume() / (std::numbers::pi / 6) + 2 * area_grains * plate_density;
   const double dt = s.model.dt;
   double t = 0;
   if (s.creep) t += s.creep_spec.stop.t_max;
