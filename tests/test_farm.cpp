@@ -250,6 +250,28 @@ TEST(Farm, KilledAndResumedEqualsUninterrupted) {
   EXPECT_EQ(dup.integer(0), 8);
 }
 
+// A catalog written by the jamfarm before random plates, size dispersity, the
+// median calibration and the local order measure (tests/data, made by commit
+// 47bdefb from tests/data/catalog-v1-lattice.json): resumed today, its stored
+// spec means what it meant, so nothing is recalibrated and no task is new.
+TEST(Catalog, OneWrittenBeforeTheLaterFieldsResumesWithNothingNew) {
+  const std::string db = temp_db("legacy_v1");
+  fs::copy_file(std::string(JAMFARM_SOURCE_DIR) + "/tests/data/catalog-v1-lattice.db", db);
+  const std::string bin = JAMFARM_BIN, out = temp_path("legacy_out", ".txt");
+  const int status = std::system((bin + " resume --db " + db + " > " + out + " 2>&1").c_str());
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_NE(text.find("0 new tasks; ran 0"), std::string::npos) << text;
+  EXPECT_EQ(text.find("calibrating"), std::string::npos) << text;
+  Catalog c(db, Catalog::Access::read_only);
+  EXPECT_EQ(c.tasks().size(), 8u);
+  EXPECT_EQ(c.calibrations().size(), 1u);
+  sql::Statement q(c.db(), "SELECT count(*) FROM campaigns");
+  q.step();
+  EXPECT_EQ(q.integer(0), 1);  // no new version of the spec either
+}
+
 // query: a condition on the results only; a wrong column lists the right ones.
 TEST(Query, ConditionsOnTheResultsOnlyAndWrongColumnsListTheValidOnes) {
   const std::string db = temp_db("query");
