@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The record of docs/plates.md from the catalogs of campaigns/record-plates-*.json.
 
-    python3 bench/plates_table.py LABEL=catalog.db [LABEL=catalog.db ...]
+    python3 bench/plates_table.py LABEL=catalog.db [LABEL=catalog.db ...] [--figure OUT.png]
 
 For each catalog: the phi calibration (each seed's N_max, the median and the
 smallest, with their dV), then per calibrated phi the regimes of the creep
@@ -82,7 +82,50 @@ def table(label, path):
     return "\n".join(out) + "\n"
 
 
+
+
+def figure(out_png, catalogs, phis=(0.64, 0.65)):
+    """Plate velocity against time, every seed, for each catalog and phi (gnuplot)."""
+    import os
+    import subprocess
+    import tempfile
+    tmp = tempfile.mkdtemp()
+    panels = []
+    for label, path in catalogs:
+        db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        for phi in phis:
+            rows = db.execute(
+                "SELECT t.seed, o.ordered, s.data FROM tasks t JOIN outcomes o ON o.task_id = t.id "
+                "JOIN series s ON s.task_id = t.id WHERE t.protocol = 'creep' AND abs(t.phi - ?) < 1e-9 ORDER BY t.seed",
+                (phi,)).fetchall()
+            items = []
+            for seed, ordered, data in rows:
+                f = os.path.join(tmp, f"{label[:6]}_{phi}_{seed}.dat")
+                with open(f, "w") as out:
+                    for r in json.loads(data)["rows"]:
+                        out.write(f"{r[0]} {r[3]}\n")
+                items.append(f"'{f}' using 1:2 with lines lw 1.2 title 'seed {seed}{' ordered' if ordered else ''}'")
+            panels.append((f"{label}, phi {phi}", items))
+    script = os.path.join(tmp, "plates.gp")
+    with open(script, "w") as g:
+        g.write(f"set terminal pngcairo noenhanced size 1200,800 font 'Sans,10'\nset output '{out_png}'\n")
+        g.write("set multiplot layout 2,2 title 'Top-plate velocity under sigma = 2e-3, mu = 0.1, 16 x 16 x 8 "
+                "(docs/plates.md)'\nset grid\nset xlabel 't (tau)'\nset ylabel 'v (D/tau)'\n"
+                "set yrange [-5:130]\nset key top left font ',8'\n")
+        for title, items in panels:
+            g.write(f"set title '{title}'\nplot " + ", ".join(items) + "\n")
+        g.write("unset multiplot\n")
+    subprocess.run(["gnuplot", script], check=True)
+
+
 if __name__ == "__main__":
-    for arg in sys.argv[1:]:
-        label, path = arg.split("=", 1)
+    args = sys.argv[1:]
+    png = None
+    if "--figure" in args:
+        png = args[args.index("--figure") + 1]
+        del args[args.index("--figure"):args.index("--figure") + 2]
+    catalogs = [tuple(a.split("=", 1)) for a in args]
+    for label, path in catalogs:
         print(table(label, path))
+    if png:
+        figure(png, catalogs)
