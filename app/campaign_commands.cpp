@@ -101,7 +101,8 @@ void plan(const std::string& file) {
 
 // Runs a validated campaign into its catalog (over MPI ranks when launched so),
 // reports, and says how to go on.
-void farm(const CampaignSpec& spec, const std::string& db, int threads, bool retry_failed, const Shard& shard) {
+void farm(const CampaignSpec& spec, const std::string& db, int threads, bool retry_failed, const Shard& shard,
+          const std::string& calibration_from = "") {
   if (spec.adaptive && shard.count > 1)
     throw std::invalid_argument("--shard: an adaptive campaign decides each round from all of its outcomes, so it "
                                 "cannot be split into shards: run it whole (over MPI ranks: mpirun ... jamfarm run)");
@@ -114,6 +115,7 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   o.code_version = JAMFARM_VERSION " " JAMFARM_COMMIT;
   o.shard = shard;
   o.stop = &g_stop;
+  o.calibration_from = calibration_from;
   FarmReport r;
   if (mpi_farm()) {
 #ifdef JAMFARM_HAVE_MPI
@@ -150,9 +152,10 @@ void farm(const CampaignSpec& spec, const std::string& db, int threads, bool ret
   }
 }
 
-void run(const std::string& file, const std::string& db, int threads, bool retry_failed, const std::string& shard) {
+void run(const std::string& file, const std::string& db, int threads, bool retry_failed, const std::string& shard,
+         const std::string& calibration_from) {
   const Shard s = shard.empty() ? Shard{} : parse_shard(shard);
-  farm(read_campaign(file), db, threads, retry_failed, s);  // validated before the catalog is opened
+  farm(read_campaign(file), db, threads, retry_failed, s, calibration_from);  // validated before the catalog is opened
 }
 
 // The stored spec and shard of a catalog; over MPI, rank 0 reads them for all.
@@ -444,7 +447,12 @@ void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session) {
     c->add_flag("--retry-failed", *retry, "run the failed tasks again too");
     c->add_option("--shard", *shard, "run only the hash-based share i/n of the tasks (0 <= i < n), into its own --db; "
                                      "combine with jamfarm merge");
-    c->callback([=] { run(*file, *db, *threads, *retry, *shard); });
+    auto from = std::make_shared<std::string>();
+    c->add_option("--calibration-from", *from,
+                  "take the phi calibration from this catalog when it holds one of the same set-up (geometry, model, "
+                  "preparation, calibration spec): no recalibration")
+        ->check(CLI::ExistingFile);
+    c->callback([=] { run(*file, *db, *threads, *retry, *shard, *from); });
   }
   {
     auto db = std::make_shared<std::string>();

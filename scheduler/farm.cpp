@@ -26,6 +26,19 @@ double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptio
   const json params = calibration_params(spec);
   const std::string hash = content_hash(params.dump());
   if (auto stored = catalog.calibration(hash)) return (*stored)["dV"].get<double>();
+  if (!o.calibration_from.empty()) {
+    // The same parameters (hash) calibrated in another catalog: the same result.
+    Catalog source(o.calibration_from, Catalog::Access::read_only);
+    if (auto stored = source.calibration(hash)) {
+      catalog.store_calibration(hash, params.dump(), *stored);
+      if (o.progress)
+        std::cerr << "jamfarm: phi calibration from " << o.calibration_from << ": N_max " << (*stored)["n_max"]
+                  << ", dV = " << (*stored)["dV"].dump() << " D^3\n";
+      return (*stored)["dV"].get<double>();
+    }
+    if (o.progress)
+      std::cerr << "jamfarm: " << o.calibration_from << " holds no calibration of this set-up; calibrating\n";
+  }
   if (o.progress)
     std::cerr << "jamfarm: calibrating phi (SI Eq. S1) for this geometry: a bisection in N of about 10 preparations"
               << (spec.calibration.criterion == CalibrationSpec::Criterion::median ? " per seed" : "") << ", "

@@ -33,6 +33,7 @@ struct FarmOptions {
   // What prepares packings and runs tasks (default: the engine; tests: a fake).
   TaskExecutor* executor = nullptr;
   int bootstrap = 200;  // adaptive campaigns: replicas of the estimates each round is proposed from
+  std::string calibration_from;  // another catalog whose calibration of the same set-up to reuse
 };
 
 struct FarmReport {

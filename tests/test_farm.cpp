@@ -272,6 +272,32 @@ TEST(Catalog, OneWrittenBeforeTheLaterFieldsResumesWithNothingNew) {
   EXPECT_EQ(q.integer(0), 1);  // no new version of the spec either
 }
 
+// --calibration-from: a calibration of the same set-up in another catalog
+// is taken as it is; of another set-up, not.
+TEST(Farm, ACalibrationOfTheSameSetUpIsReusedFromAnotherCatalog) {
+  json spec = tiny_spec();
+  spec["phi_calibration"] = {{"mode", "calibrate"}, {"seeds", {1}}};
+  spec["axes"]["phi"] = {0.58};
+  spec["axes"]["seeds"] = 1;
+  spec["protocols"] = {{"cycle", {{"rate", 2e-3}, {"relax_max", 1}}}};
+  const std::string a = temp_path("calib_a", ".json"), b = temp_path("calib_b", ".json");
+  std::ofstream(a) << spec.dump();
+  spec["name"] = "tiny-other";
+  std::ofstream(b) << spec.dump();
+  const std::string first = temp_db("calib_first"), second = temp_db("calib_second");
+  const std::string bin = JAMFARM_BIN, out = temp_path("calib_out", ".txt");
+  ASSERT_EQ(WEXITSTATUS(std::system((bin + " run " + a + " --db " + first + " > /dev/null 2>&1").c_str())), 0);
+  ASSERT_EQ(WEXITSTATUS(std::system((bin + " run " + b + " --db " + second + " --calibration-from " + first + " > " +
+                                     out + " 2>&1").c_str())),
+            0);
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("phi calibration from " + first), std::string::npos) << text;
+  EXPECT_EQ(text.find("calibrating"), std::string::npos) << text;
+  Catalog x(first, Catalog::Access::read_only), y(second, Catalog::Access::read_only);
+  EXPECT_EQ(x.calibrations().front().dump(), y.calibrations().front().dump());
+}
+
 // query: a condition on the results only; a wrong column lists the right ones.
 TEST(Query, ConditionsOnTheResultsOnlyAndWrongColumnsListTheValidOnes) {
   const std::string db = temp_db("query");
