@@ -445,7 +445,10 @@ void Engine::step() {
 }
 
 void Engine::run(std::int64_t steps) {
-  for (std::int64_t s = 0; s < steps; ++s) step();
+  for (std::int64_t s = 0; s < steps; ++s) {
+    if (stop_ && (s & 1023) == 0 && stop_->load(std::memory_order_relaxed)) throw StopRequested();
+    step();
+  }
 }
 
 double Engine::kinetic_energy() const {

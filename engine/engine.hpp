@@ -2,6 +2,7 @@
 // The DEM engine: one system, advanced by velocity Verlet. It owns its particles,
 // contacts, neighbour list and timers and reads no global state, so any number of
 // engines run side by side (one per thread of the task farm).
+#include <atomic>
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
@@ -60,6 +61,9 @@ class Engine {
   void set_mu(double mu);
   // Viscous drag -gamma M v on every grain (preparation), gamma in 1/tau.
   void set_viscous_damping(double gamma) { damping_ = gamma; }
+  // Set (by a signal to the farm), `run` throws StopRequested within 1024
+  // steps. Not part of the state: checkpoints do not carry it.
+  void set_stop_flag(const std::atomic<bool>* stop) { stop_ = stop; }
   // A frozen top plate is held in place and acts as infinitely massive.
   void set_top_plate_frozen(bool frozen);
   // Sets each grain's diameter, by its index in the scene (inflation); its
@@ -152,6 +156,7 @@ class Engine {
   double time_ = 0;
   std::int64_t step_ = 0;
   PhaseTimers timers_;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 }  // namespace jamfarm

@@ -22,6 +22,13 @@ struct EngineError : std::runtime_error {
       : std::runtime_error(what), kind(k), step(at_step), time(at_time) {}
 };
 
+// A run stopped on request (a signal to the farm) in a protocol that cannot
+// checkpoint: it is abandoned and starts again on resume (runs are
+// deterministic, so to the same outcome).
+struct StopRequested : std::runtime_error {
+  StopRequested() : std::runtime_error("stopped on request") {}
+};
+
 inline const char* to_string(EngineError::Kind k) {
   switch (k) {
     case EngineError::Kind::not_finite: return "not_finite";

@@ -125,7 +125,7 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
 }
 
 PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams& model, const PreparationSpec& spec,
-                                std::uint64_t seed, const EngineOptions& options) {
+                                std::uint64_t seed, const EngineOptions& options, const std::atomic<bool>* stop) {
   spec.sizes.check();
   const double phi = phi_of_grains(box, n, 0.0, spec.sizes);
   if (phi > kDensestPacking) {
@@ -143,6 +143,7 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
   std::vector<double> final_diameter(n);
   for (std::size_t i = 0; i < n; ++i) final_diameter[i] = start.grains.diameter[i] / spec.initial_diameter;
   Engine e(start, options);
+  e.set_stop_flag(stop);
   e.set_top_plate_frozen(true);
   e.set_viscous_damping(spec.damping);
   const auto grow_steps = std::max<std::int64_t>(1, std::llround(spec.inflation_time / m.dt));
@@ -151,6 +152,7 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
     const double scale = spec.initial_diameter + (1.0 - spec.initial_diameter) * static_cast<double>(s) / grow_steps;
     for (std::size_t i = 0; i < n; ++i) diameter[i] = final_diameter[i] * scale;
     e.set_grain_diameters(diameter);
+    if (stop && (s & 1023) == 0 && stop->load(std::memory_order_relaxed)) throw StopRequested();
     e.step();
   }
   const double t_inflated = e.time();

@@ -55,7 +55,9 @@ struct PreparedPacking {
 };
 
 // Throws std::invalid_argument (phi cannot be reached) or EngineError.
+// `stop`, when set, abandons the preparation (StopRequested).
 PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams& model, const PreparationSpec& spec,
-                                std::uint64_t seed, const EngineOptions& options = {});
+                                std::uint64_t seed, const EngineOptions& options = {},
+                                const std::atomic<bool>* stop = nullptr);
 
 }  // namespace jamfarm

@@ -23,12 +23,14 @@ Vec2 mean_position(Engine& e, double duration, std::int64_t sps) {
 }
 }  // namespace
 
-RunOutcome run_shear_modulus(const Scene& packing, const ModulusSpec& spec, const EngineOptions& options) {
+RunOutcome run_shear_modulus(const Scene& packing, const ModulusSpec& spec, const EngineOptions& options,
+                             const std::atomic<bool>* stop) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (!(spec.d_sigma_fraction > 0 && spec.d_sigma_fraction < 1e-2))
     throw std::invalid_argument("shear modulus: d_sigma_fraction must be in (0, 1e-2)");
   if (spec.n_theta < 3) throw std::invalid_argument("shear modulus: n_theta must be >= 3");
   Engine e(packing, options);
+  e.set_stop_flag(stop);
   CreepSpec creep = spec.creep;
   creep.unload_test = false;  // stay jammed under sigma
   RunOutcome out = run_creep(e, creep);

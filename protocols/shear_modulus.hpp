@@ -13,6 +13,8 @@
 namespace jamfarm {
 
 // A packing that does not jam under sigma flows: G = 0 and regime flow.
-RunOutcome run_shear_modulus(const Scene& packing, const ModulusSpec& spec, const EngineOptions& options = {});
+// `stop`, when set, abandons the sweep (StopRequested): it cannot checkpoint.
+RunOutcome run_shear_modulus(const Scene& packing, const ModulusSpec& spec, const EngineOptions& options = {},
+                             const std::atomic<bool>* stop = nullptr);
 
 }  // namespace jamfarm

@@ -7,10 +7,12 @@
 
 namespace jamfarm {
 
-RunOutcome run_stress_cycle(const Scene& packing, const CycleSpec& spec, const EngineOptions& options) {
+RunOutcome run_stress_cycle(const Scene& packing, const CycleSpec& spec, const EngineOptions& options,
+                            const std::atomic<bool>* stop) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (!(spec.rate > 0)) throw std::invalid_argument("stress cycle: rate must be > 0");
   Engine e(packing, options);
+  e.set_stop_flag(stop);
   RunOutcome out;
   out.protocol = "cycle";
   out.sigma = spec.sigma;

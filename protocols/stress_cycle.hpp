@@ -8,6 +8,8 @@
 
 namespace jamfarm {
 
-RunOutcome run_stress_cycle(const Scene& packing, const CycleSpec& spec, const EngineOptions& options = {});
+// `stop`, when set, abandons the cycle (StopRequested): it cannot checkpoint.
+RunOutcome run_stress_cycle(const Scene& packing, const CycleSpec& spec, const EngineOptions& options = {},
+                            const std::atomic<bool>* stop = nullptr);
 
 }  // namespace jamfarm

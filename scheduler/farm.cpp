@@ -139,8 +139,11 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
       const json& p = plan.packing_params.at(missing[k]);
       bool ok = true;
       try {
-        const PackingResult pk = o.executor ? o.executor->prepare(p, spec.engine) : prepare_packing(p, spec.engine);
+        const PackingResult pk =
+            o.executor ? o.executor->prepare(p, spec.engine, o.stop) : prepare_packing(p, spec.engine, o.stop);
         catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
+      } catch (const StopRequested&) {
+        continue;  // prepared again on resume
       } catch (const std::exception& e) {
         std::lock_guard lock(error_mutex);
         packing_error[missing[k]] = e.what();

@@ -268,6 +268,8 @@ class Coordinator {
       if (h["ok"].get<bool>()) {
         catalog_.store_packing(hash, packing_params_.at(hash).dump(), h["scene"].get<std::string>(), h["meta"]);
         packing_ready_.insert(hash);
+      } else if (h.value("interrupted", false)) {
+        // stopped mid-preparation: nothing to record
       } else {
         packing_error_[hash] = h["error"].get<std::string>();
       }
@@ -365,10 +367,13 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
     if (h["kind"] == "packing") {
       json r{{"kind", "packing"}, {"hash", h["hash"]}};
       try {
-        PackingResult p = prepare_packing(h["params"], spec.engine);
+        PackingResult p = prepare_packing(h["params"], spec.engine, &stop);
         r["ok"] = true;
         r["scene"] = std::move(p.scene_json);
         r["meta"] = std::move(p.meta);
+      } catch (const StopRequested&) {
+        r["ok"] = false;
+        r["interrupted"] = true;  // prepared again on resume
       } catch (const std::exception& e) {
         r["ok"] = false;
         r["error"] = e.what();

@@ -36,8 +36,8 @@ json series_json(const RunOutcome& o) {
 
 }  // namespace
 
-PackingResult prepare_packing(const json& p, const EngineOptions& options) {
-  const PreparedPacking pk = prepare_from_params(p, options);
+PackingResult prepare_packing(const json& p, const EngineOptions& options, const std::atomic<bool>* stop) {
+  const PreparedPacking pk = prepare_from_params(p, options, stop);
   std::ostringstream os;
   write_scene_json(pk.scene, os);
   return {os.str(),
@@ -107,11 +107,21 @@ TaskResult run_task(const TaskInput& input, const CheckpointSink& save_checkpoin
   } else if (task.protocol == "cycle") {
     CycleSpec spec = s.cycle_spec;
     spec.sigma = task.sigma;
-    out = run_stress_cycle(scene, spec, s.engine);
+    try {
+      out = run_stress_cycle(scene, spec, s.engine, stop);
+    } catch (const StopRequested&) {
+      result.interrupted = true;  // no checkpoint: the cycle starts again on resume
+      return result;
+    }
   } else if (task.protocol == "modulus") {
     ModulusSpec spec = s.modulus_spec;
     spec.creep.sigma = task.sigma;
-    out = run_shear_modulus(scene, spec, s.engine);
+    try {
+      out = run_shear_modulus(scene, spec, s.engine, stop);
+    } catch (const StopRequested&) {
+      result.interrupted = true;  // no checkpoint: the sweep starts again on resume
+      return result;
+    }
   } else {
     throw std::runtime_error("unknown protocol \"" + task.protocol + "\" (expected creep, cycle or modulus)");
   }

@@ -18,7 +18,9 @@ struct PackingResult {
   std::string scene_json;
   nlohmann::json meta;  // grains, phi, phi_nominal, pressure, Z, steps
 };
-PackingResult prepare_packing(const nlohmann::json& packing_params, const EngineOptions& options);
+// `stop`, when set, abandons it (StopRequested).
+PackingResult prepare_packing(const nlohmann::json& packing_params, const EngineOptions& options,
+                              const std::atomic<bool>* stop = nullptr);
 
 struct TaskInput {
   TaskRecord task;
@@ -44,7 +46,8 @@ TaskResult run_task(const TaskInput& input, const CheckpointSink& save, const st
 // puts a stand-in with known answers in its place.
 struct TaskExecutor {
   virtual ~TaskExecutor() = default;
-  virtual PackingResult prepare(const nlohmann::json& packing_params, const EngineOptions& options) = 0;
+  virtual PackingResult prepare(const nlohmann::json& packing_params, const EngineOptions& options,
+                                const std::atomic<bool>* stop) = 0;
   virtual TaskResult run(const TaskInput& input, const CheckpointSink& save, const std::atomic<bool>* stop) = 0;
 };
 

@@ -106,7 +106,7 @@ TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
   return plan;
 }
 
-PreparedPacking prepare_from_params(const json& p, const EngineOptions& options) {
+PreparedPacking prepare_from_params(const json& p, const EngineOptions& options, const std::atomic<bool>* stop) {
   // Re-read through the campaign parser: one place knows the fields.
   json spec{{"name", "packing"},
             {"geometry", p["geometry"]},
@@ -122,7 +122,7 @@ PreparedPacking prepare_from_params(const json& p, const EngineOptions& options)
   const std::size_t n =
       grains_for_phi(s.geometry, p["phi"].get<double>(), p["dV"].get<double>(), s.preparation.sizes);
   const std::uint64_t seed = mix_seed(p["seed"].get<std::uint64_t>(), content_hash64(p.dump()));
-  return prepare_packing(s.geometry, n, model, s.preparation, seed, options);
+  return prepare_packing(s.geometry, n, model, s.preparation, seed, options, stop);
 }
 
 }  // namespace jamfarm

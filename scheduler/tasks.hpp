@@ -38,7 +38,8 @@ TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec
 
 // The prepared packing of a packing's canonical parameters (deterministic:
 // the preparation seed derives from them).
-PreparedPacking prepare_from_params(const nlohmann::json& packing_params, const EngineOptions& options);
+PreparedPacking prepare_from_params(const nlohmann::json& packing_params, const EngineOptions& options,
+                                    const std::atomic<bool>* stop = nullptr);
 
 // Rough cost of a task in particle-steps (the upper bound T_max / dt for a
 // creep run): the farm runs the expensive ones first, `plan` sums them.

@@ -26,7 +26,7 @@ class SyntheticExecutor : public TaskExecutor {
  public:
   explicit SyntheticExecutor(SyntheticLines lines = {}) : l_(lines) {}
 
-  PackingResult prepare(const nlohmann::json&, const EngineOptions&) override {
+  PackingResult prepare(const nlohmann::json&, const EngineOptions&, const std::atomic<bool>*) override {
     return {"{}", {{"grains", 100}, {"phi", 0.0}, {"phi_nominal", 0.0}, {"pressure", 0.0}, {"Z", 0.0}, {"steps", 0}}};
   }
 

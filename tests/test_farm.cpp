@@ -298,6 +298,32 @@ TEST(Farm, ACalibrationOfTheSameSetUpIsReusedFromAnotherCatalog) {
   EXPECT_EQ(x.calibrations().front().dump(), y.calibrations().front().dump());
 }
 
+// A stop reaches the runs that cannot checkpoint (stress cycles) within
+// seconds: abandoned, they start again on resume, to the same outcome.
+TEST(Farm, AStopEndsAStressCycleInSecondsAndResumeRedoesIt) {
+  json spec = tiny_spec();
+  spec["name"] = "tiny-slow-cycle";
+  spec["axes"]["phi"] = {0.58};
+  spec["axes"]["seeds"] = 1;
+  spec["protocols"] = {{"cycle", {{"rate", 4e-5}, {"relax_max", 1}}}};  // 100 tau of cycle
+  const std::string file = temp_path("slow_cycle", ".json");
+  std::ofstream(file) << spec.dump();
+  const std::string db = temp_db("slow_cycle"), bin = JAMFARM_BIN;
+  const pid_t pid = launch("exec " + bin + " run " + file + " --db " + db + " --threads 1");
+  for (int i = 0; i < 600 && !fs::exists(db); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // inside the cycle
+  const auto t0 = std::chrono::steady_clock::now();
+  kill(pid, SIGUSR1);
+  EXPECT_EQ(wait_exit(pid), 3);
+  const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(latency, 5.0) << "the stop took " << latency << " s";
+  EXPECT_EQ(outcome_table(db).size(), 0u);
+  ASSERT_EQ(wait_exit(launch("exec " + bin + " resume --db " + db + " --threads 1")), 0);
+  const std::string ref = temp_db("slow_cycle_ref");
+  run_farm(spec, ref, 1);
+  EXPECT_EQ(outcome_table(db), outcome_table(ref));
+}
+
 // query: a condition on the results only; a wrong column lists the right ones.
 TEST(Query, ConditionsOnTheResultsOnlyAndWrongColumnsListTheValidOnes) {
   const std::string db = temp_db("query");
