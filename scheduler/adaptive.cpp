@@ -171,9 +171,12 @@ class TargetPlanner {
     if (with_cycle && has_protocol("cycle")) add(phi, "cycle", a_.seeds_min, reason);
   }
   // Fills [lo, hi] towards `needed` distinct phi: midpoints of the widest
-  // gaps between the phi placed there (and the ends).
-  void fill(double lo, double hi, int needed, double resolution, const std::string& reason, bool with_cycle,
+  // gaps between the phi placed there (and the ends). A fit needs its points
+  // more than it needs them a precision apart: gaps down to a quarter of the
+  // precision are split.
+  void fill(double lo, double hi, int needed, double precision, const std::string& reason, bool with_cycle,
             std::optional<double> t_max = std::nullopt) {
+    const double resolution = std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * precision);
     for (int k = 0; k < needed; ++k) {
       std::vector<double> at{lo, hi};
       for (double p : phis_)
@@ -274,8 +277,13 @@ class TargetPlanner {
     if (fj.size() < 4) {
       const std::string why = "J1: t_jam needs 4 Flow & Jam phi, has " + std::to_string(fj.size());
       fill(top_flow, above, 4 - static_cast<int>(fj.size()), prec, why, false, longer(top_flow));
-      // Jams there may take longer than the runs: watch the highest flow longer.
-      if (fj.empty()) add(top_flow, "creep", a_.seeds_min, why + ": longer runs at the highest flow", longer(top_flow));
+      // Jams at the highest flow may take longer than its runs: watch it longer.
+      if (phis_.count(top_flow))
+        add(top_flow, "creep", a_.seeds_min, why + ": longer runs at the highest flow", longer(top_flow));
+      // And the points there need jams enough for a fit (4 each, a 50% error).
+      for (const PointSummary* p : fj)
+        if (p->jammed() < 4)
+          add(p->phi, "creep", a_.seeds_min, why + ": jams at phi " + fmt(p->phi), longer(p->phi));
       return;
     }
     // Closer to the divergence from above: between the highest flow and the
@@ -340,10 +348,15 @@ class TargetPlanner {
       fill(from, slipping.back(), 4 - static_cast<int>(slipping.size()), prec,
            "J3: Delta L needs 4 slipping phi, has " + std::to_string(slipping.size()), true);
     }
-    if (f.ok && f.phi_c_err > prec)
-      for (std::size_t k = slipping.size() >= 2 ? slipping.size() - 2 : 0; k < slipping.size(); ++k)
-        add(slipping[k], "cycle", a_.seeds_min,
-            "J3: more cycles near phi_J3 (error " + fmt(f.phi_c_err) + " > " + fmt(prec) + ")");
+    if (f.ok && f.phi_c_err > prec) {
+      // The error is the scatter of Delta L between seeds and the spacing
+      // of the points: more cycles at every slipping phi, the highest first,
+      // and phi between them where they are more than a quarter precision apart.
+      const std::string why = "J3: error " + fmt(f.phi_c_err) + " > " + fmt(prec);
+      for (auto it = slipping.rbegin(); it != slipping.rend(); ++it) add(*it, "cycle", a_.seeds_min, why + ": more cycles");
+      if (slipping.size() >= 2)
+        fill(slipping.front(), slipping.back(), 2, prec, why + ": phi between the slipping ones", true);
+    }
   }
 
   const CampaignSpec& spec_;
