@@ -5,8 +5,10 @@
 // particle-steps and core-hours of both and their phi_J +- error
 // (bench/README.md). The grids share one catalog: a denser grid adds only
 // its new runs, and each grid's lines are fitted on its own runs alone.
-//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic] [--threads N]
+//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic] [--threads N] [--max-ratio R]
 // --synthetic: the stand-in engine with known lines of the tests (seconds).
+// --max-ratio: give up once a grid costs R times the adaptive campaign and is
+// still not as good (the ratio is then a lower bound; default 8).
 #include <omp.h>
 
 #include <algorithm>
@@ -84,9 +86,11 @@ int main(int argc, char** argv) {
   const std::string spec_file = argv[1], out = argv[2];
   bool synthetic = false;
   int threads = 0;
+  double max_ratio = 8;
   for (int k = 3; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--synthetic")) synthetic = true;
     if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
+    if (!std::strcmp(argv[k], "--max-ratio") && k + 1 < argc) max_ratio = std::atof(argv[++k]);
   }
   std::filesystem::create_directories(out);
   const CampaignSpec spec = read_campaign(spec_file);
@@ -168,6 +172,7 @@ int main(int argc, char** argv) {
       break;
     }
     grid = r;
+    if (r.cost.particle_steps > max_ratio * adaptive.cost.particle_steps) break;  // a lower bound is enough
   }
 
   std::printf("| campaign | runs | particle-steps | core-hours |");
