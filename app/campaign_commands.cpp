@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 
+#include "jamfarm_commit.hpp"
 #include "app/commands.hpp"
 #include "aggregator/export.hpp"
 #include "catalog/catalog.hpp"

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <optional>
 
+#include "jamfarm_commit.hpp"
 #include "app/commands.hpp"
 #include "scheduler/mpi_launch.hpp"
 #ifdef JAMFARM_HAVE_MPI
