@@ -307,7 +307,7 @@ void plot_cycles(const fs::path& dir, Catalog& catalog, const std::vector<PointS
     std::lock_guard lock(catalog.mutex());
     sql::Statement q(catalog.db(),
                      "SELECT t.phi, s.data FROM tasks t JOIN series s ON s.task_id = t.id WHERE t.protocol = 'cycle' "
-                     "AND t.sigma = ? AND t.mu = ? ORDER BY t.phi, t.seed");
+                     "AND t.sigma = ? AND t.mu = ? ORDER BY t.phi, t.seed, t.id");
     q.bind(1, sigma).bind(2, mu);
     while (q.step())
       if ((stuck.empty() || stuck.count(q.real(0))) && (curves.empty() || curves.back().first != q.real(0))) {
@@ -428,7 +428,7 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
     sql::Statement q(catalog.db(),
                      "SELECT t.phi, o.regime, o.ordered, s.data FROM tasks t JOIN outcomes o ON o.task_id = t.id "
                      "JOIN series s ON s.task_id = t.id WHERE t.protocol = 'creep' AND t.sigma = ? AND t.mu = ? "
-                     "ORDER BY t.phi, t.seed");
+                     "ORDER BY t.phi, t.seed, t.id");
     q.bind(1, sigma).bind(2, mu);
     while (q.step()) {
       const double phi = q.real(0);

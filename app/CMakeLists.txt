@@ -1,4 +1,5 @@
-add_executable(jamfarm main.cpp bench_command.cpp campaign_commands.cpp run_one_command.cpp)
+add_executable(jamfarm main.cpp bench_command.cpp campaign_commands.cpp export_command.cpp plan_command.cpp
+                       query_command.cpp run_one_command.cpp status_command.cpp)
 target_compile_options(jamfarm PRIVATE ${JAMFARM_WARNINGS})
 # The version and the commit it was built from (stored in each catalog as
 # code_version, e.g. "0.1.0 47bdefb1c2"; "+dirty" for uncommitted changes),

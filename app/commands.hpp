@@ -28,7 +28,12 @@ struct TasksFailed : std::runtime_error {
   TasksFailed() : std::runtime_error("some tasks failed") {}
 };
 
-// `mpi_session`: the MPI job this process is a rank of, or null.
+// plan, run, resume, merge, status, query, export. `mpi_session`: the MPI job
+// this process is a rank of, or null.
 void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session);
+void add_plan_command(CLI::App& app);
+void add_status_command(CLI::App& app);
+void add_query_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace jamfarm::app

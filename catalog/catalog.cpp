@@ -410,12 +410,14 @@ Spent Catalog::spent() {
   // Particle-steps of every finished run: its engine steps times its
   // packing's grains (the plates' grains, a few percent more, not counted).
   sql::Statement q(db_,
-                   "SELECT coalesce(sum(o.steps * p.grains), 0), coalesce(sum(t.wall_seconds), 0), count(*) "
+                   "SELECT coalesce(sum(o.steps * p.grains), 0), coalesce(sum(t.wall_seconds), 0), count(*), "
+                   "coalesce(sum(CASE WHEN o.task_id IS NOT NULL THEN t.wall_seconds END), 0) "
                    "FROM tasks t LEFT JOIN outcomes o ON o.task_id = t.id LEFT JOIN packings p ON p.hash = t.packing_hash");
   q.step();
   s.particle_steps = q.real(0);
   s.core_hours = q.real(1) / 3600.0;
   s.tasks = q.integer(2);
+  s.finished_core_hours = q.real(3) / 3600.0;
   return s;
 }
 

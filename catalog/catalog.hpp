@@ -41,6 +41,7 @@ struct RoundTask {
 struct Spent {
   double particle_steps = 0;  // of the finished runs: engine steps x grains
   double core_hours = 0;      // wall time of every attempt, finished or not
+  double finished_core_hours = 0;  // wall time of the finished runs (their rate: particle_steps / this)
   std::int64_t tasks = 0;     // in the catalog
 };
 

@@ -131,7 +131,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   std::mutex error_mutex;
   const auto& missing = plan.missing_packings;
   {
-    Progress prepared("packings", static_cast<int>(missing.size()), o.progress);
+    Progress prepared("packings", static_cast<int>(missing.size()), o.progress, o.progress_interval);
     int ready = 0;
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t k = 0; k < missing.size(); ++k) {
@@ -156,7 +156,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   }
 
   // Stage 2: the runs, most expensive first.
-  Progress progress("tasks", static_cast<int>(plan.todo.size()), o.progress);
+  Progress progress("tasks", static_cast<int>(plan.todo.size()), o.progress, o.progress_interval);
   std::mutex report_mutex;
   const auto& todo = plan.todo;
   int done = 0, failed = 0;

@@ -24,6 +24,7 @@ struct FarmOptions {
   int threads = 0;             // 0: OpenMP's default
   bool retry_failed = false;   // run the failed tasks again too
   bool progress = false;       // a progress line on stderr
+  double progress_interval = 30;  // seconds between progress lines in a log (not a terminal)
   std::string host;            // recorded with each task
   std::string code_version;
   Shard shard;                 // run only this share of the tasks (default: all)

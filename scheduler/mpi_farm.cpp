@@ -126,7 +126,7 @@ class Coordinator {
     report_.new_tasks = plan.new_tasks;
     load(plan);
     adaptive_ = spec_.adaptive.has_value();
-    Progress progress("tasks", report_.total, o_.progress);
+    Progress progress("tasks", report_.total, o_.progress, o_.progress_interval);
 
     int byes = 0;
     while (byes < session_.size() - 1) {

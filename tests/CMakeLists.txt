@@ -22,7 +22,7 @@ jamfarm_test(test_protocol_tools jamfarm_protocols OpenMP::OpenMP_CXX)
 
 # The command line: bad arguments give a clear error and a non-zero exit.
 add_executable(test_cli test_cli.cpp)
-target_link_libraries(test_cli PRIVATE GTest::gtest_main)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>")
 add_dependencies(test_cli jamfarm)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 30)

@@ -1,6 +1,8 @@
 // The jamfarm program: errors a user can act on, and a non-zero exit.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -78,6 +80,59 @@ TEST(ExitCodes, UsageErrorsTwoFailedTasksFourDoneZero) {
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_NE(r.output.find("1 tasks failed"), std::string::npos) << r.output;
   EXPECT_EQ(run("status --db " + db).status, 0);
+}
+
+// plan, status and query as a script would use them, and slim: on one small
+// campaign run for real.
+TEST(CampaignCommands, PlanStatusQueryAndSlimSayWhatTheCatalogHolds) {
+  const std::string dir = ::testing::TempDir();
+  const std::string spec = dir + "jamfarm_cli_small.json", db = dir + "jamfarm_cli_small.db",
+                    slim = dir + "jamfarm_cli_small_slim.db";
+  for (const auto& f : {db, slim}) std::remove(f.c_str());
+  std::ofstream(spec) << R"({"name": "small", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+    "preparation": {"plates": {"kind": "lattice"}}, "phi_calibration": {"mode": "fixed", "dV": 0},
+    "protocols": {"creep": {"T_max": 1}}, "axes": {"phi": {"from": 0.55, "to": 0.56, "step": 0.01},
+    "sigma": [2e-3], "mu": [0.1], "seeds": 1}})";
+  Result r = run("plan " + spec + " --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  nlohmann::json plan = nlohmann::json::parse(r.output);
+  EXPECT_EQ(plan["axes"]["phi"].size(), 2u) << r.output;  // what from/step produce
+  ASSERT_EQ(plan["tasks"].size(), 2u);
+  EXPECT_EQ(plan["task_identities"], "final");
+  r = run("plan " + spec + " --tasks");
+  EXPECT_NE(r.output.find(plan["tasks"][0]["hash"].get<std::string>().substr(0, 12)), std::string::npos) << r.output;
+
+  r = run("run " + spec + " --db " + db + " --threads 1 --quiet");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(r.output.find("jamfarm: ["), std::string::npos) << "--quiet printed progress:\n" << r.output;
+  EXPECT_NE(r.output.find("2 done"), std::string::npos) << r.output;  // the summary stays
+
+  r = run("plan " + spec + " --db " + db + " --json");
+  plan = nlohmann::json::parse(r.output);
+  EXPECT_EQ(plan["catalog"]["by_status"]["done"], 2) << r.output;
+  EXPECT_EQ(plan["cost"]["left_particle_steps"], 0.0) << r.output;
+  EXPECT_NE(plan["cost"]["rate_from"].get<std::string>().find("measured"), std::string::npos) << r.output;
+
+  r = run("status --db " + db + " --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json status = nlohmann::json::parse(r.output);
+  EXPECT_EQ(status["total"]["done"], 2);
+  EXPECT_TRUE(status["writer"].is_null());
+  EXPECT_GT(status["spent"]["particle_steps"].get<double>(), 0);
+
+  r = run("query --db " + db + " --columns phi,v_s,t_jam");
+  EXPECT_NE(r.output.find("[D/tau]"), std::string::npos) << r.output;  // the units row
+  EXPECT_NE(r.output.find("2 rows"), std::string::npos) << r.output;
+
+  r = run("slim --db " + db + " --out " + slim);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 packings"), std::string::npos) << r.output;
+  EXPECT_EQ(run("query --db " + slim + " --columns phi,v_s,t_jam --format csv").output,
+            run("query --db " + db + " --columns phi,v_s,t_jam --format csv").output);
+  r = run("resume --db " + slim + " --threads 1");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("0 new tasks; ran 0"), std::string::npos) << r.output;
+  EXPECT_NE(run("slim --db " + db + " --out " + slim).status, 0);  // never overwrites
 }
 
 }  // namespace

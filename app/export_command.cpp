@@ -1,0 +1,62 @@
+// jamfarm export: the phase diagram of a catalog, as tables and plots.
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "aggregator/export.hpp"
+#include "catalog/catalog.hpp"
+
+namespace jamfarm::app {
+
+namespace {
+
+void export_command(const std::string& db, const std::string& out, int bootstrap, bool include_ordered, bool plots) {
+  Catalog catalog(db, Catalog::Access::read_only);
+  ExportOptions o;
+  o.lines.bootstrap = bootstrap;
+  o.lines.aggregate.include_ordered = include_ordered;
+  o.plots = plots;
+  const ExportReport r = export_phase_diagram(catalog, out, o);
+  std::cout << "phase diagram of " << db << " (" << r.points.size() << " points):\n";
+  for (const auto& l : r.lines) {
+    std::cout << "  sigma " << l.sigma << ", mu " << l.mu << ":\n";
+    for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) {
+      std::cout << "    " << f->line << ": ";
+      if (!f->ok) {
+        std::cout << "not determined (" << f->reason << ")\n";
+        continue;
+      }
+      std::cout << f->phi_c << " +- " << f->phi_c_err;
+      if (f->method != "inflection")
+        std::cout << ", " << (f->line == "phi_J1" ? "alpha " : f->line == "phi_J2" ? "gamma " : "beta ") << f->exponent
+                  << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points"
+                  << (f->at_bound ? "; held at the bracket's end " + std::to_string(*f->bound) : std::string()) << ")";
+      else
+        std::cout << " (" << f->method << ")";
+      std::cout << "\n";
+    }
+  }
+  if (!r.missing.empty()) {
+    std::cout << "missing:\n";
+    for (const auto& m : r.missing) std::cout << "  " << m << "\n";
+  }
+  std::cout << "wrote " << r.files.size() << " files to " << out << "\n";
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app) {
+  auto db = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  auto bootstrap = std::make_shared<int>(200);
+  auto ordered = std::make_shared<bool>(false);
+  auto no_plots = std::make_shared<bool>(false);
+  auto* c = app.add_subcommand("export", "The phase diagram from a catalog: tables (CSV, JSON) and plots");
+  c->add_option("--db", *db, "catalog file")->required()->check(CLI::ExistingFile);
+  c->add_option("--out", *out, "output directory")->required();
+  c->add_option("--bootstrap", *bootstrap, "bootstrap replicas for the errors")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_flag("--include-ordered", *ordered, "keep the runs flagged ordered (Q6) in the statistics");
+  c->add_flag("--no-plots", *no_plots, "tables only");
+  c->callback([=] { export_command(*db, *out, *bootstrap, *ordered, !*no_plots); });
+}
+
+}  // namespace jamfarm::app

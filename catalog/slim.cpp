@@ -1,0 +1,89 @@
+#include "catalog/slim.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+
+#include "catalog/catalog.hpp"
+
+namespace jamfarm {
+
+namespace {
+
+// A time series' numbers to 6 significant digits: what its figures can show,
+// a third of the text of full doubles.
+void round_numbers(nlohmann::json& j) {
+  if (j.is_number_float()) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", j.get<double>());
+    j = std::strtod(text, nullptr);
+  } else if (j.is_array() || j.is_object()) {
+    for (auto& x : j) round_numbers(x);
+  }
+}
+
+std::int64_t round_series(sql::Db& db) {
+  std::vector<std::pair<std::int64_t, std::string>> rounded;
+  {
+    sql::Statement q(db, "SELECT task_id, data FROM series");
+    while (q.step()) {
+      auto data = nlohmann::json::parse(q.text(1));
+      round_numbers(data["rows"]);
+      rounded.emplace_back(q.integer(0), data.dump());
+    }
+  }
+  sql::Statement u(db, "UPDATE series SET data = ? WHERE task_id = ?");
+  for (const auto& [task, data] : rounded) u.bind(1, data).bind(2, task).run();
+  return static_cast<std::int64_t>(rounded.size());
+}
+
+// The series `jamfarm export` draws (aggregator/export.cpp): the first seed's
+// run of each protocol at each point (Fig. S2, S3), and the first run of each
+// regime that did not order (S11), first by phi, then seed, then task id.
+constexpr const char* kDrawnSeries = R"SQL(
+SELECT id FROM (SELECT t.id, row_number() OVER (PARTITION BY t.protocol, t.sigma, t.mu, t.phi
+                                                ORDER BY t.seed, t.id) AS k
+                FROM tasks t JOIN series s ON s.task_id = t.id) WHERE k = 1
+UNION
+SELECT id FROM (SELECT t.id, row_number() OVER (PARTITION BY t.sigma, t.mu, o.regime
+                                                ORDER BY t.phi, t.seed, t.id) AS k
+                FROM tasks t JOIN outcomes o ON o.task_id = t.id JOIN series s ON s.task_id = t.id
+                WHERE t.protocol = 'creep' AND o.ordered = 0) WHERE k = 1
+)SQL";
+
+}  // namespace
+
+SlimReport slim_copy(const std::string& source, const std::string& target, bool all_series) {
+  if (std::filesystem::exists(target))
+    throw std::invalid_argument(target + ": exists already; slim writes a new file (remove it, or name another)");
+  SlimReport r;
+  r.bytes_before = static_cast<std::int64_t>(std::filesystem::file_size(source));
+  {
+    Catalog check(source, Catalog::Access::read_only);  // refuses what is not a jamfarm catalog
+    sql::Statement into(check.db(), "VACUUM INTO ?");
+    into.bind(1, target);
+    into.step();
+  }
+  {
+    sql::Db db(target, sql::Db::Mode::read_write);
+    sql::Transaction t(db);
+    db.exec("DELETE FROM packings WHERE hash NOT IN "
+            "(SELECT packing_hash FROM tasks WHERE status IN ('pending', 'running'))");
+    r.packings_dropped = db.changes();
+    db.exec("UPDATE tasks SET checkpoint = NULL, checkpoint_time = NULL "
+            "WHERE status IN ('done', 'failed') AND checkpoint IS NOT NULL");
+    r.checkpoints_dropped = db.changes();
+    if (!all_series) {
+      db.exec(std::string("DELETE FROM series WHERE task_id NOT IN (") + kDrawnSeries + ")");
+      r.series_dropped = db.changes();
+    }
+    r.series_rounded = round_series(db);
+    t.commit();
+    db.exec("VACUUM");
+  }
+  r.bytes_after = static_cast<std::int64_t>(std::filesystem::file_size(target));
+  return r;
+}
+
+}  // namespace jamfarm
