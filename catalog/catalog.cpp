@@ -210,6 +210,13 @@ std::optional<std::string> Catalog::latest_spec() {
   return q.text(0);
 }
 
+std::optional<std::string> Catalog::first_spec() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT spec FROM campaigns ORDER BY id LIMIT 1");
+  if (!q.step()) return std::nullopt;
+  return q.text(0);
+}
+
 std::optional<nlohmann::json> Catalog::calibration(const std::string& hash) {
   std::lock_guard lock(mutex_);
   sql::Statement q(db_, "SELECT result FROM calibrations WHERE hash = ?");

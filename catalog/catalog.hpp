@@ -69,6 +69,7 @@ class Catalog {
                          const std::string& code_version);
   std::optional<std::string> campaign_name();
   std::optional<std::string> latest_spec();
+  std::optional<std::string> first_spec();  // the spec that fixed the campaign's set-up
 
   std::optional<nlohmann::json> calibration(const std::string& hash);
   std::vector<nlohmann::json> calibrations();  // every stored result, oldest first

@@ -1,6 +1,7 @@
 #include "catalog/results_query.hpp"
 
 #include <cctype>
+#include <chrono>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -57,6 +58,28 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
+// The time a query may take: a condition such as a recursive CTE could
+// otherwise run forever. SQLite calls this every 1000 virtual-machine steps.
+class QueryDeadline {
+ public:
+  QueryDeadline(sql::Db& db, double seconds) : db_(db), end_(clock::now() + std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(seconds))) {
+    sqlite3_progress_handler(db_.handle(), 1000, &QueryDeadline::check, this);
+  }
+  ~QueryDeadline() { sqlite3_progress_handler(db_.handle(), 0, nullptr, nullptr); }
+  bool passed() const { return passed_; }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  static int check(void* self) {
+    auto* d = static_cast<QueryDeadline*>(self);
+    d->passed_ = clock::now() > d->end_;
+    return d->passed_ ? 1 : 0;
+  }
+  sql::Db& db_;
+  clock::time_point end_;
+  bool passed_ = false;
+};
+
 ResultsTable query_results(Catalog& catalog, const ResultsQuery& query) {
   const auto& columns = query.columns.empty() ? default_result_columns() : query.columns;
   for (const auto& c : columns) {
@@ -79,7 +102,15 @@ ResultsTable query_results(Catalog& catalog, const ResultsQuery& query) {
   sql::Statement& q = *prepared;
   ResultsTable table;
   for (int i = 0; i < q.columns(); ++i) table.columns.push_back(q.column_name(i));
-  while (q.step()) {
+  const QueryDeadline deadline(catalog.db(), query.time_limit);
+  while (true) {
+    try {
+      if (!q.step()) break;
+    } catch (const sql::SqliteError&) {
+      if (!deadline.passed()) throw;
+      throw std::invalid_argument("query: stopped after " + std::to_string(static_cast<int>(query.time_limit)) +
+                                  " s (--where is a condition on each row; for longer work, sqlite3 on a copy)");
+    }
     std::vector<nlohmann::json> row;
     for (int i = 0; i < q.columns(); ++i) switch (q.column_type(i)) {
         case SQLITE_NULL: row.emplace_back(nullptr); break;

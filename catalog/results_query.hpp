@@ -13,6 +13,7 @@ namespace jamfarm {
 struct ResultsQuery {
   std::string where;                 // e.g. "phi > 0.62 AND regime = 'flow'"; empty: every row
   std::vector<std::string> columns;  // empty: the default columns below
+  double time_limit = 60;            // seconds; a query still running then is stopped
 };
 
 struct ResultsTable {
@@ -29,7 +30,8 @@ std::string result_unit(const std::string& column);
 std::vector<std::string> result_columns(Catalog& catalog);
 // Rows ordered by sigma, mu, phi, protocol, seed. A column that is not a
 // name, a condition with ';', a subquery or a compound select, and an
-// unknown column (the valid ones listed) are std::invalid_argument.
+// unknown column (the valid ones listed), and a query that outruns its time
+// limit are std::invalid_argument.
 ResultsTable query_results(Catalog& catalog, const ResultsQuery& query);
 
 }  // namespace jamfarm

@@ -1,19 +1,66 @@
 #include "catalog/sqlite.hpp"
 
+#include <cstdio>
+#include <filesystem>
+
 namespace jamfarm::sql {
+
+namespace {
+
+sqlite3* open(const std::string& name, int flags, const std::string& path) {
+  sqlite3* db = nullptr;
+  const int rc = sqlite3_open_v2(name.c_str(), &db, flags, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+    sqlite3_close(db);
+    throw SqliteError(path + ": cannot open the catalog: " + msg, rc);
+  }
+  sqlite3_extended_result_codes(db, 1);
+  return db;
+}
+
+// Whether a read works: a WAL file on read-only media without its -shm
+// cannot even be read (SQLite must create the -shm).
+bool readable(sqlite3* db) {
+  return sqlite3_exec(db, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) == SQLITE_OK;
+}
+
+std::string uri_escaped(const std::string& path) {
+  std::string out;
+  for (char c : path) {
+    if (c == '%' || c == '?' || c == '#') {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", static_cast<unsigned char>(c));
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
 
 Db::Db(const std::string& path, Mode mode) : path_(path) {
   int flags = SQLITE_OPEN_NOMUTEX;  // the catalog serialises its own access
   flags |= mode == Mode::read_only ? SQLITE_OPEN_READONLY
                                    : (SQLITE_OPEN_READWRITE | (mode == Mode::create ? SQLITE_OPEN_CREATE : 0));
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
-  if (rc != SQLITE_OK) {
-    const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+  db_ = open(path, flags, path);
+  if (mode == Mode::read_only && !readable(db_)) {
+    // Read-only media (a CD, a read-only mount, an archive): with no -wal
+    // file beside it (or an empty one, as readers leave), the file holds
+    // everything and nobody can be writing it, so it is read as immutable.
+    // With a -wal but no -shm, the -wal's transactions could not be read: say
+    // so rather than show less.
     sqlite3_close(db_);
     db_ = nullptr;
-    throw SqliteError(path + ": cannot open the catalog: " + msg, rc);
+    const std::string wal = path + "-wal";
+    if (std::filesystem::exists(wal) && std::filesystem::file_size(wal) > 0)
+      throw SqliteError(path + ": cannot be read here (read-only media, its -wal file without the -shm one): copy "
+                               "it to a writable place, or copy its -shm file beside it",
+                        SQLITE_CANTOPEN);
+    db_ = open("file:" + uri_escaped(path) + "?immutable=1", flags | SQLITE_OPEN_URI, path);
   }
-  sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, 10000);
 }
 

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <optional>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -19,6 +21,29 @@ namespace jamfarm {
 using nlohmann::json;
 
 namespace {
+
+// The first catalog failure of a parallel stage, thrown once the stage is over.
+class CatalogFailure {
+ public:
+  void keep(const sql::SqliteError& e) {
+    std::lock_guard lock(mutex_);
+    if (!error_) error_.emplace(e);
+    failed_.store(true);
+  }
+  bool failed() const { return failed_.load(); }
+  void rethrow() const {
+    if (error_)
+      throw sql::SqliteError(std::string(error_->what()) +
+                                 "; the farm stopped there: everything stored before is kept, and jamfarm resume "
+                                 "continues once the cause is removed",
+                             error_->code);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::atomic<bool> failed_{false};
+  std::optional<sql::SqliteError> error_;
+};
 
 double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o) {
   if (spec.phi_mode == CampaignSpec::PhiMode::nominal) return 0.0;
@@ -77,9 +102,40 @@ double calibrated_dV(const CampaignSpec& spec, Catalog& catalog, const FarmOptio
   return c.dV;
 }
 
+// A catalog holds one set-up: its runs are pooled by (phi, sigma, mu), so a
+// spec of the same campaign may change its axes, protocols, adaptive rounds
+// and engine settings (new tasks, the same physics), never the geometry, the
+// contact model, the preparation or the phi calibration.
+void check_same_set_up(const CampaignSpec& spec, Catalog& catalog) {
+  const auto first = catalog.first_spec();
+  if (!first) return;
+  const CampaignSpec stored = parse_campaign(json::parse(*first), catalog.path() + " (stored spec)", SpecOrigin::stored);
+  if (stored.name != spec.name) return;  // another campaign: register_campaign refuses it
+  std::string differences;
+  int n = 0;
+  for (const char* section : {"geometry", "model", "preparation", "phi_calibration"})
+    for (const auto& op : json::diff(stored.canonical[section], spec.canonical[section])) {
+      const std::string pointer = op["path"].get<std::string>();
+      std::string path = "$." + std::string(section);
+      for (char c : pointer) path += c == '/' ? '.' : c;
+      const json::json_pointer at(pointer.empty() ? "" : pointer);
+      const json& a = stored.canonical[section];
+      const json& b = spec.canonical[section];
+      if (++n > 8) continue;
+      differences += "\n  " + path + ": " + (a.contains(at) ? a.at(at).dump() : std::string("absent")) +
+                     " stored, " + (b.contains(at) ? b.at(at).dump() : std::string("absent")) + " in this spec";
+    }
+  if (n == 0) return;
+  throw std::invalid_argument(catalog.path() + ": campaign \"" + spec.name +
+                              "\" was run with another set-up; its runs would be pooled with these:" + differences +
+                              (n > 8 ? "\n  (and " + std::to_string(n - 8) + " more)" : std::string()) +
+                              "\nUse another --db for this set-up, or put back the stored values.");
+}
+
 }  // namespace
 
 FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o) {
+  check_same_set_up(spec, catalog);
   catalog.register_campaign(spec.name, spec.canonical.dump(), content_hash(spec.canonical.dump()), o.code_version);
   catalog.claim_shard(o.shard.text());
   const double dV = calibrated_dV(spec, catalog, o);
@@ -126,6 +182,14 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   if (o.threads > 0) omp_set_num_threads(o.threads);
   report.total += static_cast<int>(plan.todo.size());
 
+  // A failure of the catalog itself (disk full, a lock held past the busy
+  // timeout) ends both stages: nothing more could be stored. It cannot leave
+  // the parallel loop as an exception (that would abort the process), so the
+  // first one is kept, the loop hands out nothing more, and it is thrown
+  // after. What was stored before stays; tasks left running are resumed.
+  CatalogFailure catalog_failure;
+  const auto should_stop = [&] { return (o.stop && o.stop->load()) || catalog_failure.failed(); };
+
   // Stage 1: every packing the tasks need, each prepared once.
   std::map<std::string, std::string> packing_error;
   std::mutex error_mutex;
@@ -135,7 +199,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
     int ready = 0;
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t k = 0; k < missing.size(); ++k) {
-      if (o.stop && o.stop->load()) continue;
+      if (should_stop()) continue;
       const json& p = plan.packing_params.at(missing[k]);
       bool ok = true;
       try {
@@ -144,6 +208,9 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
         catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
       } catch (const StopRequested&) {
         continue;  // prepared again on resume
+      } catch (const sql::SqliteError& e) {
+        catalog_failure.keep(e);
+        continue;
       } catch (const std::exception& e) {
         std::lock_guard lock(error_mutex);
         packing_error[missing[k]] = e.what();
@@ -155,6 +222,8 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
     }
   }
 
+  catalog_failure.rethrow();
+
   // Stage 2: the runs, most expensive first.
   Progress progress("tasks", static_cast<int>(plan.todo.size()), o.progress, o.progress_interval);
   std::mutex report_mutex;
@@ -163,7 +232,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < todo.size(); ++k) {
     const TaskRecord& t = todo[k];
-    if (o.stop && o.stop->load()) {
+    if (should_stop()) {
       std::lock_guard lock(report_mutex);
       ++report.skipped;
       continue;
@@ -185,8 +254,9 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
         catalog.finish(t.id, r.outcome, r.series, seconds());
         ok = true;
       }
-    } catch (const sql::SqliteError&) {
-      throw;  // the catalog itself failed: nothing more can be recorded
+    } catch (const sql::SqliteError& e) {
+      catalog_failure.keep(e);  // the catalog itself failed: nothing more can be recorded
+      continue;
     } catch (const std::exception& e) {
       try {
         catalog.fail(t.id, e.what(), seconds());
@@ -209,6 +279,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
     progress.update(done, failed);
     if (o.after_task) o.after_task(report.done + report.failed);
   }
+  catalog_failure.rethrow();
   report.stopped = o.stop && o.stop->load();
 }
 

@@ -20,6 +20,8 @@
 #include "scheduler/farm.hpp"
 #include "scheduler/task_runner.hpp"
 #include "tests/farm_fixtures.hpp"
+#include "tests/synthetic_executor.hpp"
+#include "catalog/results_query.hpp"
 
 namespace jamfarm {
 namespace {
@@ -351,6 +353,30 @@ TEST(Query, ConditionsOnTheResultsOnlyAndWrongColumnsListTheValidOnes) {
   EXPECT_EQ(c.tasks().size(), 8u);
 }
 
+TEST(Query, OneThatOutrunsItsTimeLimitIsStopped) {
+  const std::string db = temp_db("query_deadline");
+  SyntheticExecutor synthetic;
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.code_version = "test";
+  o.executor = &synthetic;
+  json many = tiny_spec();
+  many["axes"]["seeds"] = 50;  // 200 runs, microseconds each
+  run_campaign(parse_campaign(many, "many.json"), c, o);
+  ResultsQuery q;
+  q.where = "phi > 0";
+  EXPECT_EQ(query_results(c, q).rows.size(), 200u);
+  q.time_limit = 0;
+  try {
+    query_results(c, q);
+    FAIL() << "the time limit was not applied";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stopped after"), std::string::npos) << e.what();
+  }
+  q.time_limit = 60;  // the connection is usable afterwards
+  EXPECT_EQ(query_results(c, q).rows.size(), 200u);
+}
+
 // One writer per catalog: a second run or resume is refused with the
 // holder named, and loses nothing; the lock dies with its holder (kill -9).
 TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
@@ -391,6 +417,144 @@ TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
   Catalog c(db, Catalog::Access::read_only);
   for (const auto& t : c.tasks()) EXPECT_EQ(t.status, "done");
   EXPECT_EQ(integrity(db), "ok");
+}
+
+
+// A run whose time series is a megabyte: the write that stores it fails on a
+// nearly full disk.
+class BloatedSeries : public SyntheticExecutor {
+ public:
+  TaskResult run(const TaskInput& in, const CheckpointSink& save, const std::atomic<bool>* stop) override {
+    TaskResult r = SyntheticExecutor::run(in, save, stop);
+    r.series = {{"columns", {"t"}}, {"rows", std::string(1 << 20, 'x')}};
+    return r;
+  }
+};
+
+TEST(Catalog, AFullDiskInsideTheParallelStageIsAnErrorNotAnAbortAndResumeFinishes) {
+  const std::string db = temp_db("full_parallel");
+  SyntheticExecutor synthetic;
+  const CampaignSpec spec = parse_campaign(tiny_spec(), "tiny.json");
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    FarmOptions o;
+    o.threads = 2;
+    o.code_version = "test";
+    o.executor = &synthetic;
+    json two = tiny_spec();
+    two["axes"]["seeds"] = 1;
+    run_campaign(parse_campaign(two, "tiny.json"), c, o);
+  }
+  const auto before = outcome_table(db);
+  ASSERT_EQ(before.size(), 4u);
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    sql::Statement pages(c.db(), "PRAGMA page_count");
+    pages.step();
+    c.db().exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0) + 64));  // 256 KiB more
+    BloatedSeries bloated;
+    FarmOptions o;
+    o.threads = 2;
+    o.code_version = "test";
+    o.executor = &bloated;
+    try {
+      run_campaign(spec, c, o);
+      FAIL() << "a full disk went unnoticed";
+    } catch (const sql::SqliteError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("full"), std::string::npos) << what;
+      EXPECT_NE(what.find("resume"), std::string::npos) << what;
+    }
+  }
+  EXPECT_EQ(integrity(db), "ok");
+  const auto after = outcome_table(db);
+  for (const auto& [hash, outcome] : before) EXPECT_EQ(after.at(hash), outcome);
+  // Space again: the same campaign finishes, the earlier outcomes untouched.
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.threads = 2;
+  o.code_version = "test";
+  o.executor = &synthetic;
+  const FarmReport r = run_campaign(spec, c, o);
+  EXPECT_EQ(r.failed, 0);
+  EXPECT_EQ(outcome_table(db).size(), 8u);
+}
+
+TEST(Catalog, TheSameCampaignWithAnotherSetUpIsRefusedNamingTheFields) {
+  const std::string db = temp_db("setup");
+  SyntheticExecutor synthetic;
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    FarmOptions o;
+    o.code_version = "test";
+    o.executor = &synthetic;
+    run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
+  }
+  json other = tiny_spec();
+  other["geometry"]["lz"] = 4;
+  other["model"]["dt"] = 5e-4;
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.code_version = "test";
+  o.executor = &synthetic;
+  try {
+    run_campaign(parse_campaign(other, "other.json"), c, o);
+    FAIL() << "a changed set-up was pooled";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("$.geometry.lz: 3.0 stored, 4.0 in this spec"), std::string::npos) << what;
+    EXPECT_NE(what.find("$.model.dt"), std::string::npos) << what;
+  }
+  // Neither spec nor tasks were added; more seeds of the same set-up are fine.
+  ASSERT_TRUE(c.latest_spec());
+  EXPECT_EQ(json::parse(*c.latest_spec())["geometry"]["lz"], 3.0);
+  json more = tiny_spec();
+  more["axes"]["seeds"] = 3;
+  more["protocols"]["creep"]["T_max"] = 5;
+  EXPECT_NO_THROW(run_campaign(parse_campaign(more, "more.json"), c, o));
+}
+
+// Read-only media: a catalog (no -wal beside it) on a read-only mount is read
+// as immutable; one with a -wal but no -shm is a clear error. Needs a bind
+// mount (root with CAP_SYS_ADMIN); skipped where there is none.
+TEST(Catalog, ReadOnlyMediaAreReadAndAnUnreadableWalIsSaid) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_ro_" + std::to_string(getpid()));
+  const fs::path src = dir / "src", ro = dir / "ro";
+  fs::create_directories(src);
+  fs::create_directories(ro);
+  const std::string db = (src / "c.db").string();
+  SyntheticExecutor synthetic;
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    FarmOptions o;
+    o.code_version = "test";
+    o.executor = &synthetic;
+    run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
+  }
+  const auto table = outcome_table(db);
+  fs::remove(db + "-shm");  // as a copy to read-only media may be
+  const std::string mount = "mount --bind " + src.string() + " " + ro.string() + " 2>/dev/null && mount -o remount,bind,ro " +
+                            ro.string() + " 2>/dev/null";
+  if (std::system(mount.c_str()) != 0) {
+    std::system(("umount " + ro.string() + " 2>/dev/null").c_str());
+    fs::remove_all(dir);
+    GTEST_SKIP() << "no bind mount here (needs CAP_SYS_ADMIN)";
+  }
+  const std::string on_ro = (ro / "c.db").string();
+  EXPECT_EQ(outcome_table(on_ro), table);
+  EXPECT_EQ(Catalog(on_ro, Catalog::Access::read_only).status_counts().size(), 1u);
+  std::system(("umount " + ro.string()).c_str());
+  std::ofstream(db + "-wal") << "not empty";  // a -wal whose transactions could not be read
+  ASSERT_EQ(std::system(mount.c_str()), 0);
+  try {
+    Catalog c(on_ro, Catalog::Access::read_only);
+    c.status_counts();
+    ADD_FAILURE() << "a -wal without its -shm was ignored";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("read-only media"), std::string::npos) << e.what();
+  }
+  std::system(("umount " + ro.string()).c_str());
+  fs::remove_all(dir);
 }
 
 }  // namespace
