@@ -12,6 +12,7 @@
 #include "catalog/catalog.hpp"
 #include "catalog/merge.hpp"
 #include "catalog/slim.hpp"
+#include "catalog/snapshot.hpp"
 #include "catalog/writer_lock.hpp"
 #include "scheduler/farm.hpp"
 #include "scheduler/mpi_launch.hpp"
@@ -147,13 +148,14 @@ void resume(const FarmArgs& a) {
 }
 
 void merge(const std::string& into, const std::vector<std::string>& sources) {
+  for (const auto& source : sources)
+    if (std::filesystem::exists(source) && std::filesystem::exists(into) && std::filesystem::equivalent(source, into))
+      throw std::invalid_argument(source + ": is the target itself");
+  check_mergeable(into, sources);  // before the target is created or touched
   const WriterLock lock(into);
   Catalog target(into, Catalog::Access::read_write);
   std::size_t conflicts = 0;
   for (const auto& source : sources) {
-    if (std::filesystem::exists(source) && std::filesystem::exists(into) &&
-        std::filesystem::equivalent(source, into))
-      throw std::invalid_argument(source + ": is the target itself");
     const MergeReport r = merge_catalog(target, source);
     std::cout << source << ": " << r.added << " tasks added, " << r.completed << " completed, " << r.checkpoints
               << " later checkpoints, " << r.unchanged << " already there, " << r.conflicts.size() << " conflicts\n";
@@ -218,6 +220,20 @@ void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session) {
                 << r.packings_dropped << " packings and " << r.checkpoints_dropped
                 << " checkpoints of finished tasks dropped, " << r.series_dropped
                 << " time series that export does not draw dropped, " << r.series_rounded << " kept to 6 digits\n";
+    });
+  }
+  {
+    auto db = std::make_shared<std::string>();
+    auto to = std::make_shared<std::string>();
+    auto* c = app.add_subcommand("snapshot", "A checked copy of a catalog, taken while a farm may write it, put in "
+                                             "place of the previous one (kept as .prev): node-local catalog to shared "
+                                             "storage (docs/cluster.md)");
+    c->add_option("--db", *db, "catalog file (only read)")->required()->check(CLI::ExistingFile);
+    c->add_option("--to", *to, "the snapshot (replaced only once the new copy is checked)")->required();
+    c->callback([=] {
+      const SnapshotReport r = snapshot_catalog(*db, *to);
+      std::cout << *to << ": " << r.bytes / 1024 << " KiB, checked" << (r.replaced ? "; the previous one is " + *to + ".prev" : "")
+                << "\n";
     });
   }
   add_status_command(app);

@@ -16,6 +16,12 @@ int main(int argc, char** argv) {
   // Under mpirun/srun, `run` and `resume` farm over the ranks; any other
   // command runs once, on rank 0.
   const bool farm_command = argc > 1 && (std::strcmp(argv[1], "run") == 0 || std::strcmp(argv[1], "resume") == 0);
+  if (farm_command && jamfarm::mpi::srun_without_mpi()) {
+    std::cerr << "jamfarm: error: started by srun as one of " << std::getenv("SLURM_STEP_NUM_TASKS")
+              << " tasks without MPI (no PMI/PMIx in the environment): every task would run the whole campaign. "
+                 "Use srun --mpi=pmix (or pmi2), or mpirun (docs/cluster.md).\n";
+    return 1;
+  }
   const jamfarm::mpi::Session* session = nullptr;
 #ifdef JAMFARM_HAVE_MPI
   std::optional<jamfarm::mpi::Session> mpi;

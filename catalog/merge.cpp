@@ -1,5 +1,8 @@
 #include "catalog/merge.hpp"
 
+#include <filesystem>
+#include <optional>
+
 #include <sstream>
 
 namespace jamfarm {
@@ -29,6 +32,27 @@ void merge_keyed(sql::Db& db, const std::string& table, const std::string& key, 
 }
 
 }  // namespace
+
+void check_mergeable(const std::string& into, const std::vector<std::string>& source_paths) {
+  std::optional<std::string> name, named_by;
+  if (std::filesystem::exists(into)) {
+    Catalog target(into, Catalog::Access::read_only);
+    name = target.campaign_name();
+    if (name) named_by = into;
+  }
+  for (const auto& path : source_paths) {
+    Catalog source(path, Catalog::Access::read_only);  // a clear error if it is not a catalog
+    const auto n = source.campaign_name();
+    if (!n) throw std::runtime_error(path + ": holds no campaign: nothing to merge");
+    if (name && *n != *name)
+      throw std::runtime_error(path + " holds campaign \"" + *n + "\", " + *named_by + " holds \"" + *name +
+                               "\": only catalogs of one campaign merge (nothing was merged)");
+    if (!name) {
+      name = n;
+      named_by = path;
+    }
+  }
+}
 
 MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
   std::string source_name;

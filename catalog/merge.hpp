@@ -21,4 +21,9 @@ struct MergeReport {
 
 MergeReport merge_catalog(Catalog& into, const std::string& source_path);
 
+// Before anything is written (or a target file created): every source is a
+// catalog of one and the same campaign, the target's when it exists. A
+// clear error naming the first that is not.
+void check_mergeable(const std::string& into, const std::vector<std::string>& source_paths);
+
 }  // namespace jamfarm

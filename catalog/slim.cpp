@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "catalog/catalog.hpp"
+#include "catalog/snapshot.hpp"
 
 namespace jamfarm {
 
@@ -59,12 +60,7 @@ SlimReport slim_copy(const std::string& source, const std::string& target, bool 
     throw std::invalid_argument(target + ": exists already; slim writes a new file (remove it, or name another)");
   SlimReport r;
   r.bytes_before = static_cast<std::int64_t>(std::filesystem::file_size(source));
-  {
-    Catalog check(source, Catalog::Access::read_only);  // refuses what is not a jamfarm catalog
-    sql::Statement into(check.db(), "VACUUM INTO ?");
-    into.bind(1, target);
-    into.step();
-  }
+  vacuum_into(source, target);
   {
     sql::Db db(target, sql::Db::Mode::read_write);
     sql::Transaction t(db);

@@ -11,4 +11,11 @@ inline bool launched() {
   return false;
 }
 
+// A Slurm job step of several tasks (srun -n K) that no MPI plugin wired up:
+// each task would be a separate jamfarm running the whole campaign.
+inline bool srun_without_mpi() {
+  const char* n = std::getenv("SLURM_STEP_NUM_TASKS");
+  return n && std::atoi(n) > 1 && !launched();
+}
+
 }  // namespace jamfarm::mpi

@@ -41,3 +41,8 @@ if(JAMFARM_WITH_MPI)
   target_compile_definitions(test_mpi PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>" MPIEXEC="${MPIEXEC_EXECUTABLE}")
   add_dependencies(test_mpi jamfarm)
 endif()
+
+# The Slurm scripts' chain with stub sbatch/scontrol/mpirun (docs/cluster.md).
+add_test(NAME SlurmChain.StopSnapshotResubmitResume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_chain.sh $<TARGET_FILE:jamfarm> ${PROJECT_SOURCE_DIR}/scripts/slurm)
+set_tests_properties(SlurmChain.StopSnapshotResubmitResume PROPERTIES TIMEOUT 300)

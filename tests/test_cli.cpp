@@ -17,9 +17,9 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
+Result run(const std::string& args, const std::string& env = "") {
   const std::string out = ::testing::TempDir() + "jamfarm_cli_out.txt";
-  const std::string cmd = std::string(JAMFARM_BIN) + " " + args + " > " + out + " 2>&1";
+  const std::string cmd = env + std::string(JAMFARM_BIN) + " " + args + " > " + out + " 2>&1";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(out);
   std::stringstream ss;
@@ -68,6 +68,9 @@ TEST(ExitCodes, UsageErrorsTwoFailedTasksFourDoneZero) {
   EXPECT_EQ(run("plan").status, 2);
   EXPECT_EQ(run("--version").status, 0);
   EXPECT_EQ(run("run /nonexistent/spec.json --db /tmp/x.db").status, 1);
+  r = run("run /nonexistent/spec.json --db /tmp/x.db", "SLURM_STEP_NUM_TASKS=4 ");  // srun -n 4, no MPI plugin
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("srun --mpi=pmix"), std::string::npos) << r.output;
   // A campaign whose one task fails (its phi cannot be packed: the dV given
   // makes it far denser than any packing) ran, but exits 4.
   const std::string dir = ::testing::TempDir();

@@ -22,6 +22,7 @@
 #include "tests/farm_fixtures.hpp"
 #include "tests/synthetic_executor.hpp"
 #include "catalog/results_query.hpp"
+#include "catalog/snapshot.hpp"
 
 namespace jamfarm {
 namespace {
@@ -375,6 +376,37 @@ TEST(Query, OneThatOutrunsItsTimeLimitIsStopped) {
   }
   q.time_limit = 60;  // the connection is usable afterwards
   EXPECT_EQ(query_results(c, q).rows.size(), 200u);
+}
+
+TEST(Snapshot, ACheckedCopyReplacesThePreviousOneAndAFailureLeavesItAlone) {
+  const std::string db = temp_db("snap_src"), to = temp_db("snap_to");
+  for (const char* ext : {".prev", ".tmp"}) fs::remove(to + ext);
+  SyntheticExecutor synthetic;
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.code_version = "test";
+  o.executor = &synthetic;
+  json one = tiny_spec();
+  one["axes"]["seeds"] = 1;
+  run_campaign(parse_campaign(one, "one.json"), c, o);  // the writer stays open, as a farm's would
+  EXPECT_FALSE(snapshot_catalog(db, to).replaced);
+  EXPECT_EQ(outcome_table(to), outcome_table(db));
+  run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
+  EXPECT_TRUE(snapshot_catalog(db, to).replaced);
+  EXPECT_EQ(outcome_table(to), outcome_table(db));
+  EXPECT_EQ(outcome_table(to).size(), 8u);
+  EXPECT_EQ(outcome_table(to + ".prev").size(), 4u);
+  {
+    Catalog copy(to, Catalog::Access::read_only);
+    sql::Statement mode(copy.db(), "PRAGMA journal_mode");
+    mode.step();
+    EXPECT_EQ(mode.text(0), "delete");  // no WAL on shared storage
+  }
+  const std::string text = temp_path("snap_text", ".db");
+  std::ofstream(text) << "not a catalog";
+  EXPECT_THROW(snapshot_catalog(text, to), std::exception);
+  EXPECT_EQ(outcome_table(to).size(), 8u);
+  EXPECT_FALSE(fs::exists(to + ".tmp"));
 }
 
 // One writer per catalog: a second run or resume is refused with the

@@ -110,6 +110,16 @@ TEST(Merge, AnotherCampaignOrNotACatalogIsAClearError) {
   }
   EXPECT_THROW(merge_catalog(m, temp_db("does_not_exist")), std::exception);
   EXPECT_EQ(outcome_table(merged), outcome_table(a));
+  // Checked before anything is written: a new target is not even created.
+  const std::string fresh = temp_db("m_fresh");
+  try {
+    check_mergeable(fresh, {a, other});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing was merged"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(fresh));
+  EXPECT_NO_THROW(check_mergeable(fresh, {a, a}));
 }
 
 }  // namespace
