@@ -58,7 +58,14 @@ Catalog::Catalog(const std::string& path, Access access)
     s.step();
     return s.integer(0);
   };
-  const auto id = pragma("PRAGMA application_id");
+  std::int64_t id = 0;
+  try {
+    id = pragma("PRAGMA application_id");
+  } catch (const sql::SqliteError& e) {
+    if ((e.code & 0xff) == SQLITE_NOTADB)
+      throw std::runtime_error(path + ": not a jamfarm catalog (not an SQLite file at all)");
+    throw;
+  }
   const auto version = pragma("PRAGMA user_version");
   const bool empty = pragma("SELECT count(*) FROM sqlite_master") == 0;
   if (empty && id == 0) {
