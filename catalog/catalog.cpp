@@ -248,7 +248,9 @@ void Catalog::store_calibration(const std::string& hash, const std::string& para
 
 std::optional<std::string> Catalog::packing(const std::string& hash) {
   std::lock_guard lock(mutex_);
-  sql::Statement q(db_, "SELECT scene FROM packings WHERE hash = ?");
+  // An empty scene is one a slim copy dropped (its row keeps the grain count
+  // the cost accounting needs): prepared again when a task needs it.
+  sql::Statement q(db_, "SELECT scene FROM packings WHERE hash = ? AND scene <> ''");
   q.bind(1, hash);
   if (!q.step()) return std::nullopt;
   return q.text(0);
@@ -258,8 +260,9 @@ void Catalog::store_packing(const std::string& hash, const std::string& params, 
                             const nlohmann::json& meta) {
   std::lock_guard lock(mutex_);
   sql::Statement ins(db_,
-                     "INSERT OR IGNORE INTO packings(hash, params, scene, grains, phi, phi_nominal, pressure, Z, "
-                     "steps, created) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                     "INSERT INTO packings(hash, params, scene, grains, phi, phi_nominal, pressure, Z, "
+                     "steps, created) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+                     "ON CONFLICT(hash) DO UPDATE SET scene = excluded.scene WHERE packings.scene = ''");
   ins.bind(1, hash).bind(2, params).bind(3, scene_json);
   bind_json(ins, 4, meta.value("grains", nlohmann::json()));
   bind_json(ins, 5, meta.value("phi", nlohmann::json()));

@@ -19,16 +19,23 @@ std::string columns_of(sql::Db& db, const std::string& table, const std::string&
 }
 
 // Rows of src.table whose `key` the target lacks are copied; rows with the
-// same key must be identical in `value`, else they are conflicts.
+// same key must be identical in `value`, else they are conflicts. With
+// `empty_is_absent` (a slim copy's packings), an empty value is one dropped:
+// it conflicts with nothing, and the other file's value fills it.
 void merge_keyed(sql::Db& db, const std::string& table, const std::string& key, const std::string& value,
-                 const std::string& what, MergeReport& r) {
+                 const std::string& what, MergeReport& r, bool empty_is_absent = false) {
+  const std::string both = empty_is_absent ? " AND m." + value + " <> '' AND s." + value + " <> ''" : "";
   sql::Statement diff(db, "SELECT s." + key + " FROM src." + table + " s JOIN main." + table + " m ON m." + key +
-                              " = s." + key + " WHERE m." + value + " IS NOT s." + value);
+                              " = s." + key + " WHERE m." + value + " IS NOT s." + value + both);
   while (diff.step())
     r.conflicts.push_back(what + " " + diff.text(0) + ": differs between the files (kept the target's)");
   const std::string cols = columns_of(db, table, "id");
   db.exec("INSERT OR IGNORE INTO main." + table + "(" + cols + ") SELECT " + cols + " FROM src." + table +
           " ORDER BY rowid");
+  if (empty_is_absent)
+    db.exec("UPDATE main." + table + " SET " + value + " = (SELECT s." + value + " FROM src." + table + " s WHERE s." +
+            key + " = main." + table + "." + key + ") WHERE " + value + " = '' AND " + key + " IN (SELECT " + key +
+            " FROM src." + table + " WHERE " + value + " <> '')");
 }
 
 }  // namespace
@@ -90,7 +97,7 @@ MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
   sql::Transaction t(db);
   merge_keyed(db, "campaigns", "spec_hash", "spec", "campaign spec", r);
   merge_keyed(db, "calibrations", "hash", "result", "calibration", r);
-  merge_keyed(db, "packings", "hash", "scene", "packing", r);
+  merge_keyed(db, "packings", "hash", "scene", "packing", r, /*empty_is_absent=*/true);
 
   const std::string task_cols = columns_of(db, "tasks", "id");
   const std::string outcome_cols = columns_of(db, "outcomes", "task_id");

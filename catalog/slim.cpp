@@ -64,7 +64,9 @@ SlimReport slim_copy(const std::string& source, const std::string& target, bool 
   {
     sql::Db db(target, sql::Db::Mode::read_write);
     sql::Transaction t(db);
-    db.exec("DELETE FROM packings WHERE hash NOT IN "
+    // The row stays (its grain count prices the finished runs); the scene
+    // goes, and is prepared again, to the same bytes, if a later task needs it.
+    db.exec("UPDATE packings SET scene = '' WHERE scene <> '' AND hash NOT IN "
             "(SELECT packing_hash FROM tasks WHERE status IN ('pending', 'running'))");
     r.packings_dropped = db.changes();
     db.exec("UPDATE tasks SET checkpoint = NULL, checkpoint_time = NULL "

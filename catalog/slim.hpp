@@ -1,8 +1,8 @@
 #pragma once
 // `jamfarm slim`: a small copy of a catalog to commit or send, with every
 // outcome, series, task, round and calibration it holds, and nothing that can
-// be recomputed: the prepared packings of finished tasks (deterministic from
-// their parameters) and the checkpoints of finished tasks; of the time series,
+// be recomputed: the prepared packings of finished tasks (their scenes:
+// deterministic from their parameters; the rows and grain counts stay) and the checkpoints of finished tasks; of the time series,
 // those `jamfarm export` draws (or all, when asked), to 6 significant digits
 // (what a figure shows). The copy resumes like the original (unfinished tasks
 // keep their packings and checkpoints) and exports the same phase diagram and

@@ -136,6 +136,20 @@ TEST(CampaignCommands, PlanStatusQueryAndSlimSayWhatTheCatalogHolds) {
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("0 new tasks; ran 0"), std::string::npos) << r.output;
   EXPECT_NE(run("slim --db " + db + " --out " + slim).status, 0);  // never overwrites
+  // The slim copy prices its runs as the original does, and a new task on a
+  // packing whose scene it dropped prepares it again.
+  const auto spent = [&](const std::string& file) {
+    return nlohmann::json::parse(run("status --db " + file + " --json").output)["spent"]["particle_steps"];
+  };
+  EXPECT_EQ(spent(slim), spent(db));
+  const std::string cycles = dir + "jamfarm_cli_small_cycles.json";
+  std::ofstream(cycles) << R"({"name": "small", "geometry": {"lx": 5, "ly": 5, "lz": 3},
+    "preparation": {"plates": {"kind": "lattice"}}, "phi_calibration": {"mode": "fixed", "dV": 0},
+    "protocols": {"creep": {"T_max": 1}, "cycle": {"rate": 2e-3, "relax_max": 1}},
+    "axes": {"phi": {"from": 0.55, "to": 0.56, "step": 0.01}, "sigma": [2e-3], "mu": [0.1], "seeds": 1}})";
+  r = run("run " + cycles + " --db " + slim + " --threads 1 --quiet");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("2 new tasks; ran 2: 2 done, 0 failed"), std::string::npos) << r.output;
 }
 
 }  // namespace
