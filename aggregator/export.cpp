@@ -303,18 +303,11 @@ void plot_cycles(const fs::path& dir, Catalog& catalog, const std::vector<PointS
   for (const auto& p : pts)
     if (p.sigma == sigma && p.mu == mu && slip_point(p)) stuck.insert(p.phi);
   std::vector<std::pair<double, json>> curves;
-  {
-    std::lock_guard lock(catalog.mutex());
-    sql::Statement q(catalog.db(),
-                     "SELECT t.phi, s.data FROM tasks t JOIN series s ON s.task_id = t.id WHERE t.protocol = 'cycle' "
-                     "AND t.sigma = ? AND t.mu = ? ORDER BY t.phi, t.seed, t.id");
-    q.bind(1, sigma).bind(2, mu);
-    while (q.step())
-      if ((stuck.empty() || stuck.count(q.real(0))) && (curves.empty() || curves.back().first != q.real(0))) {
-        json data = json::parse(q.text(1));
-        if (data.contains("cycle_curve")) curves.push_back({q.real(0), std::move(data["cycle_curve"])});
-      }
-  }
+  for (const RunSeries& run : catalog.series_of("cycle", sigma, mu))
+    if ((stuck.empty() || stuck.count(run.phi)) && (curves.empty() || curves.back().first != run.phi)) {
+      json data = json::parse(run.data);
+      if (data.contains("cycle_curve")) curves.push_back({run.phi, std::move(data["cycle_curve"])});
+    }
   if (curves.empty()) return;
   if (curves.size() > 10) {
     std::vector<std::pair<double, json>> spread;
@@ -423,21 +416,11 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
   };
   std::vector<Course> courses;
   std::map<std::string, std::pair<double, json>> chosen;  // regime -> (phi, series)
-  {
-    std::lock_guard lock(catalog.mutex());
-    sql::Statement q(catalog.db(),
-                     "SELECT t.phi, o.regime, o.ordered, s.data FROM tasks t JOIN outcomes o ON o.task_id = t.id "
-                     "JOIN series s ON s.task_id = t.id WHERE t.protocol = 'creep' AND t.sigma = ? AND t.mu = ? "
-                     "ORDER BY t.phi, t.seed, t.id");
-    q.bind(1, sigma).bind(2, mu);
-    while (q.step()) {
-      const double phi = q.real(0);
-      const std::string regime = q.text(1);
-      const bool ordered = q.integer(2) != 0;
-      if (courses.empty() || courses.back().phi != phi)
-        courses.push_back({phi, "phi " + num(phi) + ": " + regime + (ordered ? " (ordered)" : ""), json::parse(q.text(3))});
-      if (!ordered && !chosen.count(regime)) chosen[regime] = {phi, json::parse(q.text(3))};
-    }
+  for (const RunSeries& run : catalog.series_of("creep", sigma, mu)) {
+    if (courses.empty() || courses.back().phi != run.phi)
+      courses.push_back({run.phi, "phi " + num(run.phi) + ": " + run.regime + (run.ordered ? " (ordered)" : ""),
+                         json::parse(run.data)});
+    if (!run.ordered && !chosen.count(run.regime)) chosen[run.regime] = {run.phi, json::parse(run.data)};
   }
   if (courses.empty()) return;
   if (courses.size() > 12) {

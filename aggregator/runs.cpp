@@ -7,23 +7,19 @@
 namespace jamfarm {
 
 std::vector<RunRecord> read_runs(Catalog& catalog) {
-  std::lock_guard lock(catalog.mutex());
-  sql::Statement q(catalog.db(),
-                   "SELECT t.id, t.protocol, t.phi, t.sigma, t.mu, t.seed, o.json FROM tasks t JOIN outcomes o ON "
-                   "o.task_id = t.id ORDER BY t.sigma, t.mu, t.phi, t.seed, t.protocol");
   std::vector<RunRecord> out;
   auto opt = [](const nlohmann::json& j, const char* k) {
     return j.contains(k) && j[k].is_number() ? std::optional<double>(j[k].get<double>()) : std::nullopt;
   };
-  while (q.step()) {
+  for (const FinishedRun& f : catalog.finished_runs()) {
     RunRecord r;
-    r.task = q.integer(0);
-    r.protocol = q.text(1);
-    r.phi = q.real(2);
-    r.sigma = q.real(3);
-    r.mu = q.real(4);
-    r.seed = static_cast<long>(q.integer(5));
-    const nlohmann::json o = nlohmann::json::parse(q.text(6));
+    r.task = f.task;
+    r.protocol = f.protocol;
+    r.phi = f.phi;
+    r.sigma = f.sigma;
+    r.mu = f.mu;
+    r.seed = static_cast<long>(f.seed);
+    const nlohmann::json o = nlohmann::json::parse(f.outcome);
     r.regime = o.value("regime", "none");
     r.v_s = opt(o, "v_s");
     r.eta = opt(o, "eta");

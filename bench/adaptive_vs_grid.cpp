@@ -50,18 +50,12 @@ Result evaluate(Catalog& catalog, const std::function<bool(const RunRecord&)>& k
   // Cost of those runs: steps x grains and wall time, from the catalog.
   std::set<std::int64_t> ids;
   for (const auto& x : runs) ids.insert(x.task);
-  {
-    std::lock_guard lock(catalog.mutex());
-    sql::Statement q(catalog.db(),
-                     "SELECT t.id, o.steps * p.grains, t.wall_seconds FROM tasks t JOIN outcomes o ON o.task_id = t.id "
-                     "JOIN packings p ON p.hash = t.packing_hash");
-    while (q.step())
-      if (ids.count(q.integer(0))) {
-        r.cost.particle_steps += q.real(1);
-        r.cost.core_hours += q.real(2) / 3600;
-        ++r.cost.runs;
-      }
-  }
+  for (const FinishedRun& f : catalog.finished_runs())
+    if (ids.count(f.task)) {
+      r.cost.particle_steps += f.particle_steps;
+      r.cost.core_hours += f.wall_seconds / 3600;
+      ++r.cost.runs;
+    }
   LineOptions lo;
   r.lines = fit_lines(runs, lo);
   return r;

@@ -438,6 +438,31 @@ Spent Catalog::spent() {
   return s;
 }
 
+std::vector<FinishedRun> Catalog::finished_runs() {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT t.id, t.protocol, t.phi, t.sigma, t.mu, t.seed, o.json, coalesce(o.steps * p.grains, 0), "
+                   "coalesce(t.wall_seconds, 0) FROM tasks t JOIN outcomes o ON o.task_id = t.id "
+                   "LEFT JOIN packings p ON p.hash = t.packing_hash ORDER BY t.sigma, t.mu, t.phi, t.seed, t.protocol");
+  std::vector<FinishedRun> out;
+  while (q.step())
+    out.push_back({q.integer(0), q.text(1), q.real(2), q.real(3), q.real(4), q.integer(5), q.text(6), q.real(7),
+                   q.real(8)});
+  return out;
+}
+
+std::vector<RunSeries> Catalog::series_of(const std::string& protocol, double sigma, double mu) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_,
+                   "SELECT t.phi, t.seed, coalesce(o.regime, ''), coalesce(o.ordered, 0), s.data FROM tasks t "
+                   "JOIN outcomes o ON o.task_id = t.id JOIN series s ON s.task_id = t.id "
+                   "WHERE t.protocol = ? AND t.sigma = ? AND t.mu = ? ORDER BY t.phi, t.seed, t.id");
+  q.bind(1, protocol).bind(2, sigma).bind(3, mu);
+  std::vector<RunSeries> out;
+  while (q.step()) out.push_back({q.real(0), q.integer(1), q.text(2), q.integer(3) != 0, q.text(4)});
+  return out;
+}
+
 bool Catalog::has_table(const char* name) {
   sql::Statement has(db_, "SELECT count(*) FROM sqlite_master WHERE name = ?");
   has.bind(1, std::string(name));

@@ -45,6 +45,26 @@ struct Spent {
   std::int64_t tasks = 0;     // in the catalog
 };
 
+// A finished run as the aggregator reads it: where, and its outcome (JSON).
+struct FinishedRun {
+  std::int64_t task = 0;
+  std::string protocol;
+  double phi = 0, sigma = 0, mu = 0;
+  std::int64_t seed = 0;
+  std::string outcome;    // outcomes.json
+  double particle_steps = 0;  // engine steps x the packing's grains
+  double wall_seconds = 0;
+};
+
+// A finished run's time series with what the figures label it by.
+struct RunSeries {
+  double phi = 0;
+  std::int64_t seed = 0;
+  std::string regime;
+  bool ordered = false;
+  std::string data;  // series.data (JSON)
+};
+
 struct StatusCount {
   double sigma, mu;
   std::string status;
@@ -92,6 +112,12 @@ class Catalog {
 
   std::vector<StatusCount> status_counts();
 
+  // The aggregator's reads. Finished runs ordered by sigma, mu, phi, seed,
+  // protocol; the series of one protocol at (sigma, mu) ordered by phi, seed,
+  // task (so the figures pick the same run in every copy of a catalog).
+  std::vector<FinishedRun> finished_runs();
+  std::vector<RunSeries> series_of(const std::string& protocol, double sigma, double mu);
+
   // Adaptive campaigns. A round's tasks, their reasons and the estimates it
   // was proposed from are stored in one transaction (a crash keeps all or none).
   int add_round(int round, const std::vector<TaskRecord>& tasks, const std::vector<std::string>& reasons,
@@ -106,7 +132,8 @@ class Catalog {
   // databases never mix.
   void claim_shard(const std::string& shard);
   std::string shard();
-  // Raw SQL access for queries (read-only use).
+  // Raw SQL, for the catalog's own parts (merge, slim, snapshot, the results
+  // query) and for tests; everything else uses the named reads above.
   sql::Db& db() { return db_; }
   std::mutex& mutex() { return mutex_; }
 
