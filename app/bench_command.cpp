@@ -1,11 +1,16 @@
 // jamfarm bench: the engine's figure of merit, particle-steps per second on the
 // reference scene (16 x 16 x 8, the paper's parameters), one thread.
+#include <unistd.h>
+
 #include <chrono>
+#include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "app/user_cache.hpp"
 #include "engine/engine.hpp"
 #include "engine/gap_profile.hpp"
 #include "engine/preparation.hpp"
@@ -22,6 +27,25 @@ struct BenchArgs {
   long every = 100;
   bool json = false, lammps_plate_mass = false, profile = false;
 };
+
+// The rate just measured, for `jamfarm plan` (app/user_cache.hpp). A cache
+// that cannot be written costs nothing but the note.
+// Only a run long enough to include list rebuilds is a rate to plan with.
+void remember_rate(double rate, const BenchArgs& a) {
+  const auto file = engine_rate_file();
+  if (file.empty() || a.steps < 5000) return;
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  const nlohmann::json j{{"particle_steps_per_s", rate}, {"host", host},     {"when", when},
+                         {"phi", a.phi},                 {"sigma", a.sigma}, {"scene", a.scene_file}};
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  std::ofstream out(file);
+  if (out) out << j.dump() << "\n";
+}
 
 void run_bench(const BenchArgs& a) {
   ModelParams model = paper_model(a.mu);
@@ -71,6 +95,7 @@ void run_bench(const BenchArgs& a) {
   const auto particles = static_cast<double>(scene.particle_count());
   const double rate = particles * static_cast<double>(a.steps) / seconds;
   const Observables o = e.observables();
+  remember_rate(rate, a);
   if (a.json) {
     nlohmann::json j{{"particles", scene.particle_count()},
                      {"grains", scene.grains.size()},

@@ -1,12 +1,15 @@
 // jamfarm plan: a campaign spec validated and laid out, running nothing: its
 // axes, its tasks (--tasks), their cost, an adaptive spec's rounds, and with
 // --db what a catalog already holds of it (and the rate it was run at).
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
 #include <numbers>
 
 #include "app/commands.hpp"
+#include "app/user_cache.hpp"
 #include "catalog/catalog.hpp"
 #include "scheduler/tasks.hpp"
 
@@ -110,9 +113,19 @@ json plan_json(const PlanOptions& o) {
       rate_from = "measured: the finished runs of " + o.db;
     }
   }
+  if (rate <= 0 && !engine_rate_file().empty() && std::filesystem::exists(engine_rate_file())) {
+    try {
+      const json b = json::parse(std::ifstream(engine_rate_file()));
+      rate = b.at("particle_steps_per_s").get<double>();
+      rate_from = "measured by jamfarm bench on " + b.value("host", std::string("?")) + " at " +
+                  b.value("when", std::string("?")) + ", one thread (" + engine_rate_file().string() + ")";
+    } catch (const std::exception&) {
+      rate = 0;  // a damaged cache: the reference below
+    }
+  }
   if (rate <= 0) {
     rate = kReferenceRate;
-    rate_from = "the reference scene's (bench/README.md); --rate or --db measure it";
+    rate_from = "the reference scene's (bench/README.md); jamfarm bench measures this machine's, --db a catalog's";
   }
   j["by_protocol"] = by_protocol;
   if (catalog) {

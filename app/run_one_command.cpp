@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "app/commands.hpp"
+#include "app/user_cache.hpp"
 #include "engine/preparation.hpp"
 #include "engine/scene_io.hpp"
 #include "protocols/creep.hpp"
@@ -72,11 +73,7 @@ double cached_calibration(const Box& box, const ModelParams& model, const Prepar
                      {"preparation", {prep.initial_diameter, prep.inflation_time, prep.damping, prep.kinetic_threshold}},
                      {"calibration", {spec.phi_rcp, spec.seeds, to_string(spec.criterion), spec.pressure_threshold}},
                      {"skin", options.skin}};
-  const char* xdg = std::getenv("XDG_CACHE_HOME");
-  const char* home = std::getenv("HOME");
-  const std::filesystem::path dir = xdg && *xdg ? std::filesystem::path(xdg) / "jamfarm"
-                                    : home && *home ? std::filesystem::path(home) / ".cache" / "jamfarm"
-                                                   : std::filesystem::path();
+  const std::filesystem::path dir = user_cache_dir();
   const std::filesystem::path file = dir.empty() ? dir : dir / ("calibration-" + content_hash(key.dump()) + ".json");
   if (!file.empty() && std::filesystem::exists(file)) {
     try {

@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -102,6 +103,15 @@ TEST(CampaignCommands, PlanStatusQueryAndSlimSayWhatTheCatalogHolds) {
   EXPECT_EQ(plan["axes"]["phi"].size(), 2u) << r.output;  // what from/step produce
   ASSERT_EQ(plan["tasks"].size(), 2u);
   EXPECT_EQ(plan["task_identities"], "final");
+  // The rate jamfarm bench left in the user's cache prices a plan.
+  const std::string cache = dir + "jamfarm_cli_cache";
+  std::filesystem::create_directories(cache + "/jamfarm");
+  std::ofstream(cache + "/jamfarm/engine-rate.json")
+      << R"({"particle_steps_per_s": 2.5e7, "host": "testhost", "when": "2026-12-16T00:00:00Z"})";
+  r = run("plan " + spec + " --json", "XDG_CACHE_HOME=" + cache + " ");
+  const nlohmann::json cached = nlohmann::json::parse(r.output);
+  EXPECT_EQ(cached["cost"]["rate"], 2.5e7) << r.output;
+  EXPECT_NE(cached["cost"]["rate_from"].get<std::string>().find("testhost"), std::string::npos) << r.output;
   r = run("plan " + spec + " --tasks");
   EXPECT_NE(r.output.find(plan["tasks"][0]["hash"].get<std::string>().substr(0, 12)), std::string::npos) << r.output;
 
