@@ -166,9 +166,15 @@ class TargetPlanner {
     return !phis_.count(mid);
   }
   // The creep (and cycle, where slip is measured) runs of a new phi.
+  // A new point: creep runs (its region) and, when asked, stress cycles. For
+  // phi_J3 the cycles come first: they measure Delta L, and a round's cap
+  // keeps its first proposals.
   void add_point(double phi, const std::string& reason, bool with_cycle, std::optional<double> t_max = std::nullopt) {
+    const bool cycles = with_cycle && has_protocol("cycle");
+    const bool for_j3 = reason.rfind("J3", 0) == 0;
+    if (cycles && for_j3) add(phi, "cycle", a_.seeds_min, reason);
     if (has_protocol("creep")) add(phi, "creep", a_.seeds_min, reason, t_max);
-    if (with_cycle && has_protocol("cycle")) add(phi, "cycle", a_.seeds_min, reason);
+    if (cycles && !for_j3) add(phi, "cycle", a_.seeds_min, reason);
   }
   // Fills [lo, hi] towards `needed` distinct phi: midpoints of the widest
   // gaps between the phi placed there (and the ends). A fit needs its points
