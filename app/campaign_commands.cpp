@@ -97,9 +97,10 @@ void farm(const CampaignSpec& spec, const FarmArgs& a, const Shard& shard) {
     Catalog catalog(db, Catalog::Access::read_write);
     r = run_campaign(spec, catalog, o);
   }
-  std::cerr << "jamfarm: " << r.new_tasks << " new tasks; ran " << r.total << ": " << r.done << " done, " << r.failed
-            << " failed";
-  if (r.interrupted || r.skipped) std::cerr << ", " << r.interrupted << " checkpointed, " << r.skipped << " not started";
+  std::cerr << "jamfarm: " << r.new_tasks << " new tasks; " << (r.stopped ? "of " : "ran ") << r.total
+            << (r.stopped ? " to run: " : ": ") << r.done << " done, " << r.failed << " failed";
+  if (r.interrupted || r.skipped)
+    std::cerr << ", " << r.interrupted << " stopped mid-run (resume continues them), " << r.skipped << " not started";
   std::cerr << "\n";
   if (r.stopped) {
     std::cerr << "jamfarm: stopped on request; everything finished is stored. Resume with:\n  jamfarm resume --db "
