@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -70,15 +71,16 @@ std::string advice(const LineFit& f, double sigma, double mu) {
 
 class Gnuplot {
  public:
-  Gnuplot(const fs::path& dir, const std::string& name, ExportReport& r) : dir_(dir), name_(name), report_(r) {}
+  Gnuplot(const fs::path& dir, const std::string& name, ExportReport& r, std::string size = "900,650")
+      : dir_(dir), name_(name), report_(r), size_(std::move(size)) {}
   std::ostringstream& script() { return s_; }
   void render() {
     for (const char* term : {"png", "svg"}) {
       const fs::path file = dir_ / (name_ + "." + term);
       std::ofstream g(dir_ / (name_ + ".gp"));
       // noenhanced: names such as phi_J1 and "Flow & Jam" are printed as written.
-      if (std::string(term) == "png") g << "set terminal pngcairo noenhanced size 900,650 font 'Sans,11'\n";
-      else g << "set terminal svg noenhanced size 900,650 font 'Sans,11'\n";
+      if (std::string(term) == "png") g << "set terminal pngcairo noenhanced size " << size_ << " font 'Sans,11'\n";
+      else g << "set terminal svg noenhanced size " << size_ << " font 'Sans,11'\n";
       g << "set output '" << file.string() << "'\n" << s_.str();
       g.close();
       const std::string cmd = "gnuplot '" + (dir_ / (name_ + ".gp")).string() + "' 2> '" +
@@ -95,8 +97,19 @@ class Gnuplot {
   fs::path dir_;
   std::string name_;
   ExportReport& report_;
+  std::string size_;
   std::ostringstream s_;
 };
+
+// A tick step that gives 3 to 6 labels over [lo, hi]: 1, 2 or 5 x 10^k.
+double nice_step(double lo, double hi) {
+  const double range = hi - lo;
+  if (!(range > 0) || !std::isfinite(range)) return 1;
+  const double raw = range / 4, decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * decade >= raw) return m * decade;
+  return 10 * decade;
+}
 
 void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts) {
   std::ofstream f(file);
@@ -471,18 +484,44 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
       rows << '\n';
     }
     rows.close();
-    Gnuplot g(dir, s11, r);
+    // The ranges of the linear panels, for ticks that do not crowd, and the
+    // moment the stress was taken off (the unloading test of a jammed run).
+    const json& data = it->second.second["rows"];
+    auto range = [&](std::size_t c) {
+      double lo = 1e300, hi = -1e300;
+      for (const auto& row : data)
+        if (c < row.size() && row[c].is_number()) lo = std::min(lo, row[c].get<double>()), hi = std::max(hi, row[c].get<double>());
+      return std::pair{lo, hi};
+    };
+    std::optional<double> unloaded;
+    double peak = 0;
+    for (const auto& row : data)
+      if (row.size() > 1) {
+        const double t = row[0].get<double>(), applied = row[1].get<double>();
+        if (applied > peak) peak = applied;
+        else if (peak > 0 && applied < 0.5 * peak && !unloaded) unloaded = t;
+      }
+    Gnuplot g(dir, s11, r, "900,1000");
     auto& s = g.script();
     const std::string q = "'" + f.string() + "'";
+    auto ticks = [&](std::size_t c) { const auto [lo, hi] = range(c); return "set ytics " + std::to_string(nice_step(lo, hi)) + "\n"; };
     s << "set multiplot layout 4,1 title 'A " << regime << " run, phi = " << num(it->second.first) << ", sigma = "
-      << sigma << ", mu = " << mu << " (SI Fig. S11, S12)'\nset grid\nset key outside right\nset xlabel 't (tau)'\n"
-      << "set ylabel 'plate v (D/tau)'\nplot " << q << " using 1:4 with lines lw 1.5 title 'v'\n"
-      << "set logscale y\nset format y '%.0e'\nset ylabel 'energy (M D^2/tau^2)'\nplot " << q
+      << sigma << ", mu = " << mu << " (SI Fig. S11, S12)'\n"
+      << "set grid\nset key inside top right opaque box\nset xlabel 't (tau)'\n"
+      << "set lmargin at screen 0.12\nset rmargin at screen 0.88\nset format y '%g'\n";  // equal panel widths
+    if (unloaded)
+      s << "set arrow 1 from " << *unloaded << ", graph 0 to " << *unloaded
+        << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'gray30'\nset label 1 'stress off (unloading test)' at " << *unloaded
+        << ", graph 0.9 right offset -0.5,0 textcolor rgb 'gray30'\n";
+    s << ticks(3) << "set ylabel 'plate v (D/tau)'\nplot " << q << " using 1:4 with lines lw 1.5 title 'v'\n"
+      << "set logscale y\nset ytics autofreq\nset format y '1e%T'\nset ylabel 'energy (M D^2/tau^2)'\nplot " << q
       << " using 1:5 with lines title 'K_t', '' using 1:6 with lines title 'K_r', '' using 1:7 with lines title "
          "'U_n', '' using 1:8 with lines title 'U_t'\n"
-      << "unset logscale y\nset format y '%g'\nset ylabel 'Z'\nset y2tics\nset y2range [0:1]\nplot " << q
+      << "unset logscale y\nset format y '%g'\n" << ticks(8) << "set ylabel 'Z'\nset y2tics 0.25\nset y2range [0:1]\n"
+      << "set y2label 'sliding fraction'\nplot " << q
       << " using 1:9 with lines title 'Z', '' using 1:11 axes x1y2 with lines title 'sliding fraction (right)'\n"
-      << "unset y2tics\nset ylabel 'P (k_n/D)'\nplot " << q << " using 1:10 with lines title 'P'\nunset multiplot\n";
+      << "unset y2tics\nunset y2label\n" << ticks(9) << "set ylabel 'P (k_n/D)'\nplot " << q
+      << " using 1:10 with lines title 'P'\nunset multiplot\n";
     g.render();
     break;
   }

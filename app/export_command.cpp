@@ -39,7 +39,8 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
     std::cout << "missing:\n";
     for (const auto& m : r.missing) std::cout << "  " << m << "\n";
   }
-  std::cout << "wrote " << r.files.size() << " files to " << out << "\n";
+  std::cout << "wrote " << r.files.size() << " tables and figures to " << out
+            << " (with each figure's data, .dat, and gnuplot script, .gp, beside it)\n";
 }
 
 }  // namespace
