@@ -197,11 +197,14 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   {
     Progress prepared("packings", static_cast<int>(missing.size()), o.progress, o.progress_interval);
     int ready = 0;
+    std::atomic<int> preparing{0};
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t k = 0; k < missing.size(); ++k) {
       if (should_stop()) continue;
       const json& p = plan.packing_params.at(missing[k]);
       bool ok = true;
+      ++preparing;
+      const struct Done { std::atomic<int>& n; ~Done() { --n; } } leaving{preparing};
       try {
         const PackingResult pk =
             o.executor ? o.executor->prepare(p, spec.engine, o.stop) : prepare_packing(p, spec.engine, o.stop);
@@ -218,7 +221,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
       }
       std::lock_guard lock(error_mutex);
       ready += ok;
-      prepared.update(ready, static_cast<int>(packing_error.size()));
+      prepared.update(ready, static_cast<int>(packing_error.size()), preparing.load() - 1);
     }
   }
 
@@ -229,6 +232,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   std::mutex report_mutex;
   const auto& todo = plan.todo;
   int done = 0, failed = 0;
+  std::atomic<int> running{0};
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < todo.size(); ++k) {
     const TaskRecord& t = todo[k];
@@ -237,6 +241,8 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
       ++report.skipped;
       continue;
     }
+    ++running;
+    const struct Done { std::atomic<int>& n; ~Done() { --n; } } leaving{running};
     const auto t0 = std::chrono::steady_clock::now();
     auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     bool ok = false, interrupted = false;
@@ -276,7 +282,7 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
       ++report.failed;
       ++failed;
     }
-    progress.update(done, failed);
+    progress.update(done, failed, running.load() - 1);  // this one has ended
     if (o.after_task) o.after_task(report.done + report.failed);
   }
   catalog_failure.rethrow();

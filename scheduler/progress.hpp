@@ -23,10 +23,12 @@ class Progress {
         last_(t0_) {
     if (on_ && !terminal_) std::fprintf(stderr, "jamfarm: %d %s to go\n", total_, what_.c_str());
   }
-  void update(int done, int failed) {
+  // `running`: how many are in progress besides those ended (-1: not known).
+  void update(int done, int failed, int running = -1) {
     if (!on_) return;
     done_ = done;
     failed_ = failed;
+    running_ = running;
     const auto now = clock::now();
     if (terminal_) {
       print("\r", "   ");
@@ -49,8 +51,10 @@ class Progress {
     const int ended = done_ + failed_;
     const double rate = min > 0 ? ended / min : 0;
     const double eta = rate > 0 ? (total_ - ended) / rate : 0;
-    std::fprintf(stderr, "%sjamfarm: [%d/%d %s] %d failed, %.1f min, %.2f per min, ETA %.1f min%s", before, ended,
-                 total_, what_.c_str(), failed_, min, rate, eta, after);
+    char running[32] = "";
+    if (running_ >= 0) std::snprintf(running, sizeof running, ", %d running", running_);
+    std::fprintf(stderr, "%sjamfarm: [%d/%d %s] %d failed%s, %.1f min, %.2f per min, ETA %.1f min%s", before, ended,
+                 total_, what_.c_str(), failed_, running, min, rate, eta, after);
     std::fflush(stderr);
   }
   std::string what_;
@@ -58,7 +62,7 @@ class Progress {
   bool on_, terminal_;
   double log_interval_;
   clock::time_point t0_, last_;
-  int done_ = 0, failed_ = 0;
+  int done_ = 0, failed_ = 0, running_ = -1;
   bool printed_final_ = false;
 };
 
