@@ -376,6 +376,17 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
     << ", mu = " << l.mu << (any_g ? "" : " (G not measured: no modulus runs)")
     << "\\ncircles flowing, diamonds jammed; lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid\" font ',10'\n"
     << "set grid\nunset key\nset xlabel 'phi'\n";
+  // The points' phi with a margin (no point on the frame), and the located
+  // lines as vertical marks, as in the paper's Fig. 2.
+  double lo = 1, hi = 0;
+  for (const auto& p : pts)
+    if (p.sigma == l.sigma && p.mu == l.mu) lo = std::min(lo, p.phi), hi = std::max(hi, p.phi);
+  if (hi > lo) s << "set xrange [" << lo - 0.01 << ":" << hi + 0.01 << "]\n";
+  int mark = 1;
+  for (const auto& [f, dash] : std::vector<std::pair<const LineFit*, int>>{{&l.j1, 2}, {&l.j2, 3}, {&l.j3, 1}})
+    if (f->ok)
+      s << "set arrow " << mark++ << " from " << f->phi_c << ", graph 0 to " << f->phi_c << ", graph 1 nohead dt "
+        << dash << " lw 1.5 lc rgb 'gray20'\n";
   for (const auto& [col, label] : std::vector<std::pair<int, std::string>>{{2, "Z"}, {4, "P (k_n/D)"}, {6, "G (k_n/D)"}}) {
     if (col == 6 && !any_g) break;
     s << "set ylabel '" << label << "'\nplot ";
@@ -456,13 +467,18 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
     Gnuplot g(dir, name, r);
     auto& s = g.script();
     const std::string file = (dir / (name + ".dat")).string();
+    // One key, beside the first panel, for all three; equal panel widths.
     s << "set multiplot layout 3,1 title 'Time courses, sigma = " << sigma << ", mu = " << mu
-      << " (SI Fig. S2)'\nset grid\nset key outside right\nset xlabel 't (tau)'\n";
+      << " (SI Fig. S2)'\nset grid\nset xlabel 't (tau)'\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
+      << "set key at screen 0.99, screen 0.93 right top font ',9' spacing 0.9 maxrows 14\n";
+    bool first_panel = true;
     for (const auto& [col, label, logy] :
          std::vector<std::tuple<int, std::string, bool>>{{2, "plate x (D)", false}, {3, "plate v (D/tau)", false},
                                                         {4, "K_t (M D^2/tau^2)", true}}) {
+      if (!first_panel) s << "unset key\n";
+      first_panel = false;
       s << "set ylabel '" << label << "'\n"
-        << (logy ? "set logscale y\nset format y '%.0e'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
+        << (logy ? "set logscale y\nset format y '1e%T'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
       for (std::size_t k = 0; k < titles.size(); ++k)
         s << "'" << file << "' index " << k << " using 1:" << col << " with lines lw 1.5 title '" << titles[k] << "'"
           << (k + 1 < titles.size() ? ", " : "\n");
