@@ -29,6 +29,16 @@ namespace {
 
 using namespace jamfarm::testing;
 
+// Farm options that run tasks with `executor` (the synthetic engine, or a
+// stand-in built on it) on `threads` threads.
+FarmOptions with_executor(TaskExecutor& executor, int threads = 0) {
+  FarmOptions o;
+  o.threads = threads;
+  o.code_version = "test";
+  o.executor = &executor;
+  return o;
+}
+
 TEST(Farm, OneAndTwoThreadsGiveIdenticalOutcomes) {
   const std::string a = temp_db("t1"), b = temp_db("t2");
   const FarmReport ra = run_farm(tiny_spec(), a, 1);
@@ -358,9 +368,7 @@ TEST(Query, OneThatOutrunsItsTimeLimitIsStopped) {
   const std::string db = temp_db("query_deadline");
   SyntheticExecutor synthetic;
   Catalog c(db, Catalog::Access::read_write);
-  FarmOptions o;
-  o.code_version = "test";
-  o.executor = &synthetic;
+  const FarmOptions o = with_executor(synthetic);
   json many = tiny_spec();
   many["axes"]["seeds"] = 50;  // 200 runs, microseconds each
   run_campaign(parse_campaign(many, "many.json"), c, o);
@@ -383,9 +391,7 @@ TEST(Snapshot, ACheckedCopyReplacesThePreviousOneAndAFailureLeavesItAlone) {
   for (const char* ext : {".prev", ".tmp"}) fs::remove(to + ext);
   SyntheticExecutor synthetic;
   Catalog c(db, Catalog::Access::read_write);
-  FarmOptions o;
-  o.code_version = "test";
-  o.executor = &synthetic;
+  const FarmOptions o = with_executor(synthetic);
   json one = tiny_spec();
   one["axes"]["seeds"] = 1;
   run_campaign(parse_campaign(one, "one.json"), c, o);  // the writer stays open, as a farm's would
@@ -469,10 +475,7 @@ TEST(Catalog, AFullDiskInsideTheParallelStageIsAnErrorNotAnAbortAndResumeFinishe
   const CampaignSpec spec = parse_campaign(tiny_spec(), "tiny.json");
   {
     Catalog c(db, Catalog::Access::read_write);
-    FarmOptions o;
-    o.threads = 2;
-    o.code_version = "test";
-    o.executor = &synthetic;
+    const FarmOptions o = with_executor(synthetic, 2);
     json two = tiny_spec();
     two["axes"]["seeds"] = 1;
     run_campaign(parse_campaign(two, "tiny.json"), c, o);
@@ -485,10 +488,7 @@ TEST(Catalog, AFullDiskInsideTheParallelStageIsAnErrorNotAnAbortAndResumeFinishe
     pages.step();
     c.db().exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0) + 64));  // 256 KiB more
     BloatedSeries bloated;
-    FarmOptions o;
-    o.threads = 2;
-    o.code_version = "test";
-    o.executor = &bloated;
+    const FarmOptions o = with_executor(bloated, 2);
     try {
       run_campaign(spec, c, o);
       FAIL() << "a full disk went unnoticed";
@@ -503,10 +503,7 @@ TEST(Catalog, AFullDiskInsideTheParallelStageIsAnErrorNotAnAbortAndResumeFinishe
   for (const auto& [hash, outcome] : before) EXPECT_EQ(after.at(hash), outcome);
   // Space again: the same campaign finishes, the earlier outcomes untouched.
   Catalog c(db, Catalog::Access::read_write);
-  FarmOptions o;
-  o.threads = 2;
-  o.code_version = "test";
-  o.executor = &synthetic;
+  const FarmOptions o = with_executor(synthetic, 2);
   const FarmReport r = run_campaign(spec, c, o);
   EXPECT_EQ(r.failed, 0);
   EXPECT_EQ(outcome_table(db).size(), 8u);
@@ -517,18 +514,14 @@ TEST(Catalog, TheSameCampaignWithAnotherSetUpIsRefusedNamingTheFields) {
   SyntheticExecutor synthetic;
   {
     Catalog c(db, Catalog::Access::read_write);
-    FarmOptions o;
-    o.code_version = "test";
-    o.executor = &synthetic;
+    const FarmOptions o = with_executor(synthetic);
     run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
   }
   json other = tiny_spec();
   other["geometry"]["lz"] = 4;
   other["model"]["dt"] = 5e-4;
   Catalog c(db, Catalog::Access::read_write);
-  FarmOptions o;
-  o.code_version = "test";
-  o.executor = &synthetic;
+  const FarmOptions o = with_executor(synthetic);
   try {
     run_campaign(parse_campaign(other, "other.json"), c, o);
     FAIL() << "a changed set-up was pooled";
@@ -558,9 +551,7 @@ TEST(Catalog, ReadOnlyMediaAreReadAndAnUnreadableWalIsSaid) {
   SyntheticExecutor synthetic;
   {
     Catalog c(db, Catalog::Access::read_write);
-    FarmOptions o;
-    o.code_version = "test";
-    o.executor = &synthetic;
+    const FarmOptions o = with_executor(synthetic);
     run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
   }
   const auto table = outcome_table(db);
