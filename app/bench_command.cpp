@@ -20,7 +20,7 @@ namespace jamfarm::app {
 
 namespace {
 struct BenchArgs {
-  double phi = 0.60, sigma = 2e-3, mu = 0.1, skin = 0.4;
+  double phi = 0.60, sigma = 2e-3, mu = 0.1, skin = 0.4, prune_skin = EngineOptions{}.prune_skin;
   long steps = 20000;
   unsigned long seed = 1;
   std::string scene_file, save_scene, series;
@@ -65,6 +65,7 @@ void run_bench(const BenchArgs& a) {
   if (!a.save_scene.empty()) write_scene_json(scene, a.save_scene);
   EngineOptions opt;
   opt.skin = a.skin;
+  opt.prune_skin = a.prune_skin;
   Engine e(scene, opt);
   e.set_applied_stress({a.sigma, 0});
   const PhaseTimers before = e.timers();
@@ -103,6 +104,11 @@ void run_bench(const BenchArgs& a) {
                      {"seconds", seconds},
                      {"particle_steps_per_s", rate},
                      {"skin", a.skin},
+                     {"prune_skin", a.prune_skin},
+                     {"prunes", t.prunes - before.prunes},
+                     {"listed_pairs_per_grain", static_cast<double>(e.neighbor_pairs()) / static_cast<double>(scene.grains.size())},
+                     {"scanned_pairs_per_grain", static_cast<double>(e.scanned_pairs()) / static_cast<double>(scene.grains.size())},
+                     {"contacts_per_grain", static_cast<double>(o.contacts) / static_cast<double>(scene.grains.size())},
                      {"rebuilds", t.rebuilds - before.rebuilds},
                      {"neighbor_s", t.neighbor - before.neighbor},
                      {"forces_s", t.forces - before.forces},
@@ -122,7 +128,9 @@ void run_bench(const BenchArgs& a) {
             << " rebuilds), forces " << t.forces - before.forces << " s, integration "
             << t.integrate - before.integrate << " s\n"
             << "  " << static_cast<double>(e.neighbor_pairs()) / static_cast<double>(scene.grains.size())
-            << " listed pairs and " << static_cast<double>(o.contacts) / static_cast<double>(scene.grains.size())
+            << " listed pairs, " << static_cast<double>(e.scanned_pairs()) / static_cast<double>(scene.grains.size())
+            << " scanned each step (" << t.prunes - before.prunes << " prunes) and "
+            << static_cast<double>(o.contacts) / static_cast<double>(scene.grains.size())
             << " contacts per grain at the end\n"
             << "  plate velocity " << o.plate_velocity.x() << " D/tau, displacement " << o.plate_displacement.x()
             << " D at t = " << o.time << " tau\n";
@@ -147,6 +155,9 @@ void add_bench_command(CLI::App& app) {
   c->add_option("--steps", a->steps, "timed steps")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--seed", a->seed, "preparation seed")->capture_default_str();
   c->add_option("--skin", a->skin, "neighbour skin, D")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--prune-skin", a->prune_skin, "skin of the pruned list scanned every step, D (0: the whole list)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--scene", a->scene_file, "start from this scene (jamfarm JSON or LAMMPS data file)");
   c->add_option("--save-scene", a->save_scene, "write the starting packing here (JSON)");
   c->add_flag("--lammps-plate-mass", a->lammps_plate_mass,

@@ -1,5 +1,6 @@
 jamfarm_library(jamfarm_engine
   cell_list.cpp
+  list_validity.cpp
   checkpoint.cpp
   contact_batch.cpp
   pair_scan.cpp

@@ -14,7 +14,7 @@ namespace jamfarm {
 namespace {
 // The last two characters are the format's version: any change to the
 // fields below (or to EngineOptions) bumps it.
-constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '3'};
+constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '4'};
 
 }  // namespace
 
@@ -53,16 +53,7 @@ constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '3'};
   io.pod(self.damping_);                                                                                        \
   io.pod(self.backstop_low_);                                                                                   \
   io.pod(self.backstop_high_);                                                                                  \
-  io.vec(self.x_at_build_);                                                                                     \
-  io.pod(self.plate_x_at_build_);                                                                               \
-  io.pod(self.contact_range_at_build_);                                                                         \
-  io.pod(self.build_sz_);                                                                                       \
-  io.pod(self.build_szz_);                                                                                      \
-  io.pod(self.bottom_zmin_);                                                                                    \
-  io.pod(self.bottom_zmax_);                                                                                    \
-  io.pod(self.top_zmin_);                                                                                       \
-  io.pod(self.top_zmax_);                                                                                       \
-  io.pod(self.top_sz_);                                                                                         \
+  ListValidity::fields(io, self.built_);                                                                   \
   io.pod(self.contact_range_);                                                                                  \
   io.pod(self.rebuild_requested_);                                                                              \
   io.pod(self.max_overlap_);                                                                                    \
@@ -100,6 +91,7 @@ Engine Engine::load_checkpoint(std::istream& in) {
   r.vec(state);
   e.neighbors_.restore(std::move(start), std::move(partner), std::move(u_t), std::move(state));
   e.update_owners();
+  if (e.pruning()) e.prune_neighbors();
   return e;
 }
 

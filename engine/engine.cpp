@@ -130,43 +130,6 @@ void Engine::fail(EngineError::Kind k, const std::string& what) const {
   throw EngineError(k, step_, time_, os.str());
 }
 
-// Displacements since the build, Delta_i, are split into a linear profile
-// U(z) = b + a z in the xy plane (least squares over every particle, plates
-// included) and residuals r_i (with the z displacement), R = max |r_i|. An
-// unlisted pair had |d0| >= rc0 + skin; to touch now it needs |d| < rc0 +
-// growth, hence |d0_z| < rc0 + growth + 2R, and its approach is
-// |Delta_i - Delta_j| <= |a| |d0_z| + 2R. So no pair is missed while
-// |a| (rc0 + growth + 2R) + 2R + growth <= skin. Needs z not periodic (plates).
-bool Engine::shear_bound_exceeded(double growth) const {
-  if (box_.periodic_z) return true;
-  const Vec2 dp = plate_x_ - plate_x_at_build_;
-  Vec2 s_d = static_cast<double>(nt_) * dp, s_dz = top_sz_ * dp;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const Vec3 d = x_[i] - x_at_build_[i];
-    const double z0 = x_at_build_[i].z();
-    s_d += d.head<2>();
-    s_dz += z0 * d.head<2>();
-  }
-  const double count = static_cast<double>(x_.size());
-  const double det = count * build_szz_ - build_sz_ * build_sz_;
-  if (!(det > 0)) return true;
-  const Vec2 a = (count * s_dz - build_sz_ * s_d) / det;
-  const Vec2 b = (s_d - build_sz_ * a) / count;
-  double r2 = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const Vec3 d = x_[i] - x_at_build_[i];
-    const Vec2 r = d.head<2>() - b - x_at_build_[i].z() * a;
-    r2 = std::max(r2, r.squaredNorm() + d.z() * d.z());
-  }
-  // Plate grains: residuals are linear in z, so extreme at the plate's z extent.
-  if (nb_ > 0)
-    for (double z : {bottom_zmin_, bottom_zmax_}) r2 = std::max(r2, (b + z * a).squaredNorm());
-  if (nt_ > 0)
-    for (double z : {top_zmin_, top_zmax_}) r2 = std::max(r2, (dp - b - z * a).squaredNorm());
-  const double R = std::sqrt(r2);
-  return a.norm() * (contact_range_at_build_ + growth + 2 * R) + 2 * R + growth > options_.skin;
-}
-
 void Engine::update_owners() {
   const auto& start = neighbors_.raw_start();
   owner_.resize(start[n_]);
@@ -193,29 +156,20 @@ void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) 
   }
   neighbors_.build(box_, x_, n_, cutoff, contacts);
   update_owners();
-  x_at_build_.assign(x_.begin(), x_.begin() + static_cast<std::ptrdiff_t>(n_));
-  plate_x_at_build_ = plate_x_;
-  contact_range_at_build_ = contact_range_;
-  // For shear_bound_exceeded: the particles' z at this build, and the plates'
-  // z extents (plate grains never move in z).
-  build_sz_ = build_szz_ = top_sz_ = 0;
-  bottom_zmin_ = top_zmin_ = std::numeric_limits<double>::max();
-  bottom_zmax_ = top_zmax_ = std::numeric_limits<double>::lowest();
-  for (std::size_t k = 0; k < x_.size(); ++k) {
-    const double z = x_[k].z();
-    build_sz_ += z;
-    build_szz_ += z * z;
-    if (k >= first_top_) {
-      top_zmin_ = std::min(top_zmin_, z);
-      top_zmax_ = std::max(top_zmax_, z);
-      top_sz_ += z;
-    } else if (k >= n_) {
-      bottom_zmin_ = std::min(bottom_zmin_, z);
-      bottom_zmax_ = std::max(bottom_zmax_, z);
-    }
-  }
+  built_.reset(x_, n_, first_top_, plate_x_, contact_range_);
   rebuild_requested_ = false;
   ++timers_.rebuilds;
+  if (pruning()) prune_neighbors();
+}
+
+void Engine::prune_neighbors() {
+  std::array<Vec3, 27> shift;
+  for (int c = 0; c < 27; ++c) shift[c] = image_shift(box_, c);
+  const PairScan all{x_.data(),  radius_.data(), owner_.data(), neighbors_.raw_partner().data(), shift.data(),
+                     neighbors_.state().data(), model_.mu > 0 ? neighbors_.tangential().data() : nullptr};
+  prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), contact_range_ + options_.prune_skin, pruned_);
+  pruned_at_.reset(x_, n_, first_top_, plate_x_, contact_range_);
+  ++timers_.prunes;
 }
 
 void Engine::reorder_grains(const std::vector<std::uint32_t>& order) {
@@ -300,8 +254,11 @@ void Engine::pair_forces(const ModelParams& model) {
     bt.size = 0;
   };
 
-  const PairScan scan{x, radius, owner_.data(), partner, shift.data(), state, Friction ? u_t : nullptr};
-  const std::uint32_t listed = start[n_];
+  const PairScan scan = pruning() ? PairScan{x, radius, pruned_.owner.data(), pruned_.partner.data(), shift.data(),
+                                              state, Friction ? u_t : nullptr, pruned_.slot.data()}
+                                   : PairScan{x, radius, owner_.data(), partner, shift.data(), state,
+                                              Friction ? u_t : nullptr};
+  const auto listed = static_cast<std::uint32_t>(pruning() ? pruned_.slot.size() : start[n_]);
   b.size = 0;
   for (std::uint32_t k = 0; k < listed;) {
     k = scan_pairs(scan, k, listed, b);
@@ -340,7 +297,11 @@ void Engine::compute_forces(bool advance_history) {
       ModelParams frozen = model_;
       frozen.dt = 0;
       pair_forces<true>(frozen);
-      neighbors_.tangential() = stored;
+      // Back to the stored springs, but not for the pairs found apart, which
+      // lose their history as on every other path.
+      auto& u_t = neighbors_.tangential();
+      const auto& state = neighbors_.state();
+      for (std::size_t k = 0; k < u_t.size(); ++k) u_t[k] = state[k] ? stored[k] : Vec3::Zero();
     }
   } else {
     pair_forces<false>(model_);
@@ -366,14 +327,17 @@ void Engine::compute_forces(bool advance_history) {
 void Engine::step() {
   const double dt = model_.dt, half = 0.5 * dt;
   const bool friction = model_.mu > 0;
-  double max_disp2 = 0;
+  double max_disp2 = 0, max_disp2_pruned = 0;  // since the last build, and the last prune
   {
     ScopedTimer timer(timers_.integrate);
     // First half: kick to t + dt/2, drift to t + dt.
+    const Vec3* const at_build = built_.grains().data();
+    const Vec3* const at_prune = pruning() ? pruned_at_.grains().data() : at_build;
     for (std::size_t i = 0; i < n_; ++i) {
       v_[i] += (half * inv_mass_[i]) * f_[i];
       x_[i] += dt * v_[i];
-      max_disp2 = std::max(max_disp2, (x_[i] - x_at_build_[i]).squaredNorm());
+      max_disp2 = std::max(max_disp2, (x_[i] - at_build[i]).squaredNorm());
+      max_disp2_pruned = std::max(max_disp2_pruned, (x_[i] - at_prune[i]).squaredNorm());
     }
     if (friction)
       for (std::size_t i = 0; i < n_; ++i) omega_[i] += (half * inv_inertia_[i]) * torque_[i];
@@ -388,15 +352,12 @@ void Engine::step() {
       }
     }
   }
-  const double plate_disp = (plate_x_ - plate_x_at_build_).norm();
-  const double moved = std::max(std::sqrt(max_disp2), plate_disp);
-  // Two particles approach by at most twice the largest displacement; inflation
-  // eats into the skin too. Past that, a sheared packing may still be safe
-  // relative to its flow profile.
-  const double growth = contact_range_ - contact_range_at_build_;
-  if (rebuild_requested_ ||
-      (2.0 * moved + growth > options_.skin && (!options_.shear_aware_rebuild || shear_bound_exceeded(growth))))
+  if (rebuild_requested_ || built_.exceeded(x_, max_disp2, plate_x_, contact_range_, options_.skin, box_.periodic_z,
+                                            options_.shear_aware_rebuild))
     rebuild_neighbors();
+  else if (pruning() && pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_, options_.prune_skin,
+                                            box_.periodic_z, options_.shear_aware_rebuild))
+    prune_neighbors();
   compute_forces(/*advance_history=*/true);
   double max_v2 = 0;
   {

@@ -11,8 +11,10 @@
 
 #include "engine/contact_batch.hpp"
 #include "engine/engine_error.hpp"
+#include "engine/list_validity.hpp"
 #include "engine/neighbor_list.hpp"
 #include "engine/observables.hpp"
+#include "engine/pair_scan.hpp"
 #include "engine/phase_timers.hpp"
 #include "engine/scene.hpp"
 
@@ -41,6 +43,13 @@ struct EngineOptions {
   // across one contact distance, can bring unlisted pairs into contact. Far
   // fewer rebuilds in a fast flow; the same forces (a rigorous bound).
   bool shear_aware_rebuild = true;
+  // Each step scans only the listed pairs closer than the largest contact
+  // distance + prune_skin (D), found again by one pass over the whole list
+  // whenever the displacements since could have brought a left-out pair into
+  // contact (by the same rule as the list's, list_validity.hpp). The pruned
+  // list keeps the list's order, so the forces are the same to the last bit;
+  // only the cost changes. 0 (or >= skin): scan the whole list every step.
+  double prune_skin = 0.1;
 };
 
 class Engine {
@@ -93,6 +102,8 @@ class Engine {
 
   void force_neighbor_rebuild() { rebuild_requested_ = true; }
   std::size_t neighbor_pairs() const { return neighbors_.pairs(); }
+  // The pairs each step's pass 1 scans: the pruned list, or the whole list.
+  std::size_t scanned_pairs() const { return pruning() ? pruned_.slot.size() : neighbors_.pairs(); }
 
   // Exact binary checkpoint of everything that determines the future trajectory.
   void save_checkpoint(std::ostream& out) const;
@@ -107,8 +118,9 @@ class Engine {
   void wall_forces();
   void update_plate_masses();
   void update_contact_range();
-  bool shear_bound_exceeded(double growth) const;
   void update_owners();
+  bool pruning() const { return options_.prune_skin > 0 && options_.prune_skin < options_.skin; }
+  void prune_neighbors();
   [[noreturn]] void fail(EngineError::Kind k, const std::string& what) const;
 
   Box box_;
@@ -140,13 +152,11 @@ class Engine {
 
   NeighborList neighbors_;
   std::vector<std::uint32_t> owner_;  // per listed pair: its first grain (pair_scan.hpp)
-  std::vector<Vec3> x_at_build_;
-  Vec2 plate_x_at_build_ = Vec2::Zero();
-  double contact_range_at_build_ = 0;
-  // For shear_bound_exceeded, set at each build: sums over every particle's
-  // z, and the z extent of each plate.
-  double build_sz_ = 0, build_szz_ = 0;
-  double bottom_zmin_ = 0, bottom_zmax_ = 0, top_zmin_ = 0, top_zmax_ = 0, top_sz_ = 0;
+  ListValidity built_;                // the list's reference: the last build
+  // The pairs scanned every step (when pruning) and their reference, the last
+  // prune. Not in checkpoints: found again on loading (same forces either way).
+  PrunedPairs pruned_;
+  ListValidity pruned_at_;
   double contact_range_ = 0;  // largest R_i + R_j
   bool rebuild_requested_ = true;
   double max_overlap_ = 0;

@@ -14,27 +14,42 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions are read as packed 
 
 namespace {
 
+// The separation d = x_i - x_j + shift of scanned pair k and R_i + R_j.
+inline void separation(const PairScan& s, std::uint32_t k, std::uint32_t& i, std::uint32_t& j, Vec3& d,
+                       double& rsum) {
+  i = s.owner[k];
+  j = s.partner[k] & NeighborList::kIndexMask;
+  d = s.x[i] - s.x[j] + s.shift[s.partner[k] >> NeighborList::kImageShift];
+  rsum = s.radius[i] + s.radius[j];
+}
+
+// A list pair that does not touch: if it had a contact, the contact opened.
+inline void erase_if_opened(const PairScan& s, std::uint32_t q) {
+  if (s.state[q]) {
+    s.state[q] = 0;
+    if (s.u_t) s.u_t[q].setZero();
+  }
+}
+
 // One pair, scalar: the reference the vector path reproduces operation by operation.
 inline void scan_one(const PairScan& s, std::uint32_t k, ContactBatch& b, int& c) {
-  const std::uint32_t i = s.owner[k];
-  const std::uint32_t j = s.partner[k] & NeighborList::kIndexMask;
-  const Vec3 d = s.x[i] - s.x[j] + s.shift[s.partner[k] >> NeighborList::kImageShift];
-  const double rsum = s.radius[i] + s.radius[j];
+  std::uint32_t i, j;
+  Vec3 d;
+  double rsum;
+  separation(s, k, i, j, d, rsum);
+  const std::uint32_t q = s.slot ? s.slot[k] : k;
   const bool touches = d.squaredNorm() < rsum * rsum;
   // Append unconditionally and keep it only if the pair touches: no branch,
   // as a third of the listed pairs touch, unpredictably.
   b.i[c] = i;
   b.j[c] = j;
-  b.k[c] = k;
+  b.k[c] = q;
   b.dx[c] = d.x();
   b.dy[c] = d.y();
   b.dz[c] = d.z();
   b.rsum[c] = rsum;
   c += touches;
-  if (!touches && s.state[k]) {  // the contact opened: erase its history
-    s.state[k] = 0;
-    if (s.u_t) s.u_t[k].setZero();
-  }
+  if (!touches) erase_if_opened(s, q);
 }
 
 std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
@@ -42,6 +57,25 @@ std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end,
   for (; k < end && c <= ContactBatch::kCapacity - kScanReserve; ++k) scan_one(s, k, b, c);
   b.size = c;
   return k;
+}
+
+void prune_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end, double cutoff, PrunedPairs& out,
+                  std::size_t& n) {
+  const double cut2 = cutoff * cutoff;
+  for (; k < end; ++k) {
+    std::uint32_t i, j;
+    Vec3 d;
+    double rsum;
+    separation(s, k, i, j, d, rsum);
+    if (d.squaredNorm() < cut2) {
+      out.owner[n] = s.owner[k];
+      out.partner[n] = s.partner[k];
+      out.slot[n] = k;
+      ++n;
+    } else {
+      erase_if_opened(s, k);
+    }
+  }
 }
 
 void gather_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius, const double* inv_m,
@@ -73,57 +107,88 @@ __attribute__((target("avx512f"))) inline __m512d gather(__m256i index, const do
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
 }
 
-__attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const PairScan& s, std::uint32_t k,
-                                                                       std::uint32_t end, ContactBatch& b) {
+// The separations of the eight pairs from k on: d (as Eigen evaluates
+// (x_i - x_j) + shift) and R_i + R_j.
+struct Separations {
+  __m256i i, j;
+  __m512d dx, dy, dz, rsum, d2;
+};
+
+__attribute__((target("avx512f,avx512vl"))) inline Separations separations8(const PairScan& s, std::uint32_t k) {
   const double* const x = s.x[0].data();
   const double* const sh = s.shift[0].data();
-  const __m256i index_mask = _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask));
+  Separations r;
+  r.i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
+  const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
+  r.j = _mm256_and_si256(p, _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask)));
+  const __m256i img = _mm256_srli_epi32(p, NeighborList::kImageShift);
+  const __m256i i3 = _mm256_add_epi32(r.i, _mm256_slli_epi32(r.i, 1));
+  const __m256i j3 = _mm256_add_epi32(r.j, _mm256_slli_epi32(r.j, 1));
+  const __m256i s3 = _mm256_add_epi32(img, _mm256_slli_epi32(img, 1));
+  r.dx = _mm512_add_pd(_mm512_sub_pd(gather(i3, x), gather(j3, x)), gather(s3, sh));
+  r.dy = _mm512_add_pd(_mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1)), gather(s3, sh + 1));
+  r.dz = _mm512_add_pd(_mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2)), gather(s3, sh + 2));
+  r.rsum = _mm512_add_pd(gather(r.i, s.radius), gather(r.j, s.radius));
+  // |d|^2 = (dx dx + dy dy) + dz dz, as Eigen's squaredNorm sums it.
+  r.d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(r.dx, r.dx), _mm512_mul_pd(r.dy, r.dy)),
+                       _mm512_mul_pd(r.dz, r.dz));
+  return r;
+}
+
+template <bool Pruned>
+__attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const PairScan& s, std::uint32_t k,
+                                                                       std::uint32_t end, ContactBatch& b) {
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   int c = b.size;
   for (; k + 8 <= end && c <= ContactBatch::kCapacity - kScanReserve; k += 8) {
-    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
-    const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
-    const __m256i vj = _mm256_and_si256(p, index_mask);
-    const __m256i img = _mm256_srli_epi32(p, NeighborList::kImageShift);
-    const __m256i i3 = _mm256_add_epi32(vi, _mm256_slli_epi32(vi, 1));
-    const __m256i j3 = _mm256_add_epi32(vj, _mm256_slli_epi32(vj, 1));
-    const __m256i s3 = _mm256_add_epi32(img, _mm256_slli_epi32(img, 1));
-    // d = (x_i - x_j) + shift, as Eigen evaluates it.
-    const __m512d dx = _mm512_add_pd(_mm512_sub_pd(gather(i3, x), gather(j3, x)),
-                                     gather(s3, sh));
-    const __m512d dy = _mm512_add_pd(
-        _mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1)),
-        gather(s3, sh + 1));
-    const __m512d dz = _mm512_add_pd(
-        _mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2)),
-        gather(s3, sh + 2));
-    const __m512d rsum = _mm512_add_pd(gather(vi, s.radius), gather(vj, s.radius));
-    // |d|^2 = (dx dx + dy dy) + dz dz, as Eigen's squaredNorm sums it.
-    const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-    const __mmask8 touch = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
-    _mm256_mask_compressstoreu_epi32(b.i + c, touch, vi);
-    _mm256_mask_compressstoreu_epi32(b.j + c, touch, vj);
-    _mm256_mask_compressstoreu_epi32(b.k + c, touch, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane));
-    _mm512_mask_compressstoreu_pd(b.dx + c, touch, dx);
-    _mm512_mask_compressstoreu_pd(b.dy + c, touch, dy);
-    _mm512_mask_compressstoreu_pd(b.dz + c, touch, dz);
-    _mm512_mask_compressstoreu_pd(b.rsum + c, touch, rsum);
+    const Separations p = separations8(s, k);
+    const __mmask8 touch = _mm512_cmp_pd_mask(p.d2, _mm512_mul_pd(p.rsum, p.rsum), _CMP_LT_OQ);
+    const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.slot + k))
+                             : _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane);
+    _mm256_mask_compressstoreu_epi32(b.i + c, touch, p.i);
+    _mm256_mask_compressstoreu_epi32(b.j + c, touch, p.j);
+    _mm256_mask_compressstoreu_epi32(b.k + c, touch, q);
+    _mm512_mask_compressstoreu_pd(b.dx + c, touch, p.dx);
+    _mm512_mask_compressstoreu_pd(b.dy + c, touch, p.dy);
+    _mm512_mask_compressstoreu_pd(b.dz + c, touch, p.dz);
+    _mm512_mask_compressstoreu_pd(b.rsum + c, touch, p.rsum);
     c += __builtin_popcount(touch);
     // Contacts that opened (had a state, no longer touch): rare, scalar.
-    std::uint64_t st;
-    __builtin_memcpy(&st, s.state + k, 8);
-    if (st) {
-      for (unsigned m = static_cast<unsigned>(~touch) & 0xffu; m; m &= m - 1) {
-        const std::uint32_t q = k + static_cast<std::uint32_t>(__builtin_ctz(m));
-        if (s.state[q]) {
-          s.state[q] = 0;
-          if (s.u_t) s.u_t[q].setZero();
-        }
-      }
+    const unsigned apart = static_cast<unsigned>(~touch) & 0xffu;
+    if constexpr (Pruned) {
+      for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, s.slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
+    } else {
+      std::uint64_t st;
+      __builtin_memcpy(&st, s.state + k, 8);
+      if (st)
+        for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
     }
   }
   b.size = c;
   return scan_scalar(s, k, end, b);  // the tail (fewer than 8 pairs), or nothing if the batch is full
+}
+
+__attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s, std::uint32_t end, double cutoff,
+                                                               PrunedPairs& out, std::size_t& n) {
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m512d cut2 = _mm512_set1_pd(cutoff * cutoff);
+  std::uint32_t k = 0;
+  for (; k + 8 <= end; k += 8) {
+    const Separations p = separations8(s, k);
+    const __mmask8 keep = _mm512_cmp_pd_mask(p.d2, cut2, _CMP_LT_OQ);
+    const __m256i partner = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
+    _mm256_mask_compressstoreu_epi32(out.owner.data() + n, keep, p.i);
+    _mm256_mask_compressstoreu_epi32(out.partner.data() + n, keep, partner);
+    _mm256_mask_compressstoreu_epi32(out.slot.data() + n, keep,
+                                     _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane));
+    n += static_cast<std::size_t>(__builtin_popcount(keep));
+    std::uint64_t st;
+    __builtin_memcpy(&st, s.state + k, 8);
+    if (st)
+      for (unsigned m = static_cast<unsigned>(~keep) & 0xffu; m; m &= m - 1)
+        erase_if_opened(s, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
+  }
+  prune_scalar(s, k, end, cutoff, out, n);
 }
 
 __attribute__((target("avx512f,avx512vl"))) inline __m512d gather_masked(__mmask8 m, __m256i index,
@@ -196,9 +261,42 @@ std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint3
 std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
 #if defined(__x86_64__)
   static const bool avx512 = cpu_has_avx512();
-  if (avx512) return scan_avx512(s, k, end, b);
+  if (avx512) return s.slot ? scan_avx512<true>(s, k, end, b) : scan_avx512<false>(s, k, end, b);
 #endif
   return scan_scalar(s, k, end, b);
+}
+
+namespace {
+// Room for every pair; the size is set once the kept ones are known.
+std::size_t prune_begin(std::uint32_t end, PrunedPairs& out) {
+  out.owner.resize(end);
+  out.partner.resize(end);
+  out.slot.resize(end);
+  return 0;
+}
+void prune_end(std::size_t n, PrunedPairs& out) {
+  out.owner.resize(n);
+  out.partner.resize(n);
+  out.slot.resize(n);
+}
+}  // namespace
+
+void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out) {
+  std::size_t n = prune_begin(end, out);
+  prune_scalar(s, 0, end, cutoff, out, n);
+  prune_end(n, out);
+}
+
+void prune_pairs(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out) {
+#if defined(__x86_64__)
+  static const bool avx512 = cpu_has_avx512();
+  if (avx512) {
+    std::size_t n = prune_begin(end, out);
+    prune_avx512(s, end, cutoff, out, n);
+    return prune_end(n, out);
+  }
+#endif
+  prune_pairs_portable(s, end, cutoff, out);
 }
 
 }  // namespace jamfarm

@@ -1,12 +1,16 @@
 #pragma once
 // Pass 1 of the pair forces: which listed pairs touch. Runs over the flat
-// neighbour list and appends the touching pairs, in list order, to a batch
-// for the contact law; pairs that stopped touching lose their history here.
+// neighbour list, or over its pruned subset (the pairs within a small prune
+// skin, a subsequence of the list), and appends the touching pairs, in list
+// order, to a batch for the contact law; pairs that stopped touching lose
+// their history here. As the pruned list keeps the list's order, both give the
+// same batches, hence the same forces to the last bit.
 // With AVX-512 (chosen at run time) eight pairs at a time: gathered
 // positions, one compare, compressed stores. Both paths do the same IEEE
 // operations in the same order, so they select the same pairs and the
 // trajectory does not depend on the CPU.
 #include <cstdint>
+#include <vector>
 
 #include "engine/contact_batch.hpp"
 #include "engine/vec.hpp"
@@ -21,6 +25,10 @@ struct PairScan {
   const Vec3* shift;             // the 27 periodic image shifts
   std::uint8_t* state;           // per listed pair: NeighborList::kTouching | kSliding
   Vec3* u_t;                     // per listed pair: tangential spring; null without friction
+  // Null: owner and partner are the list's own, pair q is list pair q. Else
+  // they are a pruned subset's, and scanned pair q is list pair slot[q]
+  // (which indexes state and u_t).
+  const std::uint32_t* slot = nullptr;
 };
 
 // Scans pairs from k on, until `end` or until the batch has fewer than
@@ -29,6 +37,16 @@ constexpr int kScanReserve = 8;
 std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b);
 // The portable path alone (the reference the tests hold the vector path to).
 std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b);
+
+// The pruned subset of the whole list (s.slot null, pairs 0..end-1): the
+// pairs closer than `cutoff`, in list order, as owner, partner and list slot.
+// Pairs left out that had a contact state lose it and their spring, as pass 1
+// would erase them (a pair beyond the cutoff, >= any R_i + R_j, does not touch).
+struct PrunedPairs {
+  std::vector<std::uint32_t> owner, partner, slot;
+};
+void prune_pairs(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out);
+void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out);
 
 // Fills the batch's kinematics from its (i, j, k): relative velocity, the
 // effective mass from the inverse contact masses, and with friction (u_t not

@@ -8,6 +8,7 @@ namespace jamfarm {
 struct PhaseTimers {
   double neighbor = 0, forces = 0, integrate = 0;  // seconds
   long rebuilds = 0;
+  long prunes = 0;  // of the list scanned every step (engine.hpp: prune_skin)
   long steps = 0;
   double total() const { return neighbor + forces + integrate; }
 };

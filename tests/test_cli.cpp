@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -19,7 +20,8 @@ struct Result {
 };
 
 Result run(const std::string& args, const std::string& env = "") {
-  const std::string out = ::testing::TempDir() + "jamfarm_cli_out.txt";
+  // One file per process: CTest runs these tests side by side.
+  const std::string out = ::testing::TempDir() + "jamfarm_cli_out_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = env + std::string(JAMFARM_BIN) + " " + args + " > " + out + " 2>&1";
   const int raw = std::system(cmd.c_str());
   std::ifstream in(out);

@@ -1,6 +1,8 @@
 // The neighbour list changes how fast forces are found, never which.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "engine/engine.hpp"
 #include "engine/pair_scan.hpp"
 #include "engine/preparation.hpp"
@@ -76,6 +78,66 @@ TEST(NeighborList, ShearAwareRebuildsAreRarerAndChangeNothing) {
   EXPECT_NEAR(a.plate_displacement().x(), b.plate_displacement().x(), 1e-9);
 }
 
+// Bit for bit: the pruned list is a subsequence of the list in its order,
+// so the touching pairs reach the law in the same batches.
+void expect_identical(const Engine& a, const Engine& b) {
+  ASSERT_EQ(a.grain_count(), b.grain_count());
+  for (std::size_t i = 0; i < a.grain_count(); ++i) {
+    ASSERT_EQ(a.position(i), b.position(i)) << "grain " << i;
+    ASSERT_EQ(a.velocity(i), b.velocity(i)) << "grain " << i;
+    ASSERT_EQ(a.angular_velocity(i), b.angular_velocity(i)) << "grain " << i;
+  }
+  EXPECT_EQ(a.plate_displacement(), b.plate_displacement());
+  EXPECT_EQ(a.plate_velocity(), b.plate_velocity());
+  const Scene sa = a.scene(), sb = b.scene();
+  ASSERT_EQ(sa.history.size(), sb.history.size());
+  for (std::size_t h = 0; h < sa.history.size(); ++h) EXPECT_EQ(sa.history[h].u_t, sb.history[h].u_t);
+}
+
+TEST(NeighborList, ThePrunedListGivesTheSameTrajectoryToTheLastBit) {
+  EngineOptions whole, pruned, tight;
+  whole.prune_skin = 0;  // every listed pair scanned every step
+  tight.prune_skin = 0.02;  // a prune every few steps
+  Engine a(sheared_packing(), whole), b(sheared_packing(), pruned), c(sheared_packing(), tight);
+  for (Engine* e : {&a, &b, &c}) e->set_applied_stress({2e-3, 0});
+  for (int s = 0; s < 1500; ++s) {
+    a.step();
+    b.step();
+    c.step();
+  }
+  EXPECT_GT(a.plate_velocity().x(), 5.0);  // a real flow
+  EXPECT_EQ(a.timers().prunes, 0);
+  EXPECT_GT(b.timers().prunes, b.timers().rebuilds);
+  EXPECT_GT(c.timers().prunes, 3 * b.timers().prunes);
+  expect_identical(a, b);
+  expect_identical(a, c);
+}
+
+TEST(NeighborList, ThePrunedListFollowsInflationAndCheckpoints) {
+  // Growing grains bring pairs into contact without any motion; a checkpoint
+  // loads without its pruned list and finds it again.
+  EngineOptions whole, pruned;
+  whole.prune_skin = 0;
+  Engine a(sheared_packing(), whole), b(sheared_packing(), pruned);
+  std::vector<double> d(a.grain_count());
+  for (int s = 0; s < 300; ++s) {
+    for (std::size_t i = 0; i < d.size(); ++i) d[i] = a.diameter(i) * (1 + 2e-5);
+    for (Engine* e : {&a, &b}) {
+      e->set_grain_diameters(d);
+      e->step();
+    }
+  }
+  expect_identical(a, b);
+  std::stringstream saved;
+  b.save_checkpoint(saved);
+  Engine c = Engine::load_checkpoint(saved);
+  for (Engine* e : {&a, &b, &c}) e->set_applied_stress({2e-3, 0});
+  for (int s = 0; s < 500; ++s)
+    for (Engine* e : {&a, &b, &c}) e->step();
+  expect_identical(a, b);
+  expect_identical(b, c);
+}
+
 TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
   // Random pairs, many at the touching distance to round-off, with images and
   // histories: both paths must give the same batches and erase the same springs.
@@ -125,6 +187,39 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
   EXPECT_EQ(a.second, b.second);
   EXPECT_EQ(st1, st2);
   EXPECT_EQ(u1, u2);
+
+  // The prune and the scan of a pruned subset.
+  for (bool portable : {true, false}) {
+    std::vector<std::uint8_t> st_whole = state, st_pruned = state;
+    std::vector<Vec3> u_whole = u, u_pruned = u;
+    const auto whole = run(true, st_whole, u_whole);
+    const PairScan all{x.data(), radius.data(), owner.data(), partner.data(), shift.data(), st_pruned.data(), u_pruned.data()};
+    PrunedPairs pp;
+    (portable ? prune_pairs_portable : prune_pairs)(all, nk, 1.15, pp);
+    EXPECT_GT(pp.slot.size(), a.first.size() / 3);
+    EXPECT_LT(pp.slot.size(), nk / 2);
+    PairScan sub = all;
+    sub.owner = pp.owner.data();
+    sub.partner = pp.partner.data();
+    sub.slot = pp.slot.data();
+    std::vector<std::uint32_t> picked;
+    std::vector<double> dd;
+    ContactBatch cb;
+    cb.size = 0;
+    const auto n = static_cast<std::uint32_t>(pp.slot.size());
+    for (std::uint32_t k = 0; k < n;) {
+      k = portable ? scan_pairs_portable(sub, k, n, cb) : scan_pairs(sub, k, n, cb);
+      for (int c = 0; c < cb.size; ++c) {
+        picked.insert(picked.end(), {cb.i[c], cb.j[c], cb.k[c]});
+        dd.insert(dd.end(), {cb.dx[c], cb.dy[c], cb.dz[c], cb.rsum[c]});
+      }
+      cb.size = 0;
+    }
+    EXPECT_EQ(picked, whole.first) << (portable ? "portable" : "vector");
+    EXPECT_EQ(dd, whole.second);
+    EXPECT_EQ(st_pruned, st_whole);
+    EXPECT_EQ(u_pruned, u_whole);
+  }
 
   // The kinematics gathered for the law, every batch length up to the capacity.
   std::vector<Vec3> v(np), w(np);
