@@ -1,7 +1,10 @@
 #include "catalog/snapshot.hpp"
 
+#include <cerrno>
 #include <filesystem>
+#include <signal.h>
 #include <stdexcept>
+#include <unistd.h>
 
 #include "catalog/catalog.hpp"
 
@@ -18,9 +21,36 @@ void vacuum_into(const std::string& source, const std::string& target) {
   into.step();
 }
 
+namespace {
+
+std::string host_name() {
+  char name[256] = {};
+  return ::gethostname(name, sizeof name - 1) == 0 ? std::string(name) : std::string("host");
+}
+
+// The copy is written next to the target under a name of this process's own
+// (TARGET.tmp.HOST.PID), so that two snapshots at once (a periodic one still
+// running when the final one starts) never write one file. Leftovers of this
+// host's processes that are gone (killed hard) are removed.
+std::string temporary_name(const std::string& target) {
+  const fs::path dir = fs::path(target).parent_path().empty() ? fs::path(".") : fs::path(target).parent_path();
+  const std::string stem = fs::path(target).filename().string() + ".tmp." + host_name() + ".";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(stem, 0) != 0) continue;
+    const std::string pid = name.substr(stem.size());
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (::kill(static_cast<pid_t>(std::stol(pid)), 0) != 0 && errno == ESRCH) fs::remove(entry.path(), ec);
+  }
+  return target + ".tmp." + host_name() + "." + std::to_string(::getpid());
+}
+
+}  // namespace
+
 SnapshotReport snapshot_catalog(const std::string& source, const std::string& target) {
-  const std::string tmp = target + ".tmp", prev = target + ".prev";
-  fs::remove(tmp);  // a previous attempt's leftover
+  const std::string tmp = temporary_name(target), prev = target + ".prev";
+  fs::remove(tmp);
   try {
     vacuum_into(source, tmp);
     Catalog copy(tmp, Catalog::Access::read_only);  // schema and application id

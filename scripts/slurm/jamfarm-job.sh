@@ -34,8 +34,17 @@ snapshot_out() {
   "$JAMFARM" snapshot --db "$LOCAL/$DB" --to "$STORE/$DB" > /dev/null
 }
 
+# Stopped by TERM: at once while it sleeps, after the snapshot it is taking
+# otherwise (a trap runs when the foreground command is done), so that the
+# final snapshot never races a periodic one.
 start_snapshots() {
-  ( while sleep "$SNAPSHOT_SECONDS"; do
+  ( sleeper=
+    trap '[ -n "$sleeper" ] && kill "$sleeper" 2>/dev/null; exit 0' TERM
+    while :; do
+      sleep "$SNAPSHOT_SECONDS" &
+      sleeper=$!
+      wait "$sleeper"
+      sleeper=
       snapshot_out || echo "jamfarm-job: a snapshot to $STORE/$DB failed; the previous one is kept" >&2
     done ) &
   SNAPSHOTTER=$!
