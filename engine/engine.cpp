@@ -84,6 +84,7 @@ void Engine::update_plate_masses() {
       inv = model_.top_plate_mass == ModelParams::TopPlateMass::plate ? 1.0 / plate_mass_ : 1.0 / top_grain_mass_[k];
     inv_contact_mass_[first_top_ + k] = inv;
   }
+  prune_requested_ = true;  // the pruned list stores effective masses
 }
 
 void Engine::set_applied_stress(const Vec2& sigma) { sigma_ = sigma; }
@@ -115,6 +116,7 @@ void Engine::set_grain_diameters(const std::vector<double>& diameter_by_id) {
     inv_inertia_[i] = 1.0 / (0.1 * mass_[i] * d * d);
   }
   update_contact_range();
+  prune_requested_ = true;  // the pruned list stores radii
 }
 
 void Engine::update_contact_range() {
@@ -165,10 +167,12 @@ void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) 
 void Engine::prune_neighbors() {
   std::array<Vec3, 27> shift;
   for (int c = 0; c < 27; ++c) shift[c] = image_shift(box_, c);
-  const PairScan all{x_.data(),  radius_.data(), owner_.data(), neighbors_.raw_partner().data(), shift.data(),
+  const PairScan all{x_.data(),    radius_.data(),           inv_contact_mass_.data(),
+                     owner_.data(), neighbors_.raw_partner().data(), shift.data(),
                      neighbors_.state().data(), model_.mu > 0 ? neighbors_.tangential().data() : nullptr};
   prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), contact_range_ + options_.prune_skin, pruned_);
   pruned_at_.reset(x_, n_, first_top_, plate_x_, contact_range_);
+  prune_requested_ = false;
   ++timers_.prunes;
 }
 
@@ -221,8 +225,7 @@ void Engine::pair_forces(const ModelParams& model) {
     ContactBatch& bt = b;
     const Vec3* const vel = v;
     const Vec3* const spin = omega;
-    const double* const rad = radius;
-    const double* const inv = inv_m;
+    const double* const inv = pruning() ? nullptr : inv_m;  // the pruned scan gives m_eff
     Vec3* const force = f;
     Vec3* const tq = torque;
     Vec3* const spring = u_t;
@@ -230,7 +233,7 @@ void Engine::pair_forces(const ModelParams& model) {
     double most = max_overlap;
     std::uint32_t most_k = worst;
     const int n = bt.size;
-    gather_kinematics(bt, vel, spin, rad, inv, Friction ? spring : nullptr);
+    gather_kinematics(bt, vel, spin, inv, Friction ? spring : nullptr);
     bt.evaluate<Friction>(model);
     for (int c = 0; c < n; ++c) {
       const std::uint32_t i = bt.i[c], j = bt.j[c], k = bt.k[c];
@@ -239,8 +242,8 @@ void Engine::pair_forces(const ModelParams& model) {
       force[j] -= fc;
       if constexpr (Friction) {
         const Vec3 nxf(bt.cx[c], bt.cy[c], bt.cz[c]);
-        tq[i] -= rad[i] * nxf;
-        tq[j] -= rad[j] * nxf;
+        tq[i] -= bt.ri[c] * nxf;
+        tq[j] -= bt.rj[c] * nxf;
         spring[k] = Vec3(bt.ux[c], bt.uy[c], bt.uz[c]);
       }
       st[k] = static_cast<std::uint8_t>(NeighborList::kTouching | (bt.sliding[c] != 0 ? NeighborList::kSliding : 0));
@@ -254,11 +257,9 @@ void Engine::pair_forces(const ModelParams& model) {
     bt.size = 0;
   };
 
-  const PairScan scan = pruning() ? PairScan{x, radius, pruned_.owner.data(), pruned_.partner.data(), shift.data(),
-                                              state, Friction ? u_t : nullptr, pruned_.slot.data()}
-                                   : PairScan{x, radius, owner_.data(), partner, shift.data(), state,
-                                              Friction ? u_t : nullptr};
-  const auto listed = static_cast<std::uint32_t>(pruning() ? pruned_.slot.size() : start[n_]);
+  PairScan scan{x, radius, inv_m, owner_.data(), partner, shift.data(), state, Friction ? u_t : nullptr};
+  if (pruning()) scan.pruned = &pruned_;
+  const auto listed = static_cast<std::uint32_t>(pruning() ? pruned_.size() : start[n_]);
   b.size = 0;
   for (std::uint32_t k = 0; k < listed;) {
     k = scan_pairs(scan, k, listed, b);
@@ -355,8 +356,8 @@ void Engine::step() {
   if (rebuild_requested_ || built_.exceeded(x_, max_disp2, plate_x_, contact_range_, options_.skin, box_.periodic_z,
                                             options_.shear_aware_rebuild))
     rebuild_neighbors();
-  else if (pruning() && pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_, options_.prune_skin,
-                                            box_.periodic_z, options_.shear_aware_rebuild))
+  else if (pruning() && (prune_requested_ || pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_, options_.prune_skin,
+                                            box_.periodic_z, options_.shear_aware_rebuild)))
     prune_neighbors();
   compute_forces(/*advance_history=*/true);
   double max_v2 = 0;

@@ -157,6 +157,7 @@ class Engine {
   // prune. Not in checkpoints: found again on loading (same forces either way).
   PrunedPairs pruned_;
   ListValidity pruned_at_;
+  bool prune_requested_ = true;  // radii or contact masses changed since the last prune
   double contact_range_ = 0;  // largest R_i + R_j
   bool rebuild_requested_ = true;
   double max_overlap_ = 0;

@@ -14,15 +14,6 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "positions are read as packed 
 
 namespace {
 
-// The separation d = x_i - x_j + shift of scanned pair k and R_i + R_j.
-inline void separation(const PairScan& s, std::uint32_t k, std::uint32_t& i, std::uint32_t& j, Vec3& d,
-                       double& rsum) {
-  i = s.owner[k];
-  j = s.partner[k] & NeighborList::kIndexMask;
-  d = s.x[i] - s.x[j] + s.shift[s.partner[k] >> NeighborList::kImageShift];
-  rsum = s.radius[i] + s.radius[j];
-}
-
 // A list pair that does not touch: if it had a contact, the contact opened.
 inline void erase_if_opened(const PairScan& s, std::uint32_t q) {
   if (s.state[q]) {
@@ -31,16 +22,20 @@ inline void erase_if_opened(const PairScan& s, std::uint32_t q) {
   }
 }
 
-// One pair, scalar: the reference the vector path reproduces operation by operation.
+// One pair, scalar: the reference the vector path reproduces operation by
+// operation. Appends unconditionally and keeps the pair only if it touches:
+// no branch, as a third to a half of the scanned pairs touch, unpredictably.
 inline void scan_one(const PairScan& s, std::uint32_t k, ContactBatch& b, int& c) {
-  std::uint32_t i, j;
-  Vec3 d;
-  double rsum;
-  separation(s, k, i, j, d, rsum);
-  const std::uint32_t q = s.slot ? s.slot[k] : k;
+  const PrunedPairs* const p = s.pruned;
+  const std::uint32_t i = p ? p->owner[k] : s.owner[k];
+  const std::uint32_t partner = p ? p->partner[k] : s.partner[k];
+  const std::uint32_t j = partner & NeighborList::kIndexMask;
+  const Vec3 shift = p ? Vec3(p->sx[k], p->sy[k], p->sz[k]) : s.shift[partner >> NeighborList::kImageShift];
+  const Vec3 d = s.x[i] - s.x[j] + shift;
+  const double ri = p ? p->ri[k] : s.radius[i], rj = p ? p->rj[k] : s.radius[j];
+  const double rsum = p ? p->rsum[k] : ri + rj;
+  const std::uint32_t q = p ? p->slot[k] : k;
   const bool touches = d.squaredNorm() < rsum * rsum;
-  // Append unconditionally and keep it only if the pair touches: no branch,
-  // as a third of the listed pairs touch, unpredictably.
   b.i[c] = i;
   b.j[c] = j;
   b.k[c] = q;
@@ -48,6 +43,9 @@ inline void scan_one(const PairScan& s, std::uint32_t k, ContactBatch& b, int& c
   b.dy[c] = d.y();
   b.dz[c] = d.z();
   b.rsum[c] = rsum;
+  b.ri[c] = ri;
+  b.rj[c] = rj;
+  if (p) b.m_eff[c] = p->m_eff[k];
   c += touches;
   if (!touches) erase_if_opened(s, q);
 }
@@ -59,18 +57,35 @@ std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end,
   return k;
 }
 
+// Room for every pair; the size is set once the kept ones are known.
+void prune_reserve(std::uint32_t end, PrunedPairs& out) {
+  for (auto* v : {&out.owner, &out.partner, &out.slot}) v->resize(end);
+  for (auto* v : {&out.sx, &out.sy, &out.sz, &out.rsum, &out.ri, &out.rj, &out.m_eff}) v->resize(end);
+}
+void prune_resize(std::size_t n, PrunedPairs& out) {
+  for (auto* v : {&out.owner, &out.partner, &out.slot}) v->resize(n);
+  for (auto* v : {&out.sx, &out.sy, &out.sz, &out.rsum, &out.ri, &out.rj, &out.m_eff}) v->resize(n);
+}
+
+// Pairs k..end-1 of the list: keeps those closer than cutoff, with the data
+// each step would otherwise gather (the same operations as the scan's).
 void prune_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end, double cutoff, PrunedPairs& out,
                   std::size_t& n) {
   const double cut2 = cutoff * cutoff;
   for (; k < end; ++k) {
-    std::uint32_t i, j;
-    Vec3 d;
-    double rsum;
-    separation(s, k, i, j, d, rsum);
-    if (d.squaredNorm() < cut2) {
-      out.owner[n] = s.owner[k];
+    const std::uint32_t i = s.owner[k], j = s.partner[k] & NeighborList::kIndexMask;
+    const Vec3& shift = s.shift[s.partner[k] >> NeighborList::kImageShift];
+    if ((s.x[i] - s.x[j] + shift).squaredNorm() < cut2) {
+      out.owner[n] = i;
       out.partner[n] = s.partner[k];
       out.slot[n] = k;
+      out.sx[n] = shift.x();
+      out.sy[n] = shift.y();
+      out.sz[n] = shift.z();
+      out.ri[n] = s.radius[i];
+      out.rj[n] = s.radius[j];
+      out.rsum[n] = s.radius[i] + s.radius[j];
+      out.m_eff[n] = 1.0 / (s.inv_contact_mass[i] + s.inv_contact_mass[j]);
       ++n;
     } else {
       erase_if_opened(s, k);
@@ -78,17 +93,16 @@ void prune_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end, double 
   }
 }
 
-void gather_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius, const double* inv_m,
-                     const Vec3* u_t) {
+void gather_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_m, const Vec3* u_t) {
   for (int c = 0; c < b.size; ++c) {
     const std::uint32_t i = b.i[c], j = b.j[c];
     const Vec3 dv = v[i] - v[j];
     b.vx[c] = dv.x();
     b.vy[c] = dv.y();
     b.vz[c] = dv.z();
-    b.m_eff[c] = 1.0 / (inv_m[i] + inv_m[j]);
+    if (inv_m) b.m_eff[c] = 1.0 / (inv_m[i] + inv_m[j]);
     if (u_t) {
-      const Vec3 w = radius[i] * omega[i] + radius[j] * omega[j];
+      const Vec3 w = b.ri[c] * omega[i] + b.rj[c] * omega[j];
       b.wx[c] = w.x();
       b.wy[c] = w.y();
       b.wz[c] = w.z();
@@ -107,56 +121,72 @@ __attribute__((target("avx512f"))) inline __m512d gather(__m256i index, const do
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xff, index, base, 8);
 }
 
-// The separations of the eight pairs from k on: d (as Eigen evaluates
-// (x_i - x_j) + shift) and R_i + R_j.
-struct Separations {
-  __m256i i, j;
-  __m512d dx, dy, dz, rsum, d2;
-};
+__attribute__((target("avx512f,avx512vl"))) inline __m256i times3(__m256i i) {
+  return _mm256_add_epi32(i, _mm256_slli_epi32(i, 1));
+}
 
-__attribute__((target("avx512f,avx512vl"))) inline Separations separations8(const PairScan& s, std::uint32_t k) {
-  const double* const x = s.x[0].data();
-  const double* const sh = s.shift[0].data();
-  Separations r;
-  r.i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
-  const __m256i p = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
-  r.j = _mm256_and_si256(p, _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask)));
-  const __m256i img = _mm256_srli_epi32(p, NeighborList::kImageShift);
-  const __m256i i3 = _mm256_add_epi32(r.i, _mm256_slli_epi32(r.i, 1));
-  const __m256i j3 = _mm256_add_epi32(r.j, _mm256_slli_epi32(r.j, 1));
-  const __m256i s3 = _mm256_add_epi32(img, _mm256_slli_epi32(img, 1));
-  r.dx = _mm512_add_pd(_mm512_sub_pd(gather(i3, x), gather(j3, x)), gather(s3, sh));
-  r.dy = _mm512_add_pd(_mm512_sub_pd(gather(i3, x + 1), gather(j3, x + 1)), gather(s3, sh + 1));
-  r.dz = _mm512_add_pd(_mm512_sub_pd(gather(i3, x + 2), gather(j3, x + 2)), gather(s3, sh + 2));
-  r.rsum = _mm512_add_pd(gather(r.i, s.radius), gather(r.j, s.radius));
-  // |d|^2 = (dx dx + dy dy) + dz dz, as Eigen's squaredNorm sums it.
-  r.d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(r.dx, r.dx), _mm512_mul_pd(r.dy, r.dy)),
-                       _mm512_mul_pd(r.dz, r.dz));
-  return r;
+// x_i - x_j of eight pairs, one component (positions are packed triples).
+__attribute__((target("avx512f,avx512vl"))) inline __m512d difference(__m256i i3, __m256i j3, const double* x) {
+  return _mm512_sub_pd(gather(i3, x), gather(j3, x));
+}
+
+// |d|^2 = (dx dx + dy dy) + dz dz, as Eigen's squaredNorm sums it.
+__attribute__((target("avx512f"))) inline __m512d squared_norm(__m512d dx, __m512d dy, __m512d dz) {
+  return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
 }
 
 template <bool Pruned>
 __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const PairScan& s, std::uint32_t k,
                                                                        std::uint32_t end, ContactBatch& b) {
+  const double* const x = s.x[0].data();
+  const double* const sh = s.shift[0].data();
+  const PrunedPairs* const p = s.pruned;
+  const std::uint32_t* const owner = Pruned ? p->owner.data() : s.owner;
+  const std::uint32_t* const partner = Pruned ? p->partner.data() : s.partner;
+  const __m256i index_mask = _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask));
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   int c = b.size;
   for (; k + 8 <= end && c <= ContactBatch::kCapacity - kScanReserve; k += 8) {
-    const Separations p = separations8(s, k);
-    const __mmask8 touch = _mm512_cmp_pd_mask(p.d2, _mm512_mul_pd(p.rsum, p.rsum), _CMP_LT_OQ);
-    const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.slot + k))
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(owner + k));
+    const __m256i pj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(partner + k));
+    const __m256i vj = _mm256_and_si256(pj, index_mask);
+    const __m256i i3 = times3(vi), j3 = times3(vj);
+    // d = (x_i - x_j) + shift, as Eigen evaluates it; the shift, the radii and
+    // m_eff stored by the prune, else gathered.
+    __m512d dx, dy, dz, ri, rj;
+    if constexpr (Pruned) {
+      dx = _mm512_add_pd(difference(i3, j3, x), _mm512_loadu_pd(p->sx.data() + k));
+      dy = _mm512_add_pd(difference(i3, j3, x + 1), _mm512_loadu_pd(p->sy.data() + k));
+      dz = _mm512_add_pd(difference(i3, j3, x + 2), _mm512_loadu_pd(p->sz.data() + k));
+      ri = _mm512_loadu_pd(p->ri.data() + k);
+      rj = _mm512_loadu_pd(p->rj.data() + k);
+    } else {
+      const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
+      dx = _mm512_add_pd(difference(i3, j3, x), gather(s3, sh));
+      dy = _mm512_add_pd(difference(i3, j3, x + 1), gather(s3, sh + 1));
+      dz = _mm512_add_pd(difference(i3, j3, x + 2), gather(s3, sh + 2));
+      ri = gather(vi, s.radius);
+      rj = gather(vj, s.radius);
+    }
+    const __m512d rsum = Pruned ? _mm512_loadu_pd(p->rsum.data() + k) : _mm512_add_pd(ri, rj);
+    const __mmask8 touch = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
+    const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p->slot.data() + k))
                              : _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane);
-    _mm256_mask_compressstoreu_epi32(b.i + c, touch, p.i);
-    _mm256_mask_compressstoreu_epi32(b.j + c, touch, p.j);
+    _mm256_mask_compressstoreu_epi32(b.i + c, touch, vi);
+    _mm256_mask_compressstoreu_epi32(b.j + c, touch, vj);
     _mm256_mask_compressstoreu_epi32(b.k + c, touch, q);
-    _mm512_mask_compressstoreu_pd(b.dx + c, touch, p.dx);
-    _mm512_mask_compressstoreu_pd(b.dy + c, touch, p.dy);
-    _mm512_mask_compressstoreu_pd(b.dz + c, touch, p.dz);
-    _mm512_mask_compressstoreu_pd(b.rsum + c, touch, p.rsum);
+    _mm512_mask_compressstoreu_pd(b.dx + c, touch, dx);
+    _mm512_mask_compressstoreu_pd(b.dy + c, touch, dy);
+    _mm512_mask_compressstoreu_pd(b.dz + c, touch, dz);
+    _mm512_mask_compressstoreu_pd(b.rsum + c, touch, rsum);
+    _mm512_mask_compressstoreu_pd(b.ri + c, touch, ri);
+    _mm512_mask_compressstoreu_pd(b.rj + c, touch, rj);
+    if constexpr (Pruned) _mm512_mask_compressstoreu_pd(b.m_eff + c, touch, _mm512_loadu_pd(p->m_eff.data() + k));
     c += __builtin_popcount(touch);
     // Contacts that opened (had a state, no longer touch): rare, scalar.
     const unsigned apart = static_cast<unsigned>(~touch) & 0xffu;
     if constexpr (Pruned) {
-      for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, s.slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
+      for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, p->slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
     } else {
       std::uint64_t st;
       __builtin_memcpy(&st, s.state + k, 8);
@@ -170,17 +200,36 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
 
 __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s, std::uint32_t end, double cutoff,
                                                                PrunedPairs& out, std::size_t& n) {
+  const double* const x = s.x[0].data();
+  const double* const sh = s.shift[0].data();
+  const __m256i index_mask = _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask));
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m512d cut2 = _mm512_set1_pd(cutoff * cutoff);
+  const __m512d cut2 = _mm512_set1_pd(cutoff * cutoff), one = _mm512_set1_pd(1.0);
   std::uint32_t k = 0;
   for (; k + 8 <= end; k += 8) {
-    const Separations p = separations8(s, k);
-    const __mmask8 keep = _mm512_cmp_pd_mask(p.d2, cut2, _CMP_LT_OQ);
-    const __m256i partner = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
-    _mm256_mask_compressstoreu_epi32(out.owner.data() + n, keep, p.i);
-    _mm256_mask_compressstoreu_epi32(out.partner.data() + n, keep, partner);
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
+    const __m256i pj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
+    const __m256i vj = _mm256_and_si256(pj, index_mask);
+    const __m256i i3 = times3(vi), j3 = times3(vj);
+    const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
+    const __m512d sx = gather(s3, sh), sy = gather(s3, sh + 1), sz = gather(s3, sh + 2);
+    const __m512d dx = _mm512_add_pd(difference(i3, j3, x), sx);
+    const __m512d dy = _mm512_add_pd(difference(i3, j3, x + 1), sy);
+    const __m512d dz = _mm512_add_pd(difference(i3, j3, x + 2), sz);
+    const __mmask8 keep = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), cut2, _CMP_LT_OQ);
+    const __m512d ri = gather(vi, s.radius), rj = gather(vj, s.radius);
+    const __m512d inv_sum = _mm512_add_pd(gather(vi, s.inv_contact_mass), gather(vj, s.inv_contact_mass));
+    _mm256_mask_compressstoreu_epi32(out.owner.data() + n, keep, vi);
+    _mm256_mask_compressstoreu_epi32(out.partner.data() + n, keep, pj);
     _mm256_mask_compressstoreu_epi32(out.slot.data() + n, keep,
                                      _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane));
+    _mm512_mask_compressstoreu_pd(out.sx.data() + n, keep, sx);
+    _mm512_mask_compressstoreu_pd(out.sy.data() + n, keep, sy);
+    _mm512_mask_compressstoreu_pd(out.sz.data() + n, keep, sz);
+    _mm512_mask_compressstoreu_pd(out.ri.data() + n, keep, ri);
+    _mm512_mask_compressstoreu_pd(out.rj.data() + n, keep, rj);
+    _mm512_mask_compressstoreu_pd(out.rsum.data() + n, keep, _mm512_add_pd(ri, rj));
+    _mm512_mask_compressstoreu_pd(out.m_eff.data() + n, keep, _mm512_div_pd(one, inv_sum));
     n += static_cast<std::size_t>(__builtin_popcount(keep));
     std::uint64_t st;
     __builtin_memcpy(&st, s.state + k, 8);
@@ -197,8 +246,7 @@ __attribute__((target("avx512f,avx512vl"))) inline __m512d gather_masked(__mmask
 }
 
 __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, const Vec3* v, const Vec3* omega,
-                                                                const double* radius, const double* inv_m,
-                                                                const Vec3* u_t) {
+                                                                const double* inv_m, const Vec3* u_t) {
   const double* const vb = v[0].data();
   const double* const wb = omega[0].data();
   const double* const ub = u_t ? u_t[0].data() : nullptr;
@@ -206,20 +254,20 @@ __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, 
     const __mmask8 m = static_cast<__mmask8>(b.size - c >= 8 ? 0xff : (1u << (b.size - c)) - 1);
     const __m256i vi = _mm256_maskz_loadu_epi32(m, b.i + c);
     const __m256i vj = _mm256_maskz_loadu_epi32(m, b.j + c);
-    const __m256i i3 = _mm256_add_epi32(vi, _mm256_slli_epi32(vi, 1));
-    const __m256i j3 = _mm256_add_epi32(vj, _mm256_slli_epi32(vj, 1));
+    const __m256i i3 = times3(vi), j3 = times3(vj);
     for (int d = 0; d < 3; ++d) {
       double* const out = d == 0 ? b.vx : d == 1 ? b.vy : b.vz;
       _mm512_mask_storeu_pd(out + c, m, _mm512_sub_pd(gather_masked(m, i3, vb + d), gather_masked(m, j3, vb + d)));
     }
-    const __m512d inv_sum = _mm512_add_pd(gather_masked(m, vi, inv_m), gather_masked(m, vj, inv_m));
-    // Lanes past the end hold 0 + 0: divide by one there instead of zero.
-    _mm512_mask_storeu_pd(b.m_eff + c, m,
-                          _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_mask_blend_pd(m, _mm512_set1_pd(1.0), inv_sum)));
+    if (inv_m) {
+      const __m512d inv_sum = _mm512_add_pd(gather_masked(m, vi, inv_m), gather_masked(m, vj, inv_m));
+      // Lanes past the end hold 0 + 0: divide by one there instead of zero.
+      _mm512_mask_storeu_pd(b.m_eff + c, m,
+                            _mm512_div_pd(_mm512_set1_pd(1.0), _mm512_mask_blend_pd(m, _mm512_set1_pd(1.0), inv_sum)));
+    }
     if (ub) {
-      const __m512d ri = gather_masked(m, vi, radius), rj = gather_masked(m, vj, radius);
-      const __m256i vk = _mm256_maskz_loadu_epi32(m, b.k + c);
-      const __m256i k3 = _mm256_add_epi32(vk, _mm256_slli_epi32(vk, 1));
+      const __m512d ri = _mm512_maskz_loadu_pd(m, b.ri + c), rj = _mm512_maskz_loadu_pd(m, b.rj + c);
+      const __m256i k3 = times3(_mm256_maskz_loadu_epi32(m, b.k + c));
       for (int d = 0; d < 3; ++d) {
         double* const wout = d == 0 ? b.wx : d == 1 ? b.wy : b.wz;
         double* const uout = d == 0 ? b.ux : d == 1 ? b.uy : b.uz;
@@ -240,18 +288,18 @@ bool cpu_has_avx512() {
 
 }  // namespace
 
-void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
-                                const double* inv_contact_mass, const Vec3* u_t) {
-  gather_portable(b, v, omega, radius, inv_contact_mass, u_t);
+void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
+                                const Vec3* u_t) {
+  gather_portable(b, v, omega, inv_contact_mass, u_t);
 }
 
-void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
-                       const double* inv_contact_mass, const Vec3* u_t) {
+void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
+                       const Vec3* u_t) {
 #if defined(__x86_64__)
   static const bool avx512 = cpu_has_avx512();
-  if (avx512) return gather_avx512(b, v, omega, radius, inv_contact_mass, u_t);
+  if (avx512) return gather_avx512(b, v, omega, inv_contact_mass, u_t);
 #endif
-  gather_portable(b, v, omega, radius, inv_contact_mass, u_t);
+  gather_portable(b, v, omega, inv_contact_mass, u_t);
 }
 
 std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
@@ -261,39 +309,26 @@ std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint3
 std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b) {
 #if defined(__x86_64__)
   static const bool avx512 = cpu_has_avx512();
-  if (avx512) return s.slot ? scan_avx512<true>(s, k, end, b) : scan_avx512<false>(s, k, end, b);
+  if (avx512) return s.pruned ? scan_avx512<true>(s, k, end, b) : scan_avx512<false>(s, k, end, b);
 #endif
   return scan_scalar(s, k, end, b);
 }
 
-namespace {
-// Room for every pair; the size is set once the kept ones are known.
-std::size_t prune_begin(std::uint32_t end, PrunedPairs& out) {
-  out.owner.resize(end);
-  out.partner.resize(end);
-  out.slot.resize(end);
-  return 0;
-}
-void prune_end(std::size_t n, PrunedPairs& out) {
-  out.owner.resize(n);
-  out.partner.resize(n);
-  out.slot.resize(n);
-}
-}  // namespace
-
 void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out) {
-  std::size_t n = prune_begin(end, out);
+  std::size_t n = 0;
+  prune_reserve(end, out);
   prune_scalar(s, 0, end, cutoff, out, n);
-  prune_end(n, out);
+  prune_resize(n, out);
 }
 
 void prune_pairs(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out) {
 #if defined(__x86_64__)
   static const bool avx512 = cpu_has_avx512();
   if (avx512) {
-    std::size_t n = prune_begin(end, out);
+    std::size_t n = 0;
+    prune_reserve(end, out);
     prune_avx512(s, end, cutoff, out, n);
-    return prune_end(n, out);
+    return prune_resize(n, out);
   }
 #endif
   prune_pairs_portable(s, end, cutoff, out);

@@ -17,44 +17,53 @@
 
 namespace jamfarm {
 
+// The pruned subset of the list: per pair its owner, partner and slot in the
+// list, and what does not change until the next prune, stored so that each
+// step loads it instead of gathering it: the image shift, R_i + R_j, both
+// radii and the effective mass.
+struct PrunedPairs {
+  std::vector<std::uint32_t> owner, partner, slot;
+  std::vector<double> sx, sy, sz, rsum, ri, rj, m_eff;
+  std::size_t size() const { return slot.size(); }
+};
+
 struct PairScan {
   const Vec3* x;                 // every particle
   const double* radius;
+  const double* inv_contact_mass;
   const std::uint32_t* owner;    // per listed pair: i
   const std::uint32_t* partner;  // per listed pair: j | image << NeighborList::kImageShift
   const Vec3* shift;             // the 27 periodic image shifts
   std::uint8_t* state;           // per listed pair: NeighborList::kTouching | kSliding
   Vec3* u_t;                     // per listed pair: tangential spring; null without friction
-  // Null: owner and partner are the list's own, pair q is list pair q. Else
-  // they are a pruned subset's, and scanned pair q is list pair slot[q]
-  // (which indexes state and u_t).
-  const std::uint32_t* slot = nullptr;
+  // Null: scan the list (owner, partner above). Else scan this pruned subset;
+  // its pair q is list pair slot[q] (which indexes state and u_t).
+  const PrunedPairs* pruned = nullptr;
 };
 
 // Scans pairs from k on, until `end` or until the batch has fewer than
-// kScanReserve free slots; returns where it stopped.
+// kScanReserve free slots; returns where it stopped. Fills the batch's i, j,
+// k (list slot), d, rsum, ri and rj, and m_eff when scanning a pruned subset.
 constexpr int kScanReserve = 8;
 std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b);
 // The portable path alone (the reference the tests hold the vector path to).
 std::uint32_t scan_pairs_portable(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b);
 
-// The pruned subset of the whole list (s.slot null, pairs 0..end-1): the
-// pairs closer than `cutoff`, in list order, as owner, partner and list slot.
-// Pairs left out that had a contact state lose it and their spring, as pass 1
-// would erase them (a pair beyond the cutoff, >= any R_i + R_j, does not touch).
-struct PrunedPairs {
-  std::vector<std::uint32_t> owner, partner, slot;
-};
+// The pruned subset of the whole list (s.pruned null, pairs 0..end-1): the
+// pairs closer than `cutoff`, in list order. Pairs left out that had a
+// contact state lose it and their spring, as pass 1 would erase them (a pair
+// beyond the cutoff, >= any R_i + R_j, does not touch).
 void prune_pairs(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out);
 void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out);
 
-// Fills the batch's kinematics from its (i, j, k): relative velocity, the
-// effective mass from the inverse contact masses, and with friction (u_t not
+// Fills the batch's kinematics from its (i, j, k, ri, rj): relative velocity,
+// the effective mass from the inverse contact masses (unless inv_contact_mass
+// is null: the scan of a pruned subset gave it), and with friction (u_t not
 // null) the spin term R_i omega_i + R_j omega_j and the stored springs.
 // AVX-512 when available; the same IEEE operations either way.
-void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
-                       const double* inv_contact_mass, const Vec3* u_t);
-void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* radius,
-                                const double* inv_contact_mass, const Vec3* u_t);
+void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
+                       const Vec3* u_t);
+void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
+                                const Vec3* u_t);
 
 }  // namespace jamfarm

@@ -151,6 +151,8 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
   std::vector<std::uint32_t> owner(nk), partner(nk);
   std::vector<std::uint8_t> state(nk);
   std::vector<Vec3> u(nk);
+  std::vector<double> inv_m(np);
+  for (std::size_t p = 0; p < np; ++p) inv_m[p] = p % 5 ? 1.0 / rng.uniform(0.5, 2) : 0.0;  // 0: fixed plate grains
   for (std::size_t k = 0; k < nk; ++k) {
     owner[k] = static_cast<std::uint32_t>(k * np / nk);
     std::uint32_t j = static_cast<std::uint32_t>(rng.uniform(0, static_cast<double>(np)));
@@ -164,7 +166,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     u[k] = Vec3(rng.uniform(-1, 1), 0, 0);
   }
   auto run = [&](bool portable, std::vector<std::uint8_t>& st, std::vector<Vec3>& ut) {
-    const PairScan s{x.data(), radius.data(), owner.data(), partner.data(), shift.data(), st.data(), ut.data()};
+    const PairScan s{x.data(), radius.data(), inv_m.data(), owner.data(), partner.data(), shift.data(), st.data(), ut.data()};
     std::vector<std::uint32_t> picked;
     std::vector<double> d;
     ContactBatch b;
@@ -173,7 +175,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
       k = portable ? scan_pairs_portable(s, k, nk, b) : scan_pairs(s, k, nk, b);
       for (int c = 0; c < b.size; ++c) {
         picked.insert(picked.end(), {b.i[c], b.j[c], b.k[c]});
-        d.insert(d.end(), {b.dx[c], b.dy[c], b.dz[c], b.rsum[c]});
+        d.insert(d.end(), {b.dx[c], b.dy[c], b.dz[c], b.rsum[c], b.ri[c], b.rj[c]});
       }
       b.size = 0;
     }
@@ -193,15 +195,13 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     std::vector<std::uint8_t> st_whole = state, st_pruned = state;
     std::vector<Vec3> u_whole = u, u_pruned = u;
     const auto whole = run(true, st_whole, u_whole);
-    const PairScan all{x.data(), radius.data(), owner.data(), partner.data(), shift.data(), st_pruned.data(), u_pruned.data()};
+    const PairScan all{x.data(), radius.data(), inv_m.data(), owner.data(), partner.data(), shift.data(), st_pruned.data(), u_pruned.data()};
     PrunedPairs pp;
     (portable ? prune_pairs_portable : prune_pairs)(all, nk, 1.15, pp);
-    EXPECT_GT(pp.slot.size(), a.first.size() / 3);
-    EXPECT_LT(pp.slot.size(), nk / 2);
+    EXPECT_GT(pp.size(), a.first.size() / 3);
+    EXPECT_LT(pp.size(), nk / 2);
     PairScan sub = all;
-    sub.owner = pp.owner.data();
-    sub.partner = pp.partner.data();
-    sub.slot = pp.slot.data();
+    sub.pruned = &pp;
     std::vector<std::uint32_t> picked;
     std::vector<double> dd;
     ContactBatch cb;
@@ -211,7 +211,9 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
       k = portable ? scan_pairs_portable(sub, k, n, cb) : scan_pairs(sub, k, n, cb);
       for (int c = 0; c < cb.size; ++c) {
         picked.insert(picked.end(), {cb.i[c], cb.j[c], cb.k[c]});
-        dd.insert(dd.end(), {cb.dx[c], cb.dy[c], cb.dz[c], cb.rsum[c]});
+        dd.insert(dd.end(), {cb.dx[c], cb.dy[c], cb.dz[c], cb.rsum[c], cb.ri[c], cb.rj[c]});
+        // The effective mass the prune stored, as the gather computes it.
+        ASSERT_EQ(cb.m_eff[c], 1.0 / (inv_m[cb.i[c]] + inv_m[cb.j[c]]));
       }
       cb.size = 0;
     }
@@ -223,11 +225,9 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
 
   // The kinematics gathered for the law, every batch length up to the capacity.
   std::vector<Vec3> v(np), w(np);
-  std::vector<double> inv_m(np);
   for (std::size_t p = 0; p < np; ++p) {
     v[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
     w[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
-    inv_m[p] = p % 5 ? 1.0 : 0.0;  // plate grains of the fixed plate: 0
   }
   for (int len : {1, 7, 8, 9, 57, ContactBatch::kCapacity}) {
     ContactBatch p, q;
@@ -236,9 +236,11 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
       p.i[c] = q.i[c] = static_cast<std::uint32_t>((c * 37) % np);
       p.j[c] = q.j[c] = static_cast<std::uint32_t>((c * 91 + 1) % np);
       p.k[c] = q.k[c] = static_cast<std::uint32_t>((c * 13) % nk);
+      p.ri[c] = q.ri[c] = radius[p.i[c]];
+      p.rj[c] = q.rj[c] = radius[p.j[c]];
     }
-    gather_kinematics_portable(p, v.data(), w.data(), radius.data(), inv_m.data(), u.data());
-    gather_kinematics(q, v.data(), w.data(), radius.data(), inv_m.data(), u.data());
+    gather_kinematics_portable(p, v.data(), w.data(), inv_m.data(), u.data());
+    gather_kinematics(q, v.data(), w.data(), inv_m.data(), u.data());
     for (int c = 0; c < len; ++c)
       for (auto [a1, a2] : {std::pair{p.vx, q.vx}, {p.vy, q.vy}, {p.vz, q.vz}, {p.m_eff, q.m_eff}, {p.wx, q.wx},
                             {p.wy, q.wy}, {p.wz, q.wz}, {p.ux, q.ux}, {p.uy, q.uy}, {p.uz, q.uz}})
