@@ -13,11 +13,9 @@
 #include "app/user_cache.hpp"
 #include "engine/preparation.hpp"
 #include "engine/scene_io.hpp"
-#include "protocols/creep.hpp"
 #include "protocols/outcome_json.hpp"
 #include "protocols/phi_calibration.hpp"
-#include "protocols/shear_modulus.hpp"
-#include "protocols/stress_cycle.hpp"
+#include "protocols/protocol.hpp"
 #include "scheduler/tasks.hpp"
 
 namespace jamfarm::app {
@@ -133,27 +131,13 @@ void run_one(const RunOneArgs& a) {
     info["plates"] = a.plates;
     packing = prepare_packing(box, n, model, prep, static_cast<std::uint64_t>(a.seed), options).scene;
   }
-  RunOutcome out;
-  if (a.protocol == "creep") {
-    CreepSpec spec;
-    spec.sigma = a.sigma;
-    spec.ramp_time = a.ramp;
-    spec.stop.t_max = a.t_max;
-    spec.stop.watch_for_jam = a.watch;
-    spec.stop.run_to_t_max = a.no_early_stop;
-    out = run_creep(packing, spec, options);
-  } else if (a.protocol == "cycle") {
-    CycleSpec spec;
-    spec.sigma = a.sigma;
-    spec.rate = a.rate;
-    out = run_stress_cycle(packing, spec, options);
-  } else {
-    ModulusSpec spec;
-    spec.creep.sigma = a.sigma;
-    spec.creep.ramp_time = a.ramp;
-    spec.creep.stop.t_max = a.t_max;
-    out = run_shear_modulus(packing, spec, options);
-  }
+  ProtocolSpecs specs;
+  specs.creep.ramp_time = specs.modulus.creep.ramp_time = a.ramp;
+  specs.creep.stop.t_max = specs.modulus.creep.stop.t_max = a.t_max;
+  specs.creep.stop.watch_for_jam = a.watch;
+  specs.creep.stop.run_to_t_max = a.no_early_stop;
+  specs.cycle.rate = a.rate;
+  const RunOutcome out = *run_protocol(protocol_from_string(a.protocol), packing, a.sigma, specs, options);
   if (!a.series_file.empty()) {
     std::ofstream s(a.series_file);
     if (!s) throw std::runtime_error(a.series_file + ": cannot open for writing");

@@ -4,6 +4,7 @@ jamfarm_library(jamfarm_protocols
   creep.cpp
   outcome_json.cpp
   phi_calibration.cpp
+  protocol.cpp
   run_outcome.cpp
   shear_modulus.cpp
   stress_cycle.cpp

@@ -1,16 +1,10 @@
 #include "scheduler/task_runner.hpp"
 
-#include <chrono>
-#include <cmath>
-#include <cstring>
-#include <memory>
 #include <sstream>
 
 #include "engine/scene_io.hpp"
-#include "protocols/creep.hpp"
 #include "protocols/outcome_json.hpp"
-#include "protocols/shear_modulus.hpp"
-#include "protocols/stress_cycle.hpp"
+#include "protocols/protocol.hpp"
 #include "scheduler/campaign_spec.hpp"
 #include "scheduler/tasks.hpp"
 
@@ -19,8 +13,6 @@ namespace jamfarm {
 using nlohmann::json;
 
 namespace {
-
-constexpr char kCheckpointMagic[8] = {'J', 'F', 'T', 'A', 'S', 'K', '0', '1'};
 
 json series_json(const RunOutcome& o) {
   json rows = json::array();
@@ -55,78 +47,17 @@ TaskResult run_task(const TaskInput& input, const CheckpointSink& save_checkpoin
   std::istringstream in(input.packing);
   Scene scene = read_scene_json(in, "packing " + task.packing_hash);
   scene.model.mu = task.mu;
+  const ProtocolSpecs specs{s.creep_spec, s.cycle_spec, s.modulus_spec};
+  const CreepCheckpoints checkpoints{input.checkpoint, save_checkpoint, s.checkpoint_minutes};
+  const std::optional<RunOutcome> out =
+      run_protocol(protocol_from_string(task.protocol), scene, task.sigma, specs, s.engine, stop, &checkpoints);
   TaskResult result;
-  RunOutcome out;
-  if (task.protocol == "creep") {
-    CreepSpec spec = s.creep_spec;
-    spec.sigma = task.sigma;
-    std::unique_ptr<Engine> engine;
-    std::istringstream cin_(input.checkpoint.value_or(std::string()));
-    bool resumed = false;
-    if (input.checkpoint) {
-      char magic[8];
-      cin_.read(magic, 8);
-      if (!cin_ || std::memcmp(magic, kCheckpointMagic, 8) != 0) throw std::runtime_error("corrupt checkpoint");
-      try {
-        engine = std::make_unique<Engine>(Engine::load_checkpoint(cin_));
-        resumed = true;
-      } catch (const CheckpointVersionError&) {
-        // Saved by another jamfarm: start again from the packing. Runs are
-        // deterministic, so the outcome is the one the run would have had.
-      }
-    }
-    if (!resumed) {
-      engine = std::make_unique<Engine>(scene, s.engine);
-      engine->set_mu(task.mu);
-    }
-    CreepRun run(*engine, spec);
-    if (resumed) run.load(cin_);
-    auto last = std::chrono::steady_clock::now();
-    const auto every = std::chrono::duration<double>(60.0 * s.checkpoint_minutes);
-    auto save = [&] {
-      std::ostringstream os;
-      os.write(kCheckpointMagic, 8);
-      engine->save_checkpoint(os);
-      run.save(os);
-      save_checkpoint(os.str(), run.time());
-    };
-    // Chunks of 1 tau: between them a checkpoint, or a stop on request.
-    const auto chunk = std::max<std::int64_t>(1, std::llround(1.0 / spec.sample_interval));
-    while (!run.advance(chunk)) {
-      if (stop && stop->load()) {
-        save();
-        result.interrupted = true;
-        return result;
-      }
-      if (std::chrono::steady_clock::now() - last > every) {
-        save();
-        last = std::chrono::steady_clock::now();
-      }
-    }
-    out = run.finish();
-  } else if (task.protocol == "cycle") {
-    CycleSpec spec = s.cycle_spec;
-    spec.sigma = task.sigma;
-    try {
-      out = run_stress_cycle(scene, spec, s.engine, stop);
-    } catch (const StopRequested&) {
-      result.interrupted = true;  // no checkpoint: the cycle starts again on resume
-      return result;
-    }
-  } else if (task.protocol == "modulus") {
-    ModulusSpec spec = s.modulus_spec;
-    spec.creep.sigma = task.sigma;
-    try {
-      out = run_shear_modulus(scene, spec, s.engine, stop);
-    } catch (const StopRequested&) {
-      result.interrupted = true;  // no checkpoint: the sweep starts again on resume
-      return result;
-    }
-  } else {
-    throw std::runtime_error("unknown protocol \"" + task.protocol + "\" (expected creep, cycle or modulus)");
+  if (!out) {
+    result.interrupted = true;  // a creep run saved a checkpoint; the others start again on resume
+    return result;
   }
-  result.series = series_json(out);
-  result.outcome = outcome_to_json(out);
+  result.series = series_json(*out);
+  result.outcome = outcome_to_json(*out);
   return result;
 }
 

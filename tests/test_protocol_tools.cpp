@@ -8,6 +8,7 @@
 #include "test_scenes.hpp"
 #include "engine/preparation.hpp"
 #include "engine/random.hpp"
+#include "protocols/protocol.hpp"
 #include "protocols/block_average.hpp"
 #include "protocols/bond_order.hpp"
 #include "protocols/phi_calibration.hpp"
@@ -186,6 +187,23 @@ TEST(PhiCalibration, TheMedianCriterionTakesTheMiddleSeedAndAllSeedsTheSmallest)
   const Calibration all = calibrate_phi(box, paper_model(0.1), testing::lattice_plates(), spec);
   EXPECT_EQ(all.n_max, sorted[0]);
   EXPECT_GE(median.dV, all.dV);  // a larger N_max, a smaller volume open to the grains
+}
+
+}  // namespace
+}  // namespace jamfarm
+
+namespace jamfarm {
+namespace {
+
+TEST(Protocol, NamesRoundTripAndAnUnknownOneIsAnErrorNotADefault) {
+  for (Protocol p : {Protocol::creep, Protocol::cycle, Protocol::modulus})
+    EXPECT_EQ(protocol_from_string(to_string(p)), p);
+  try {
+    protocol_from_string("shake");
+    FAIL() << "an unknown protocol was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("\"shake\" (expected creep, cycle or modulus)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
