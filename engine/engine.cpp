@@ -325,9 +325,17 @@ void Engine::compute_forces(bool advance_history) {
   }
 }
 
+// Half a step's kick of the top plate: the grains' force on it and the drive
+// sigma kn lx ly (a frozen plate stays put).
+void Engine::kick_plate(double half) {
+  const Vec2 drive = sigma_ * (model_.kn * box_.area());
+  plate_v_ += (half / plate_mass_) * (plate_force_.head<2>() + drive);
+}
+
 void Engine::step() {
   const double dt = model_.dt, half = 0.5 * dt;
   const bool friction = model_.mu > 0;
+  const bool moving_plate = nt_ > 0 && !top_frozen_;
   double max_disp2 = 0, max_disp2_pruned = 0;  // since the last build, and the last prune
   {
     ScopedTimer timer(timers_.integrate);
@@ -342,9 +350,8 @@ void Engine::step() {
     }
     if (friction)
       for (std::size_t i = 0; i < n_; ++i) omega_[i] += (half * inv_inertia_[i]) * torque_[i];
-    if (nt_ > 0 && !top_frozen_) {
-      const Vec2 drive = sigma_ * (model_.kn * box_.area());
-      plate_v_ += (half / plate_mass_) * (plate_force_.head<2>() + drive);
+    if (moving_plate) {
+      kick_plate(half);
       plate_x_ += dt * plate_v_;
       const Vec3 dx(dt * plate_v_.x(), dt * plate_v_.y(), 0), vp(plate_v_.x(), plate_v_.y(), 0);
       for (std::size_t k = first_top_; k < x_.size(); ++k) {
@@ -356,8 +363,9 @@ void Engine::step() {
   if (rebuild_requested_ || built_.exceeded(x_, max_disp2, plate_x_, contact_range_, options_.skin, box_.periodic_z,
                                             options_.shear_aware_rebuild))
     rebuild_neighbors();
-  else if (pruning() && (prune_requested_ || pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_, options_.prune_skin,
-                                            box_.periodic_z, options_.shear_aware_rebuild)))
+  else if (pruning() && (prune_requested_ || pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_,
+                                                                 options_.prune_skin, box_.periodic_z,
+                                                                 options_.shear_aware_rebuild)))
     prune_neighbors();
   compute_forces(/*advance_history=*/true);
   double max_v2 = 0;
@@ -370,9 +378,8 @@ void Engine::step() {
     }
     if (friction)
       for (std::size_t i = 0; i < n_; ++i) omega_[i] += (half * inv_inertia_[i]) * torque_[i];
-    if (nt_ > 0 && !top_frozen_) {
-      const Vec2 drive = sigma_ * (model_.kn * box_.area());
-      plate_v_ += (half / plate_mass_) * (plate_force_.head<2>() + drive);
+    if (moving_plate) {
+      kick_plate(half);
       const Vec3 vp(plate_v_.x(), plate_v_.y(), 0);
       for (std::size_t k = first_top_; k < x_.size(); ++k) v_[k] = vp;
     }
@@ -380,7 +387,11 @@ void Engine::step() {
   ++step_;
   time_ += dt;
   ++timers_.steps;
-  const double vmax = options_.max_step_displacement / dt;
+  check_blowup(max_v2);
+}
+
+void Engine::check_blowup(double max_v2) const {
+  const double dt = model_.dt, vmax = options_.max_step_displacement / dt;
   if (!(max_v2 <= vmax * vmax)) {  // also catches NaN
     std::size_t worst = 0;
     for (std::size_t i = 0; i < n_; ++i)

@@ -116,6 +116,9 @@ class Engine {
   void compute_forces(bool advance_history);
   template <bool Friction> void pair_forces(const ModelParams& model);
   void wall_forces();
+  void kick_plate(double half);
+  // After a step: a grain or the plate too fast for dt, or not finite (EngineError).
+  void check_blowup(double max_v2) const;
   void update_plate_masses();
   void update_contact_range();
   void update_owners();
