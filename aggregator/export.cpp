@@ -19,6 +19,15 @@ using nlohmann::json;
 
 namespace {
 
+// The index of a named column of a stored series ({"columns": [...], "rows":
+// [...]}, protocols/time_series.hpp), so that no reader depends on the order.
+std::size_t series_column(const nlohmann::json& series, const std::string& name) {
+  const auto& columns = series.at("columns");
+  for (std::size_t k = 0; k < columns.size(); ++k)
+    if (columns[k] == name) return k;
+  throw std::runtime_error("a stored time series has no column \"" + name + "\"");
+}
+
 std::string num(double v) {
   std::ostringstream os;
   os.precision(8);
@@ -457,8 +466,12 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
   std::vector<std::string> titles;
   for (const Course& c : courses) {
     d << "# " << c.label << "\n";
-    for (const auto& row : c.series["rows"]) d << row[0] << ' ' << row[2] << ' ' << row[3] << ' ' << row[4] << ' '
-                                               << row[5] << ' ' << row[6] << ' ' << row[7] << '\n';
+    std::vector<std::size_t> cols;
+    for (const char* column : {"t", "x", "v", "K_t", "K_r", "U_n", "U_t"}) cols.push_back(series_column(c.series, column));
+    for (const auto& row : c.series["rows"]) {
+      for (std::size_t k = 0; k < cols.size(); ++k) d << (k ? " " : "") << row[cols[k]];
+      d << '\n';
+    }
     d << "\n\n";
     titles.push_back(c.label);
   }
@@ -502,7 +515,11 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
     rows.close();
     // The ranges of the linear panels, for ticks that do not crowd, and the
     // moment the stress was taken off (the unloading test of a jammed run).
-    const json& data = it->second.second["rows"];
+    const json& stored = it->second.second;
+    const json& data = stored["rows"];
+    // gnuplot's column of a named series column (1-based), and its index.
+    auto at = [&](const char* column) { return series_column(stored, column); };
+    auto col = [&](const char* column) { return std::to_string(at(column) + 1); };
     auto range = [&](std::size_t c) {
       double lo = 1e300, hi = -1e300;
       for (const auto& row : data)
@@ -512,8 +529,8 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
     std::optional<double> unloaded;
     double peak = 0;
     for (const auto& row : data)
-      if (row.size() > 1) {
-        const double t = row[0].get<double>(), applied = row[1].get<double>();
+      if (row.size() > at("sigma")) {
+        const double t = row[at("t")].get<double>(), applied = row[at("sigma")].get<double>();
         if (applied > peak) peak = applied;
         else if (peak > 0 && applied < 0.5 * peak && !unloaded) unloaded = t;
       }
@@ -529,15 +546,17 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
       s << "set arrow 1 from " << *unloaded << ", graph 0 to " << *unloaded
         << ", graph 1 nohead dt 2 lw 1.5 lc rgb 'gray30'\nset label 1 'stress off (unloading test)' at " << *unloaded
         << ", graph 0.9 right offset -0.5,0 textcolor rgb 'gray30'\n";
-    s << ticks(3) << "set ylabel 'plate v (D/tau)'\nplot " << q << " using 1:4 with lines lw 1.5 title 'v'\n"
+    s << ticks(at("v")) << "set ylabel 'plate v (D/tau)'\nplot " << q << " using 1:" << col("v")
+      << " with lines lw 1.5 title 'v'\n"
       << "set logscale y\nset ytics autofreq\nset format y '1e%T'\nset ylabel 'energy (M D^2/tau^2)'\nplot " << q
-      << " using 1:5 with lines title 'K_t', '' using 1:6 with lines title 'K_r', '' using 1:7 with lines title "
-         "'U_n', '' using 1:8 with lines title 'U_t'\n"
-      << "unset logscale y\nset format y '%g'\n" << ticks(8) << "set ylabel 'Z'\nset y2tics 0.25\nset y2range [0:1]\n"
-      << "set y2label 'sliding fraction'\nplot " << q
-      << " using 1:9 with lines title 'Z', '' using 1:11 axes x1y2 with lines title 'sliding fraction (right)'\n"
-      << "unset y2tics\nunset y2label\n" << ticks(9) << "set ylabel 'P (k_n/D)'\nplot " << q
-      << " using 1:10 with lines title 'P'\nunset multiplot\n";
+      << " using 1:" << col("K_t") << " with lines title 'K_t', '' using 1:" << col("K_r")
+      << " with lines title 'K_r', '' using 1:" << col("U_n") << " with lines title 'U_n', '' using 1:" << col("U_t")
+      << " with lines title 'U_t'\n"
+      << "unset logscale y\nset format y '%g'\n" << ticks(at("Z")) << "set ylabel 'Z'\nset y2tics 0.25\nset y2range [0:1]\n"
+      << "set y2label 'sliding fraction'\nplot " << q << " using 1:" << col("Z") << " with lines title 'Z', '' using 1:"
+      << col("sliding") << " axes x1y2 with lines title 'sliding fraction (right)'\n"
+      << "unset y2tics\nunset y2label\n" << ticks(at("P")) << "set ylabel 'P (k_n/D)'\nplot " << q << " using 1:"
+      << col("P") << " with lines title 'P'\nunset multiplot\n";
     g.render();
     break;
   }

@@ -15,6 +15,8 @@
 #include "engine/gap_profile.hpp"
 #include "engine/preparation.hpp"
 #include "engine/scene_io.hpp"
+#include "protocols/outcome_json.hpp"
+#include "protocols/sampling.hpp"
 
 namespace jamfarm::app {
 
@@ -77,20 +79,16 @@ void run_bench(const BenchArgs& a) {
   } else {  // sampled: the observables' cost is kept out of the timing
     std::ofstream out(a.series);
     if (!out) throw std::runtime_error(a.series + ": cannot open for writing");
-    out << "t,x,v,K_t,K_r,U_n,U_t,Z,P,sliding\n";
-    out.precision(10);
+    std::vector<Sample> samples;
     for (long done = 0; done < a.steps;) {
       const long chunk = std::min(a.every, a.steps - done);
       const auto t0 = std::chrono::steady_clock::now();
       e.run(chunk);
       seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       done += chunk;
-      const Observables o = e.observables();
-      out << o.time << ',' << o.plate_displacement.x() << ',' << o.plate_velocity.x() << ','
-          << o.kinetic_translational << ',' << o.kinetic_rotational << ',' << o.elastic_normal << ','
-          << o.elastic_tangential << ',' << o.contact_number << ',' << o.pressure << ',' << o.sliding_fraction
-          << '\n';
+      samples.push_back(take_sample(e));
     }
+    write_series_csv(samples, out);
   }
   const PhaseTimers& t = e.timers();
   const auto particles = static_cast<double>(scene.particle_count());

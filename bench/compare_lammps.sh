@@ -71,7 +71,8 @@ for seed in $PHYS_SEEDS; do
   awk '!/^#/{print "lammps", '"$seed"', $1 * 1e-4, $2}' logs/phys_${tag}_v.dat >> "$phys"
   "$jamfarm" bench --scene data/prep_$tag.data --lammps-plate-mass --steps "$PHYS_STEPS" --series logs/j_$tag.csv \
       --every 100 > /dev/null
-  awk -F, -v s="$seed" 'NR > 1 {print "jamfarm", s, $1, $3}' logs/j_$tag.csv >> "$phys"
+  # the series' columns: t,sigma,x,v,... (protocols/time_series.hpp)
+  awk -F, -v s="$seed" 'NR > 1 {print "jamfarm", s, $1, $4}' logs/j_$tag.csv >> "$phys"
 done
 
 python3 "$root/bench/compare_lammps.py" "$raw" "$phys" | tee "$out/compare_lammps.txt"

@@ -76,21 +76,34 @@ nlohmann::json outcome_to_json(const RunOutcome& o, bool with_series) {
     j["cycle_curve"] = c;
   }
   if (with_series) {
-    nlohmann::json s = nlohmann::json::array();
-    for (const Sample& x : o.series)
-      s.push_back({x.t, x.sigma, x.x, x.v, x.K_t, x.K_r, x.U_n, x.U_t, x.Z, x.P, x.sliding});
-    j["series_columns"] = {"t", "sigma", "x", "v", "K_t", "K_r", "U_n", "U_t", "Z", "P", "sliding"};
-    j["series"] = s;
+    const nlohmann::json s = series_to_json(o.series);
+    j["series_columns"] = s["columns"];
+    j["series"] = s["rows"];
   }
   return j;
 }
 
-void write_series_csv(const RunOutcome& o, std::ostream& out) {
-  out << "t,sigma,x,v,K_t,K_r,U_n,U_t,Z,P,sliding\n";
-  out.precision(10);
-  for (const Sample& x : o.series)
-    out << x.t << ',' << x.sigma << ',' << x.x << ',' << x.v << ',' << x.K_t << ',' << x.K_r << ',' << x.U_n << ','
-        << x.U_t << ',' << x.Z << ',' << x.P << ',' << x.sliding << '\n';
+nlohmann::json series_to_json(const std::vector<Sample>& samples) {
+  nlohmann::json columns = nlohmann::json::array(), rows = nlohmann::json::array();
+  for (const SampleColumn& c : kSampleColumns) columns.push_back(c.name);
+  for (const Sample& x : samples) {
+    nlohmann::json row = nlohmann::json::array();
+    for (const SampleColumn& c : kSampleColumns) row.push_back(x.*c.member);
+    rows.push_back(std::move(row));
+  }
+  return {{"columns", columns}, {"rows", rows}};
 }
+
+void write_series_csv(const std::vector<Sample>& samples, std::ostream& out) {
+  for (const SampleColumn& c : kSampleColumns) out << (&c == kSampleColumns ? "" : ",") << c.name;
+  out << '\n';
+  out.precision(10);
+  for (const Sample& x : samples) {
+    for (const SampleColumn& c : kSampleColumns) out << (&c == kSampleColumns ? "" : ",") << x.*c.member;
+    out << '\n';
+  }
+}
+
+void write_series_csv(const RunOutcome& o, std::ostream& out) { write_series_csv(o.series, out); }
 
 }  // namespace jamfarm

@@ -10,7 +10,11 @@
 namespace jamfarm {
 
 nlohmann::json outcome_to_json(const RunOutcome& o, bool with_series = false);
-// The decimated series as CSV: t,sigma,x,v,K_t,K_r,U_n,U_t,Z,P,sliding.
+// A series as the catalog stores it: {"columns": [names], "rows": [[values]]}
+// (time_series.hpp: kSampleColumns).
+nlohmann::json series_to_json(const std::vector<Sample>& samples);
+// A series as CSV, a header of the column names first.
+void write_series_csv(const std::vector<Sample>& samples, std::ostream& out);
 void write_series_csv(const RunOutcome& o, std::ostream& out);
 
 }  // namespace jamfarm

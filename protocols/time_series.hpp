@@ -16,6 +16,21 @@ struct Sample {
   double sliding;  // fraction of sliding contacts
 };
 
+// The columns of a series, written once: every writer of a series (the
+// catalog's JSON, run-one's JSON and CSV, bench's CSV) takes its columns from
+// here, and readers find a column by its name.
+struct SampleColumn {
+  const char* name;
+  const char* unit;
+  double Sample::*member;
+};
+inline constexpr SampleColumn kSampleColumns[] = {
+    {"t", "tau", &Sample::t},           {"sigma", "kn/D", &Sample::sigma},   {"x", "D", &Sample::x},
+    {"v", "D/tau", &Sample::v},         {"K_t", "M D^2/tau^2", &Sample::K_t}, {"K_r", "M D^2/tau^2", &Sample::K_r},
+    {"U_n", "M D^2/tau^2", &Sample::U_n}, {"U_t", "M D^2/tau^2", &Sample::U_t}, {"Z", "", &Sample::Z},
+    {"P", "kn/D", &Sample::P},          {"sliding", "", &Sample::sliding},
+};
+
 template <class T>
 class Decimated {
  public:

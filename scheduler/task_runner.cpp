@@ -15,9 +15,7 @@ using nlohmann::json;
 namespace {
 
 json series_json(const RunOutcome& o) {
-  json rows = json::array();
-  for (const Sample& x : o.series) rows.push_back({x.t, x.sigma, x.x, x.v, x.K_t, x.K_r, x.U_n, x.U_t, x.Z, x.P, x.sliding});
-  json j{{"columns", {"t", "sigma", "x", "v", "K_t", "K_r", "U_n", "U_t", "Z", "P", "sliding"}}, {"rows", rows}};
+  json j = series_to_json(o.series);
   if (!o.cycle_curve.empty()) {
     json c = json::array();
     for (const auto& [s, x] : o.cycle_curve) c.push_back({s, x});
