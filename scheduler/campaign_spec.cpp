@@ -229,23 +229,20 @@ CampaignSpec read_campaign(const std::string& path) {
   return parse_campaign(j, path);
 }
 
-CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin origin) {
-  const SpecReader r(file);
-  CampaignSpec c;
-  c.file = file;
-  r.only_keys(j, "$", {"name", "description", "geometry", "model", "preparation", "phi_calibration", "protocols",
-                       "axes", "combine", "engine", "checkpoint_minutes", "adaptive"});
-  const json* adaptive = r.find(j, "adaptive");
-  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
-    r.fail("$.name", "expected a non-empty string naming the campaign");
-  c.name = j["name"];
+namespace {
 
+// $.geometry: the box.
+void read_geometry(const SpecReader& r, const json& j, CampaignSpec& c) {
   if (const json* g = r.find(j, "geometry")) {
     r.only_keys(*g, "$.geometry", {"lx", "ly", "lz"});
     c.geometry.lx = r.number(*g, "$.geometry", "lx", c.geometry.lx, 3.0, 1e4);
     c.geometry.ly = r.number(*g, "$.geometry", "ly", c.geometry.ly, 3.0, 1e4);
     c.geometry.lz = r.number(*g, "$.geometry", "lz", c.geometry.lz, 1.0, 1e4);
   }
+}
+
+// $.model: the contact law and the timestep.
+void read_model(const SpecReader& r, const json& j, CampaignSpec& c) {
   if (const json* m = r.find(j, "model")) {
     r.only_keys(*m, "$.model", {"kn", "kt", "gamma_n", "gamma_t", "dt", "top_plate_mass"});
     c.model.kn = r.number(*m, "$.model", "kn", c.model.kn, 0, kBig, true);
@@ -257,6 +254,10 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
                                  ? ModelParams::TopPlateMass::plate
                                  : ModelParams::TopPlateMass::grain;
   }
+}
+
+// $.preparation: how packings are made; random plates by default.
+void read_preparation(const SpecReader& r, const json& j, CampaignSpec& c) {
   if (const json* p = r.find(j, "preparation")) {
     const std::string pp = "$.preparation";
     r.only_keys(*p, pp, {"variant", "initial_diameter", "inflation_time", "damping", "kinetic_threshold",
@@ -276,6 +277,10 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
   } else {
     c.preparation.plates.kind = PlateSpec::Kind::random;
   }
+}
+
+// $.phi_calibration: calibrated, fixed or nominal phi.
+void read_phi_calibration(const SpecReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
   if (const json* p = r.find(j, "phi_calibration")) {
     const std::string pp = "$.phi_calibration";
     r.only_keys(*p, pp, {"mode", "dV", "seeds", "phi_rcp", "pressure_threshold", "criterion"});
@@ -306,6 +311,10 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
     c.calibration.criterion = origin == SpecOrigin::stored ? CalibrationSpec::Criterion::all_seeds
                                                            : CalibrationSpec::Criterion::median;
   }
+}
+
+// $.protocols: creep, cycle, modulus.
+void read_protocols(const SpecReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
   if (!j.contains("protocols")) r.fail("$", "missing key \"protocols\" (one or more of creep, cycle, modulus)");
   {
     const json& p = j["protocols"];
@@ -339,6 +348,10 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
       if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep, origin);
     }
   }
+}
+
+// $.axes and $.combine: the grid, checked for duplicates and for its size.
+void read_axes(const SpecReader& r, const json& j, CampaignSpec& c, const json* adaptive) {
   if (!j.contains("axes")) r.fail("$", "missing key \"axes\" (phi, sigma, mu, seeds)");
   {
     const json& a = j["axes"];
@@ -397,8 +410,12 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
       r.fail("$.axes", os.str());
     }
   }
-  if (adaptive) {
-    c.adaptive = read_adaptive(r, *adaptive, c.sigma, c.mu, c.creep_spec.stop.t_max);
+}
+
+// $.adaptive: the lines to locate, and the first round's phi and seeds.
+void read_adaptive_section(const SpecReader& r, const json& adaptive, CampaignSpec& c) {
+  {
+    c.adaptive = read_adaptive(r, adaptive, c.sigma, c.mu, c.creep_spec.stop.t_max);
     bool j1 = false, j2 = false, j3 = false;
     for (const auto& x : c.adaptive->targets) {
       j1 = j1 || x.wants(Line::J1);
@@ -420,6 +437,10 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
     if (c.seeds.empty())
       for (long k = 1; k <= c.adaptive->seeds_min; ++k) c.seeds.push_back(k);
   }
+}
+
+// $.engine: the engine's options.
+void read_engine(const SpecReader& r, const json& j, CampaignSpec& c) {
   if (const json* e = r.find(j, "engine")) {
     r.only_keys(*e, "$.engine", {"skin", "max_overlap", "max_step_displacement", "sort_every"});
     c.engine.skin = r.number(*e, "$.engine", "skin", c.engine.skin, 0, 2.0, true);
@@ -428,8 +449,10 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
         r.number(*e, "$.engine", "max_step_displacement", c.engine.max_step_displacement, 0, 1.0, true);
     c.engine.sort_every = static_cast<int>(r.integer(*e, "$.engine", "sort_every", c.engine.sort_every, 0, 1000000));
   }
-  c.checkpoint_minutes = r.number(j, "$", "checkpoint_minutes", c.checkpoint_minutes, 0, kBig, true);
+}
 
+// Every field with its value or default: the spec as stored, and its identity.
+json canonical_json(const CampaignSpec& c) {
   // The canonical spec: every field with its value or default.
   const auto& m = c.model;
   const auto& p = c.preparation;
@@ -475,7 +498,33 @@ CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin o
                      {"max_step_displacement", c.engine.max_step_displacement}, {"sort_every", c.engine.sort_every}};
   canon["checkpoint_minutes"] = c.checkpoint_minutes;
   if (c.adaptive) canon["adaptive"] = adaptive_json(*c.adaptive);
-  c.canonical = canon;
+  return canon;
+}
+
+}  // namespace
+
+CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin origin) {
+  const SpecReader r(file);
+  CampaignSpec c;
+  c.file = file;
+  r.only_keys(j, "$", {"name", "description", "geometry", "model", "preparation", "phi_calibration", "protocols",
+                       "axes", "combine", "engine", "checkpoint_minutes", "adaptive"});
+  const json* adaptive = r.find(j, "adaptive");
+  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty())
+    r.fail("$.name", "expected a non-empty string naming the campaign");
+  c.name = j["name"];
+
+  read_geometry(r, j, c);
+  read_model(r, j, c);
+  read_preparation(r, j, c);
+  read_phi_calibration(r, j, c, origin);
+  read_protocols(r, j, c, origin);
+  read_axes(r, j, c, adaptive);
+  if (adaptive) read_adaptive_section(r, *adaptive, c);
+  read_engine(r, j, c);
+  c.checkpoint_minutes = r.number(j, "$", "checkpoint_minutes", c.checkpoint_minutes, 0, kBig, true);
+
+  c.canonical = canonical_json(c);
   return c;
 }
 
