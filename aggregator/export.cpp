@@ -438,67 +438,9 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
 }
 
 // Fig. S2 / S11: the time course of one run per regime at (sigma, mu).
-void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, double mu, ExportReport& r) {
-  // SI Fig. S2: one run per phi (its first seed), ordered runs included and
-  // labelled so; at most 12 phi, evenly spread. For S11 below: the first
-  // run of each regime that did not order.
-  struct Course {
-    double phi;
-    std::string label;
-    json series;
-  };
-  std::vector<Course> courses;
-  std::map<std::string, std::pair<double, json>> chosen;  // regime -> (phi, series)
-  for (const RunSeries& run : catalog.series_of("creep", sigma, mu)) {
-    if (courses.empty() || courses.back().phi != run.phi)
-      courses.push_back({run.phi, "phi " + num(run.phi) + ": " + run.regime + (run.ordered ? " (ordered)" : ""),
-                         json::parse(run.data)});
-    if (!run.ordered && !chosen.count(run.regime)) chosen[run.regime] = {run.phi, json::parse(run.data)};
-  }
-  if (courses.empty()) return;
-  if (courses.size() > 12) {
-    std::vector<Course> spread;
-    for (std::size_t k = 0; k < 12; ++k) spread.push_back(courses[k * (courses.size() - 1) / 11]);
-    courses = std::move(spread);
-  }
-  const std::string name = "time_courses_" + tag(sigma, mu);
-  std::ofstream d(dir / (name + ".dat"));
-  std::vector<std::string> titles;
-  for (const Course& c : courses) {
-    d << "# " << c.label << "\n";
-    std::vector<std::size_t> cols;
-    for (const char* column : {"t", "x", "v", "K_t", "K_r", "U_n", "U_t"}) cols.push_back(series_column(c.series, column));
-    for (const auto& row : c.series["rows"]) {
-      for (std::size_t k = 0; k < cols.size(); ++k) d << (k ? " " : "") << row[cols[k]];
-      d << '\n';
-    }
-    d << "\n\n";
-    titles.push_back(c.label);
-  }
-  d.close();
-  {
-    Gnuplot g(dir, name, r);
-    auto& s = g.script();
-    const std::string file = (dir / (name + ".dat")).string();
-    // One key, beside the first panel, for all three; equal panel widths.
-    s << "set multiplot layout 3,1 title 'Time courses, sigma = " << sigma << ", mu = " << mu
-      << " (SI Fig. S2)'\nset grid\nset xlabel 't (tau)'\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
-      << "set key at screen 0.99, screen 0.93 right top font ',9' spacing 0.9 maxrows 14\n";
-    bool first_panel = true;
-    for (const auto& [col, label, logy] :
-         std::vector<std::tuple<int, std::string, bool>>{{2, "plate x (D)", false}, {3, "plate v (D/tau)", false},
-                                                        {4, "K_t (M D^2/tau^2)", true}}) {
-      if (!first_panel) s << "unset key\n";
-      first_panel = false;
-      s << "set ylabel '" << label << "'\n"
-        << (logy ? "set logscale y\nset format y '1e%T'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
-      for (std::size_t k = 0; k < titles.size(); ++k)
-        s << "'" << file << "' index " << k << " using 1:" << col << " with lines lw 1.5 title '" << titles[k] << "'"
-          << (k + 1 < titles.size() ? ", " : "\n");
-    }
-    s << "unset multiplot\n";
-    g.render();
-  }
+// SI Fig. S11 from the runs chosen above (regime -> (phi, series)).
+void plot_run_figure(const fs::path& dir, const std::map<std::string, std::pair<double, json>>& chosen, double sigma,
+                     double mu, ExportReport& r) {
   // SI Fig. S11: one run that flowed and then jammed (or, lacking one, the
   // first that jammed): velocity, the four energies, Z, P, sliding fraction.
   const char* order[] = {"flow_then_jam", "slip_then_jam", "jam", "flow"};
@@ -561,6 +503,71 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
     break;
   }
 }
+
+void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, double mu, ExportReport& r) {
+  // SI Fig. S2: one run per phi (its first seed), ordered runs included and
+  // labelled so; at most 12 phi, evenly spread. For S11 below: the first
+  // run of each regime that did not order.
+  struct Course {
+    double phi;
+    std::string label;
+    json series;
+  };
+  std::vector<Course> courses;
+  std::map<std::string, std::pair<double, json>> chosen;  // regime -> (phi, series)
+  for (const RunSeries& run : catalog.series_of("creep", sigma, mu)) {
+    if (courses.empty() || courses.back().phi != run.phi)
+      courses.push_back({run.phi, "phi " + num(run.phi) + ": " + run.regime + (run.ordered ? " (ordered)" : ""),
+                         json::parse(run.data)});
+    if (!run.ordered && !chosen.count(run.regime)) chosen[run.regime] = {run.phi, json::parse(run.data)};
+  }
+  if (courses.empty()) return;
+  if (courses.size() > 12) {
+    std::vector<Course> spread;
+    for (std::size_t k = 0; k < 12; ++k) spread.push_back(courses[k * (courses.size() - 1) / 11]);
+    courses = std::move(spread);
+  }
+  const std::string name = "time_courses_" + tag(sigma, mu);
+  std::ofstream d(dir / (name + ".dat"));
+  std::vector<std::string> titles;
+  for (const Course& c : courses) {
+    d << "# " << c.label << "\n";
+    std::vector<std::size_t> cols;
+    for (const char* column : {"t", "x", "v", "K_t", "K_r", "U_n", "U_t"}) cols.push_back(series_column(c.series, column));
+    for (const auto& row : c.series["rows"]) {
+      for (std::size_t k = 0; k < cols.size(); ++k) d << (k ? " " : "") << row[cols[k]];
+      d << '\n';
+    }
+    d << "\n\n";
+    titles.push_back(c.label);
+  }
+  d.close();
+  {
+    Gnuplot g(dir, name, r);
+    auto& s = g.script();
+    const std::string file = (dir / (name + ".dat")).string();
+    // One key, beside the first panel, for all three; equal panel widths.
+    s << "set multiplot layout 3,1 title 'Time courses, sigma = " << sigma << ", mu = " << mu
+      << " (SI Fig. S2)'\nset grid\nset xlabel 't (tau)'\nset lmargin at screen 0.1\nset rmargin at screen 0.72\n"
+      << "set key at screen 0.99, screen 0.93 right top font ',9' spacing 0.9 maxrows 14\n";
+    bool first_panel = true;
+    for (const auto& [col, label, logy] :
+         std::vector<std::tuple<int, std::string, bool>>{{2, "plate x (D)", false}, {3, "plate v (D/tau)", false},
+                                                        {4, "K_t (M D^2/tau^2)", true}}) {
+      if (!first_panel) s << "unset key\n";
+      first_panel = false;
+      s << "set ylabel '" << label << "'\n"
+        << (logy ? "set logscale y\nset format y '1e%T'\n" : "unset logscale y\nset format y '%g'\n") << "plot ";
+      for (std::size_t k = 0; k < titles.size(); ++k)
+        s << "'" << file << "' index " << k << " using 1:" << col << " with lines lw 1.5 title '" << titles[k] << "'"
+          << (k + 1 < titles.size() ? ", " : "\n");
+    }
+    s << "unset multiplot\n";
+    g.render();
+  }
+  plot_run_figure(dir, chosen, sigma, mu, r);
+}
+
 
 }  // namespace
 
