@@ -126,7 +126,7 @@ void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts
        "t_jam,t_jam_err,t_jam_lower_bound,naive_t_jam,flowing_runs,v_s,v_s_err,eta,eta_err,cycle_runs,slip,slip_err,"
        "Z_flowing,Z_flowing_err,P_flowing,P_flowing_err,Z_jammed,Z_jammed_err,P_jammed,P_jammed_err,G,G_err\n";
   for (const auto& p : pts) {
-    f << num(p.sigma) << ',' << num(p.mu) << ',' << num(p.phi) << ",\"" << p.region << "\"," << p.creep_runs << ','
+    f << num(p.sigma) << ',' << num(p.mu) << ',' << num(p.phi) << ",\"" << to_string(p.region) << "\"," << p.creep_runs << ','
       << p.flow << ',' << p.flow_then_jam << ',' << p.slip_then_jam << ',' << p.jam << ',' << p.runaway << ','
       << p.ordered_left_out << ',' << num(p.jam_fraction) << ',' << opt(p.t_jam, false) << ',' << opt(p.t_jam, true)
       << ',' << num(p.t_jam_lower_bound) << ',' << (p.t_jam ? num(p.naive_t_jam) : "") << ',' << p.flowing_runs << ','
@@ -175,7 +175,7 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
   const std::string name = "phase_diagram_mu" + num(mu);
   std::set<double> sigmas;
   for (const auto& p : pts)
-    if (p.mu == mu && !p.region.empty()) sigmas.insert(p.sigma);
+    if (p.mu == mu && p.region != Region::none) sigmas.insert(p.sigma);
   // Each point's region shaded over its share of its sigma row: from the
   // midpoints to its neighbours in 1/phi, and a band around sigma.
   const double band = sigmas.size() > 1 ? std::pow(*sigmas.rbegin() / *sigmas.begin(), 0.5 / (sigmas.size() - 1)) : 1.3;
@@ -185,9 +185,9 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     for (double sg : sigmas) {
       std::vector<const PointSummary*> row;
       for (const auto& p : pts)
-        if (p.mu == mu && p.sigma == sg && !p.region.empty()) row.push_back(&p);
+        if (p.mu == mu && p.sigma == sg && p.region != Region::none) row.push_back(&p);
       for (std::size_t i = 0; i < row.size(); ++i) {
-        if (row[i]->region != kRegionStyle[k][0]) continue;
+        if (std::string(to_string(row[i]->region)) != kRegionStyle[k][0]) continue;
         const double x = 1.0 / row[i]->phi;
         const double left = i + 1 < row.size() ? 0.5 * (x + 1.0 / row[i + 1]->phi) : x - 0.5 * (1.0 / row[i - (i > 0)]->phi - x);
         const double right = i > 0 ? 0.5 * (x + 1.0 / row[i - 1]->phi) : x + 0.5 * (x - 1.0 / row[std::min(i + 1, row.size() - 1)]->phi);

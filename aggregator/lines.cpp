@@ -13,7 +13,7 @@ namespace jamfarm {
 FitData j1_data(const std::vector<PointSummary>& points) {
   FitData d;
   for (const auto& p : points)
-    if (p.region == "Flow & Jam" && p.t_jam) {
+    if (p.region == Region::flow_and_jam && p.t_jam) {
       d.phi.push_back(p.phi);
       d.y.push_back(p.t_jam->value);
       d.err.push_back(p.t_jam->error);
@@ -35,7 +35,9 @@ FitData j2_data(const std::vector<PointSummary>& points) {
 // Delta L measures slip only where the packing does not flow under sigma: a
 // cycle through a flowing state travels without bound. Points the creep runs
 // place in Flow or Flow & Jam are left out (cycle-only campaigns keep all).
-bool slip_point(const PointSummary& p) { return p.slip && p.region != "Flow" && p.region != "Flow & Jam"; }
+bool slip_point(const PointSummary& p) {
+  return p.slip && p.region != Region::flow && p.region != Region::flow_and_jam;
+}
 
 FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
   FitData d;

@@ -8,6 +8,17 @@
 
 namespace jamfarm {
 
+const char* to_string(Region r) {
+  switch (r) {
+    case Region::flow: return "Flow";
+    case Region::flow_and_jam: return "Flow & Jam";
+    case Region::slip_and_jam: return "Slip & Jam";
+    case Region::jam: return "Jam";
+    case Region::none: break;
+  }
+  return "";
+}
+
 namespace {
 std::optional<Estimate> mean_error(const std::vector<double>& v) {
   if (v.empty()) return std::nullopt;
@@ -86,10 +97,10 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
   p.G = mean_error(g);
   // Regions (docs/regions.md).
   if (valid > 0) {
-    if (d == 0) p.region = "Flow";
-    else if (p.flow + p.flow_then_jam > 0) p.region = "Flow & Jam";
-    else if (p.jam >= p.slip_then_jam) p.region = "Jam";  // at least half of the jams elastic
-    else p.region = "Slip & Jam";
+    if (d == 0) p.region = Region::flow;
+    else if (p.flow + p.flow_then_jam > 0) p.region = Region::flow_and_jam;
+    else if (p.jam >= p.slip_then_jam) p.region = Region::jam;  // at least half of the jams elastic
+    else p.region = Region::slip_and_jam;
   }
   return p;
 }

@@ -10,6 +10,12 @@
 
 namespace jamfarm {
 
+// The regions of the phase diagram, in order of phi (docs/regions.md), and
+// none: a point without creep runs.
+enum class Region { none, flow, flow_and_jam, slip_and_jam, jam };
+// "Flow", "Flow & Jam", "Slip & Jam", "Jam" (as the paper writes them), "" for none.
+const char* to_string(Region r);
+
 struct AggregateOptions {
   bool include_ordered = false;  // runs flagged ordered (Q6) are left out unless asked
 };
@@ -35,7 +41,7 @@ struct PointSummary {
   std::optional<Estimate> slip;    // Delta L over the stress cycles
   int cycle_runs = 0;
   std::optional<Estimate> Z_flowing, P_flowing, Z_jammed, P_jammed, G;
-  std::string region;              // Flow, Flow & Jam, Slip & Jam, Jam, or "" (no creep run)
+  Region region = Region::none;
 };
 
 // Groups the runs by point (exact phi, sigma, mu) and summarises each.

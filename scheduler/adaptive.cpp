@@ -51,13 +51,9 @@ std::string fmt(double x, int digits = 4) {
 }
 
 // Region order along phi: the lines lie between consecutive regions.
-int region_rank(const std::string& r) {
-  if (r == "Flow") return 0;
-  if (r == "Flow & Jam") return 1;
-  if (r == "Slip & Jam") return 2;
-  if (r == "Jam") return 3;
-  return -1;
-}
+// The regions in order of phi; -1 for a point without creep runs.
+int region_rank(Region r) { return r == Region::none ? -1 : static_cast<int>(r) - 1; }
+bool jammed_region(Region r) { return r == Region::slip_and_jam || r == Region::jam; }
 
 // The proposals of one target (sigma, mu), gathered rule by rule in priority
 // order; seeds are allocated after the ones already placed at each point.
@@ -231,7 +227,7 @@ class TargetPlanner {
       }
       double mid = 0;
       if (resolution < 1 && new_phi_between(a.phi, b.phi, resolution, mid))
-        add_point(mid, "bracket " + a.region + " | " + b.region + " (phi " + fmt(a.phi) + " - " + fmt(b.phi) + ")",
+        add_point(mid, std::string("bracket ") + to_string(a.region) + " | " + to_string(b.region) + " (phi " + fmt(a.phi) + " - " + fmt(b.phi) + ")",
                   slip_line && std::max(ra, rb) >= 2);
     }
   }
@@ -272,11 +268,11 @@ class TargetPlanner {
     std::vector<const PointSummary*> fj;
     double top_flow = a_.phi_min, above = a_.phi_max;
     for (const auto& p : points_)
-      if (p.region == "Flow & Jam" && p.t_jam) fj.push_back(&p);
+      if (p.region == Region::flow_and_jam && p.t_jam) fj.push_back(&p);
     const double lowest_fj = fj.empty() ? a_.phi_max : fj.front()->phi;
     for (const auto& p : points_) {
-      if (p.region == "Flow" && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
-      if ((p.region == "Slip & Jam" || p.region == "Jam") && p.phi > top_flow) above = std::min(above, p.phi);
+      if (p.region == Region::flow && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
+      if (jammed_region(p.region) && p.phi > top_flow) above = std::min(above, p.phi);
     }
     const double prec = t_.precision_of(Line::J1);
     const LineFit& f = lines_.j1;
@@ -324,7 +320,7 @@ class TargetPlanner {
       if (slip_point(p)) {
         (p.slip->value > tol ? slipping : vanished).push_back(p.phi);
         top_cycle = std::max(top_cycle, p.phi);
-      } else if (!p.slip && (p.region == "Slip & Jam" || p.region == "Jam")) {
+      } else if (!p.slip && jammed_region(p.region)) {
         stuck_without_cycle.push_back(p.phi);
       }
     }
@@ -350,7 +346,7 @@ class TargetPlanner {
       // Below the slipping phi, down to the lowest phi that does not flow.
       double from = slipping.front();
       for (const auto& p : points_)
-        if ((p.region == "Slip & Jam" || p.region == "Jam") && p.phi < from) from = p.phi;
+        if (jammed_region(p.region) && p.phi < from) from = p.phi;
       fill(from, slipping.back(), 4 - static_cast<int>(slipping.size()), prec,
            "J3: Delta L needs 4 slipping phi, has " + std::to_string(slipping.size()), true);
     }

@@ -73,7 +73,7 @@ TEST(Regions, RulesOnHandMadePoints) {
       else r.t_end = 10;
       runs.push_back(r);
     }
-    return summarize_point(runs).region;
+    return std::string(to_string(summarize_point(runs).region));
   };
   EXPECT_EQ(point({"flow", "flow", "flow"}), "Flow");
   EXPECT_EQ(point({"flow", "flow_then_jam", "flow"}), "Flow & Jam");
@@ -89,11 +89,11 @@ TEST(Regions, RulesOnHandMadePoints) {
   runs[1].regime = "jam";
   runs[1].t_jam = 1;
   runs[1].ordered = true;
-  EXPECT_EQ(summarize_point(runs).region, "Flow");
+  EXPECT_EQ(summarize_point(runs).region, Region::flow);
   EXPECT_EQ(summarize_point(runs).ordered_left_out, 1);
   AggregateOptions keep;
   keep.include_ordered = true;
-  EXPECT_EQ(summarize_point(runs, keep).region, "Flow & Jam");
+  EXPECT_EQ(summarize_point(runs, keep).region, Region::flow_and_jam);
 }
 
 TEST(PowerLawFit, RecoversAnExactLaw) {
