@@ -93,10 +93,12 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   return out;
 }
 
-// method for phi_J3: -1 decide from the data (inflection when Delta L never
-// vanishes), 0 power law, 1 inflection (the bootstrap keeps the original's).
+// How phi_J3 is fitted: decided from the data (the inflection when Delta L
+// never vanishes), or as the original fit was (the bootstrap keeps it).
+enum class J3Method { from_data, power_law, inflection };
+
 LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, const LineOptions& o, int runs,
-                int method) {
+                J3Method method) {
   LineFit f;
   f.line = name;
   f.method = "power law";
@@ -110,9 +112,9 @@ LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, c
   } else {
     bool vanished = false;
     d = j3_data(pts, o.slip_tolerance, vanished);
-    if (method < 0) method = vanished ? 0 : 1;
+    if (method == J3Method::from_data) method = vanished ? J3Method::power_law : J3Method::inflection;
   }
-  const bool use_inflection = name == "phi_J3" && method == 1;
+  const bool use_inflection = name == "phi_J3" && method == J3Method::inflection;
   // The bound the definition sets: no steady flow above phi_J2; Delta L = 0 above phi_J3.
   double max_gap = 0.5;
   if (!d.phi.empty() && name != "phi_J1") {
@@ -164,9 +166,9 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   const std::vector<PointSummary> pts = summarize_points(runs, o.aggregate);
   int creep = 0, cycles = 0;
   for (const auto& r : runs) (r.protocol == "cycle" ? cycles : creep) += r.protocol != "modulus";
-  out.j1 = fit_one("phi_J1", pts, o, creep, -1);
-  out.j2 = fit_one("phi_J2", pts, o, creep, -1);
-  out.j3 = fit_one("phi_J3", pts, o, cycles, -1);
+  out.j1 = fit_one("phi_J1", pts, o, creep, J3Method::from_data);
+  out.j2 = fit_one("phi_J2", pts, o, creep, J3Method::from_data);
+  out.j3 = fit_one("phi_J3", pts, o, cycles, J3Method::from_data);
   // Bootstrap over seeds: resample the runs of each (point, protocol) group.
   std::map<std::pair<double, std::string>, std::vector<RunRecord>> groups;
   for (const auto& r : runs) groups[{r.phi, r.protocol}].push_back(r);
@@ -180,7 +182,8 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     const std::vector<PointSummary> bp = summarize_points(sample, o.aggregate);
     for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
       if (!f->ok) continue;
-      const LineFit r = fit_one(f->line, bp, o, 0, f->method == "inflection" ? 1 : 0);
+      const LineFit r =
+          fit_one(f->line, bp, o, 0, f->method == "inflection" ? J3Method::inflection : J3Method::power_law);
       if (!r.ok) continue;
       pc[f->line].push_back(r.phi_c);
       ex[f->line].push_back(r.exponent);
