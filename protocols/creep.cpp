@@ -292,6 +292,21 @@ RunOutcome CreepRun::finish() {
   return out;
 }
 
+namespace {
+// The state's plain fields, one list for both directions (io: BinaryWriter
+// or BinaryReader), in the order of the checkpoint format.
+template <class IO, class S>
+void plain_fields(IO& io, S& s) {
+  for (auto* v : {&s.t0, &s.x0, &s.ds, &s.grains, &s.t, &s.next_check, &s.next_order, &s.dwell_start, &s.dwell_x,
+                  &s.q6_max, &s.runaway_time, &s.solid_max, &s.layer_solid_max, &s.ordered_at})
+    io.pod(*v);
+  io.pod(s.steps0);
+  io.pod(s.sps);
+  io.pod(s.k);
+  io.pod(s.stop);  // an int underneath, as the format has it
+}
+}  // namespace
+
 void CreepRun::save(std::ostream& os) const {
   const State& s = *s_;
   BinaryWriter w(os);
@@ -299,13 +314,7 @@ void CreepRun::save(std::ostream& os) const {
   s.track.data().save(w);
   s.rest.save(w);
   s.profiles.save(w);
-  for (double v : {s.t0, s.x0, s.ds, s.grains, s.t, s.next_check, s.next_order, s.dwell_start, s.dwell_x, s.q6_max,
-                   s.runaway_time, s.solid_max, s.layer_solid_max, s.ordered_at})
-    w.pod(v);
-  w.pod(s.steps0);
-  w.pod(s.sps);
-  w.pod(s.k);
-  w.pod(static_cast<int>(s.stop));
+  plain_fields(w, s);
   w.pod(s.wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_mark).count());
 }
 
@@ -316,15 +325,7 @@ void CreepRun::load(std::istream& is) {
   s.track.data().load(r);
   s.rest.load(r);
   s.profiles.load(r);
-  for (double* v : {&s.t0, &s.x0, &s.ds, &s.grains, &s.t, &s.next_check, &s.next_order, &s.dwell_start, &s.dwell_x,
-                    &s.q6_max, &s.runaway_time, &s.solid_max, &s.layer_solid_max, &s.ordered_at})
-    r.pod(*v);
-  r.pod(s.steps0);
-  r.pod(s.sps);
-  r.pod(s.k);
-  int stop = 0;
-  r.pod(stop);
-  s.stop = static_cast<Stop>(stop);
+  plain_fields(r, s);
   r.pod(s.wall);
   s.wall_mark = std::chrono::steady_clock::now();
 }
