@@ -65,10 +65,7 @@ void Engine::save_checkpoint(std::ostream& out) const {
   out.write(kMagic, sizeof kMagic);
   BinaryWriter w(out);
   JAMFARM_CHECKPOINT_FIELDS(w, (*this))
-  w.vec(neighbors_.raw_start());
-  w.vec(neighbors_.raw_partner());
-  w.vec(neighbors_.tangential());
-  w.vec(neighbors_.state());
+  NeighborList::fields(w, neighbors_);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
 
@@ -82,14 +79,7 @@ Engine Engine::load_checkpoint(std::istream& in) {
   Engine e;
   BinaryReader r(in);
   JAMFARM_CHECKPOINT_FIELDS(r, e)
-  std::vector<std::uint32_t> start, partner;
-  std::vector<Vec3> u_t;
-  std::vector<std::uint8_t> state;
-  r.vec(start);
-  r.vec(partner);
-  r.vec(u_t);
-  r.vec(state);
-  e.neighbors_.restore(std::move(start), std::move(partner), std::move(u_t), std::move(state));
+  NeighborList::fields(r, e.neighbors_);
   e.update_owners();
   if (e.pruning()) e.prune_neighbors();
   return e;

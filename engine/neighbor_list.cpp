@@ -102,12 +102,4 @@ void sort_pairs(std::vector<PairRecord>& pairs) {
             [](const PairRecord& a, const PairRecord& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
 }
 
-void NeighborList::restore(std::vector<std::uint32_t> start, std::vector<std::uint32_t> partner,
-                           std::vector<Vec3> u_t, std::vector<std::uint8_t> state) {
-  start_ = std::move(start);
-  partner_ = std::move(partner);
-  u_t_ = std::move(u_t);
-  state_ = std::move(state);
-}
-
 }  // namespace jamfarm

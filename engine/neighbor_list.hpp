@@ -54,9 +54,15 @@ class NeighborList {
 
   const std::vector<std::uint32_t>& raw_start() const { return start_; }
   const std::vector<std::uint32_t>& raw_partner() const { return partner_; }
-  // For checkpoints: restore exactly the list that was saved.
-  void restore(std::vector<std::uint32_t> start, std::vector<std::uint32_t> partner, std::vector<Vec3> u_t,
-               std::vector<std::uint8_t> state);
+  // The list and its contact history, for exact checkpoints (io:
+  // BinaryWriter or BinaryReader); the cell list is scratch, rebuilt.
+  template <class IO, class Self>
+  static void fields(IO& io, Self& self) {
+    io.vec(self.start_);
+    io.vec(self.partner_);
+    io.vec(self.u_t_);
+    io.vec(self.state_);
+  }
 
  private:
   CellList cells_;
