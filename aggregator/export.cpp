@@ -165,10 +165,14 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, Expo
   r.files.push_back((dir / "phase_diagram.json").string());
 }
 
-const char* kRegionStyle[][2] = {{"Flow", "pt 6 ps 1.6 lc rgb '#1f77b4'"},
-                                 {"Flow & Jam", "pt 8 ps 1.6 lc rgb '#2ca02c'"},
-                                 {"Slip & Jam", "pt 4 ps 1.6 lc rgb '#ff7f0e'"},
-                                 {"Jam", "pt 7 ps 1.4 lc rgb '#d62728'"}};
+struct RegionStyle {
+  Region region;
+  const char* style;  // gnuplot point type, size and colour
+};
+const RegionStyle kRegionStyle[] = {{Region::flow, "pt 6 ps 1.6 lc rgb '#1f77b4'"},
+                                    {Region::flow_and_jam, "pt 8 ps 1.6 lc rgb '#2ca02c'"},
+                                    {Region::slip_and_jam, "pt 4 ps 1.6 lc rgb '#ff7f0e'"},
+                                    {Region::jam, "pt 7 ps 1.4 lc rgb '#d62728'"}};
 
 void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pts, const std::vector<PhaseLines>& lines,
                         double mu, ExportReport& r) {
@@ -187,7 +191,7 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
       for (const auto& p : pts)
         if (p.mu == mu && p.sigma == sg && p.region != Region::none) row.push_back(&p);
       for (std::size_t i = 0; i < row.size(); ++i) {
-        if (std::string(to_string(row[i]->region)) != kRegionStyle[k][0]) continue;
+        if (row[i]->region != kRegionStyle[k].region) continue;
         const double x = 1.0 / row[i]->phi;
         const double left = i + 1 < row.size() ? 0.5 * (x + 1.0 / row[i + 1]->phi) : x - 0.5 * (1.0 / row[i - (i > 0)]->phi - x);
         const double right = i > 0 ? 0.5 * (x + 1.0 / row[i - 1]->phi) : x + 0.5 * (x - 1.0 / row[std::min(i + 1, row.size() - 1)]->phi);
@@ -201,11 +205,11 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     const fs::path b = dir / (name + "_shade" + std::to_string(k) + ".dat");
     std::ofstream(f) << rows.str();
     std::ofstream(b) << boxes.str();
-    const std::string colour = std::string(kRegionStyle[k][1]).substr(std::string(kRegionStyle[k][1]).find("lc"));
+    const std::string style = kRegionStyle[k].style, colour = style.substr(style.find("lc"));
     shades.push_back(plot_item(b, "using 1:2:3:4:5:6 with boxxyerror fs transparent solid 0.25 noborder " + colour +
                                       " notitle"));
-    items.push_back(plot_item(f, std::string("using 1:2 with points ") + kRegionStyle[k][1] + " title '" +
-                                     kRegionStyle[k][0] + "'"));
+    items.push_back(plot_item(f, "using 1:2 with points " + style + " title '" + to_string(kRegionStyle[k].region) +
+                                     "'"));
   }
   const char* lstyle[] = {"pt 5 ps 1.5 lc rgb 'red'", "pt 7 ps 1.5 lc rgb 'black'", "pt 13 ps 1.8 lc rgb 'blue'"};
   const char* lname[] = {"phi_J1 (t_jam diverges)", "phi_J2 (eta diverges)", "phi_J3 (Delta L vanishes)"};

@@ -94,6 +94,10 @@ void run_bench(const BenchArgs& a) {
   const auto particles = static_cast<double>(scene.particle_count());
   const double rate = particles * static_cast<double>(a.steps) / seconds;
   const Observables o = e.observables();
+  // Pairs and contacts per grain (at the end of the run).
+  const auto per_grain = [&](std::size_t count) {
+    return static_cast<double>(count) / static_cast<double>(scene.grains.size());
+  };
   remember_rate(rate, a);
   if (a.json) {
     nlohmann::json j{{"particles", scene.particle_count()},
@@ -104,9 +108,9 @@ void run_bench(const BenchArgs& a) {
                      {"skin", a.skin},
                      {"prune_skin", a.prune_skin},
                      {"prunes", t.prunes - before.prunes},
-                     {"listed_pairs_per_grain", static_cast<double>(e.neighbor_pairs()) / static_cast<double>(scene.grains.size())},
-                     {"scanned_pairs_per_grain", static_cast<double>(e.scanned_pairs()) / static_cast<double>(scene.grains.size())},
-                     {"contacts_per_grain", static_cast<double>(o.contacts) / static_cast<double>(scene.grains.size())},
+                     {"listed_pairs_per_grain", per_grain(e.neighbor_pairs())},
+                     {"scanned_pairs_per_grain", per_grain(e.scanned_pairs())},
+                     {"contacts_per_grain", per_grain(o.contacts)},
                      {"rebuilds", t.rebuilds - before.rebuilds},
                      {"neighbor_s", t.neighbor - before.neighbor},
                      {"forces_s", t.forces - before.forces},
@@ -125,10 +129,10 @@ void run_bench(const BenchArgs& a) {
             << "  neighbour " << t.neighbor - before.neighbor << " s (" << t.rebuilds - before.rebuilds
             << " rebuilds), forces " << t.forces - before.forces << " s, integration "
             << t.integrate - before.integrate << " s\n"
-            << "  " << static_cast<double>(e.neighbor_pairs()) / static_cast<double>(scene.grains.size())
-            << " listed pairs, " << static_cast<double>(e.scanned_pairs()) / static_cast<double>(scene.grains.size())
+            << "  " << per_grain(e.neighbor_pairs())
+            << " listed pairs, " << per_grain(e.scanned_pairs())
             << " scanned each step (" << t.prunes - before.prunes << " prunes) and "
-            << static_cast<double>(o.contacts) / static_cast<double>(scene.grains.size())
+            << per_grain(o.contacts)
             << " contacts per grain at the end\n"
             << "  plate velocity " << o.plate_velocity.x() << " D/tau, displacement " << o.plate_displacement.x()
             << " D at t = " << o.time << " tau\n";

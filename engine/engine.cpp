@@ -335,18 +335,18 @@ void Engine::kick_plate(double half) {
 void Engine::step() {
   const double dt = model_.dt, half = 0.5 * dt;
   const bool friction = model_.mu > 0;
-  const bool moving_plate = nt_ > 0 && !top_frozen_;
+  const bool moving_plate = nt_ > 0 && !top_frozen_, prune = pruning();
   double max_disp2 = 0, max_disp2_pruned = 0;  // since the last build, and the last prune
   {
     ScopedTimer timer(timers_.integrate);
     // First half: kick to t + dt/2, drift to t + dt.
     const Vec3* const at_build = built_.grains().data();
-    const Vec3* const at_prune = pruning() ? pruned_at_.grains().data() : at_build;
+    const Vec3* const at_prune = prune ? pruned_at_.grains().data() : nullptr;
     for (std::size_t i = 0; i < n_; ++i) {
       v_[i] += (half * inv_mass_[i]) * f_[i];
       x_[i] += dt * v_[i];
       max_disp2 = std::max(max_disp2, (x_[i] - at_build[i]).squaredNorm());
-      max_disp2_pruned = std::max(max_disp2_pruned, (x_[i] - at_prune[i]).squaredNorm());
+      if (prune) max_disp2_pruned = std::max(max_disp2_pruned, (x_[i] - at_prune[i]).squaredNorm());
     }
     if (friction)
       for (std::size_t i = 0; i < n_; ++i) omega_[i] += (half * inv_inertia_[i]) * torque_[i];
@@ -363,7 +363,7 @@ void Engine::step() {
   if (rebuild_requested_ || built_.exceeded(x_, max_disp2, plate_x_, contact_range_, options_.skin, box_.periodic_z,
                                             options_.shear_aware_rebuild))
     rebuild_neighbors();
-  else if (pruning() && (prune_requested_ || pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_,
+  else if (prune && (prune_requested_ || pruned_at_.exceeded(x_, max_disp2_pruned, plate_x_, contact_range_,
                                                                  options_.prune_skin, box_.periodic_z,
                                                                  options_.shear_aware_rebuild)))
     prune_neighbors();

@@ -103,7 +103,7 @@ class Engine {
   void force_neighbor_rebuild() { rebuild_requested_ = true; }
   std::size_t neighbor_pairs() const { return neighbors_.pairs(); }
   // The pairs each step's pass 1 scans: the pruned list, or the whole list.
-  std::size_t scanned_pairs() const { return pruning() ? pruned_.slot.size() : neighbors_.pairs(); }
+  std::size_t scanned_pairs() const { return pruning() ? pruned_.size() : neighbors_.pairs(); }
 
   // Exact binary checkpoint of everything that determines the future trajectory.
   void save_checkpoint(std::ostream& out) const;

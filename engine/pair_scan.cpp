@@ -57,12 +57,9 @@ std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end,
   return k;
 }
 
-// Room for every pair; the size is set once the kept ones are known.
-void prune_reserve(std::uint32_t end, PrunedPairs& out) {
-  for (auto* v : {&out.owner, &out.partner, &out.slot}) v->resize(end);
-  for (auto* v : {&out.sx, &out.sy, &out.sz, &out.rsum, &out.ri, &out.rj, &out.m_eff}) v->resize(end);
-}
-void prune_resize(std::size_t n, PrunedPairs& out) {
+// Every array of the pruned list to n pairs: room for every listed pair
+// before a prune, the pairs kept after it.
+void resize_pruned(std::size_t n, PrunedPairs& out) {
   for (auto* v : {&out.owner, &out.partner, &out.slot}) v->resize(n);
   for (auto* v : {&out.sx, &out.sy, &out.sz, &out.rsum, &out.ri, &out.rj, &out.m_eff}) v->resize(n);
 }
@@ -140,9 +137,19 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
                                                                        std::uint32_t end, ContactBatch& b) {
   const double* const x = s.x[0].data();
   const double* const sh = s.shift[0].data();
+  // The pruned list's arrays as locals: the compressed stores below may alias
+  // anything, and would otherwise reload each pointer at every eight pairs.
   const PrunedPairs* const p = s.pruned;
   const std::uint32_t* const owner = Pruned ? p->owner.data() : s.owner;
   const std::uint32_t* const partner = Pruned ? p->partner.data() : s.partner;
+  const std::uint32_t* const slot = Pruned ? p->slot.data() : nullptr;
+  const double* const sx = Pruned ? p->sx.data() : nullptr;
+  const double* const sy = Pruned ? p->sy.data() : nullptr;
+  const double* const sz = Pruned ? p->sz.data() : nullptr;
+  const double* const pri = Pruned ? p->ri.data() : nullptr;
+  const double* const prj = Pruned ? p->rj.data() : nullptr;
+  const double* const prsum = Pruned ? p->rsum.data() : nullptr;
+  const double* const pm_eff = Pruned ? p->m_eff.data() : nullptr;
   const __m256i index_mask = _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask));
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   int c = b.size;
@@ -155,11 +162,11 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     // m_eff stored by the prune, else gathered.
     __m512d dx, dy, dz, ri, rj;
     if constexpr (Pruned) {
-      dx = _mm512_add_pd(difference(i3, j3, x), _mm512_loadu_pd(p->sx.data() + k));
-      dy = _mm512_add_pd(difference(i3, j3, x + 1), _mm512_loadu_pd(p->sy.data() + k));
-      dz = _mm512_add_pd(difference(i3, j3, x + 2), _mm512_loadu_pd(p->sz.data() + k));
-      ri = _mm512_loadu_pd(p->ri.data() + k);
-      rj = _mm512_loadu_pd(p->rj.data() + k);
+      dx = _mm512_add_pd(difference(i3, j3, x), _mm512_loadu_pd(sx + k));
+      dy = _mm512_add_pd(difference(i3, j3, x + 1), _mm512_loadu_pd(sy + k));
+      dz = _mm512_add_pd(difference(i3, j3, x + 2), _mm512_loadu_pd(sz + k));
+      ri = _mm512_loadu_pd(pri + k);
+      rj = _mm512_loadu_pd(prj + k);
     } else {
       const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
       dx = _mm512_add_pd(difference(i3, j3, x), gather(s3, sh));
@@ -168,9 +175,9 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
       ri = gather(vi, s.radius);
       rj = gather(vj, s.radius);
     }
-    const __m512d rsum = Pruned ? _mm512_loadu_pd(p->rsum.data() + k) : _mm512_add_pd(ri, rj);
+    const __m512d rsum = Pruned ? _mm512_loadu_pd(prsum + k) : _mm512_add_pd(ri, rj);
     const __mmask8 touch = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
-    const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p->slot.data() + k))
+    const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot + k))
                              : _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane);
     _mm256_mask_compressstoreu_epi32(b.i + c, touch, vi);
     _mm256_mask_compressstoreu_epi32(b.j + c, touch, vj);
@@ -181,12 +188,12 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     _mm512_mask_compressstoreu_pd(b.rsum + c, touch, rsum);
     _mm512_mask_compressstoreu_pd(b.ri + c, touch, ri);
     _mm512_mask_compressstoreu_pd(b.rj + c, touch, rj);
-    if constexpr (Pruned) _mm512_mask_compressstoreu_pd(b.m_eff + c, touch, _mm512_loadu_pd(p->m_eff.data() + k));
+    if constexpr (Pruned) _mm512_mask_compressstoreu_pd(b.m_eff + c, touch, _mm512_loadu_pd(pm_eff + k));
     c += __builtin_popcount(touch);
     // Contacts that opened (had a state, no longer touch): rare, scalar.
     const unsigned apart = static_cast<unsigned>(~touch) & 0xffu;
     if constexpr (Pruned) {
-      for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, p->slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
+      for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
     } else {
       std::uint64_t st;
       __builtin_memcpy(&st, s.state + k, 8);
@@ -316,9 +323,9 @@ std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, 
 
 void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out) {
   std::size_t n = 0;
-  prune_reserve(end, out);
+  resize_pruned(end, out);
   prune_scalar(s, 0, end, cutoff, out, n);
-  prune_resize(n, out);
+  resize_pruned(n, out);
 }
 
 void prune_pairs(const PairScan& s, std::uint32_t end, double cutoff, PrunedPairs& out) {
@@ -326,9 +333,9 @@ void prune_pairs(const PairScan& s, std::uint32_t end, double cutoff, PrunedPair
   static const bool avx512 = cpu_has_avx512();
   if (avx512) {
     std::size_t n = 0;
-    prune_reserve(end, out);
+    resize_pruned(end, out);
     prune_avx512(s, end, cutoff, out, n);
-    return prune_resize(n, out);
+    return resize_pruned(n, out);
   }
 #endif
   prune_pairs_portable(s, end, cutoff, out);
