@@ -73,9 +73,7 @@ json plan_json(const PlanOptions& o) {
          {"axes", {{"phi", spec.phi}, {"sigma", spec.sigma}, {"mu", spec.mu}, {"seeds", spec.seeds}, {"zip", spec.zip}}},
          {"points", spec.points().size()},
          {"packings", p.packings.size()},
-         {"phi_mode", spec.phi_mode == CampaignSpec::PhiMode::calibrate ? "calibrate"
-                      : spec.phi_mode == CampaignSpec::PhiMode::fixed   ? "fixed"
-                                                                         : "nominal"},
+         {"phi_mode", to_string(spec.phi_mode)},
          {"task_identities", spec.phi_mode != CampaignSpec::PhiMode::calibrate || calibration ? "final" : "provisional"}};
   double cost = 0, cost_left = 0;
   std::map<std::string, int> by_protocol, by_status;

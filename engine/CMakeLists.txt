@@ -2,6 +2,7 @@ jamfarm_library(jamfarm_engine
   cell_list.cpp
   list_validity.cpp
   checkpoint.cpp
+  json_reader.cpp
   contact_batch.cpp
   pair_scan.cpp
   engine.cpp
@@ -15,4 +16,4 @@ jamfarm_library(jamfarm_engine
   scene.cpp
   scene_io.cpp
 )
-target_link_libraries(jamfarm_engine PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(jamfarm_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -12,6 +12,16 @@ ModelParams paper_model(double mu) {
   return m;
 }
 
+const char* to_string(ModelParams::TopPlateMass m) {
+  return m == ModelParams::TopPlateMass::plate ? "plate" : "grain";
+}
+
+ModelParams::TopPlateMass top_plate_mass_from_string(const std::string& s) {
+  if (s == "plate") return ModelParams::TopPlateMass::plate;
+  if (s == "grain") return ModelParams::TopPlateMass::grain;
+  throw std::invalid_argument("top_plate_mass: expected \"plate\" or \"grain\", got \"" + s + "\"");
+}
+
 static double damped_frequency(const ModelParams& m, double m_eff) {
   const double w2 = m.kn / m_eff - 0.25 * m.gamma_n * m.gamma_n;
   if (w2 <= 0) throw std::invalid_argument("model: gamma_n overdamps the contact (kn/m_eff <= gamma_n^2/4)");

@@ -11,6 +11,8 @@
 // Every other quantity is in the units these imply (velocity D/tau, force
 // M D/tau^2, energy M D^2/tau^2).
 
+#include <string>
+
 namespace jamfarm {
 
 struct ModelParams {
@@ -25,6 +27,10 @@ struct ModelParams {
   // harness (fix aveforce keeps each plate atom's own mass); only for comparisons.
   enum class TopPlateMass { plate, grain } top_plate_mass = TopPlateMass::plate;
 };
+
+// "plate" or "grain", as spelled in campaign specs and scene files.
+const char* to_string(ModelParams::TopPlateMass m);
+ModelParams::TopPlateMass top_plate_mass_from_string(const std::string& s);  // throws std::invalid_argument
 
 // Silbert et al. (2001), Table I: kn = 2e5, kt = 2/7 kn, gamma_n = 50, gamma_t = 0.
 ModelParams paper_model(double mu);

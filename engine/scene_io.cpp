@@ -1,5 +1,7 @@
 #include "engine/scene_io.hpp"
 
+#include "engine/json_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -24,64 +26,12 @@ json vecs(const std::vector<Vec3>& a) {
   return out;
 }
 
-const char* to_string(ModelParams::TopPlateMass m) {
-  return m == ModelParams::TopPlateMass::plate ? "plate" : "grain";
+// Ranges are checked by validate(), on the whole scene.
+double any_number(const JsonReader& r, const json& obj, const std::string& path, const char* key, double fallback) {
+  return r.number(obj, path, key, fallback, -JsonReader::kAny, JsonReader::kAny);
 }
 
-// Reading with errors that name the file and the JSON path.
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
-    throw std::invalid_argument(file_ + ": " + path + ": " + what);
-  }
-  void only_keys(const json& j, const std::string& path, const std::set<std::string>& allowed) const {
-    if (!j.is_object()) fail(path, "expected an object");
-    for (auto it = j.begin(); it != j.end(); ++it)
-      if (!allowed.count(it.key())) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(path + "." + it.key(), "unknown key (expected one of: " + list + ")");
-      }
-  }
-  const json& at(const json& j, const std::string& path, const char* key) const {
-    if (!j.contains(key)) fail(path, std::string("missing key \"") + key + "\"");
-    return j.at(key);
-  }
-  double number(const json& j, const std::string& path) const {
-    if (!j.is_number()) fail(path, "expected a number");
-    return j.get<double>();
-  }
-  double number(const json& j, const std::string& path, const char* key, double fallback) const {
-    return j.contains(key) ? number(j.at(key), path + "." + key) : fallback;
-  }
-  Vec3 vec3(const json& j, const std::string& path) const {
-    if (!j.is_array() || j.size() != 3) fail(path, "expected [x, y, z]");
-    return {number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
-  }
-  Vec2 vec2(const json& j, const std::string& path) const {
-    if (!j.is_array() || j.size() != 2) fail(path, "expected [x, y]");
-    return {number(j[0], path + "[0]"), number(j[1], path + "[1]")};
-  }
-  std::vector<Vec3> vec3s(const json& j, const std::string& path) const {
-    if (!j.is_array()) fail(path, "expected an array of [x, y, z]");
-    std::vector<Vec3> out;
-    for (std::size_t k = 0; k < j.size(); ++k) out.push_back(vec3(j[k], path + "[" + std::to_string(k) + "]"));
-    return out;
-  }
-  std::vector<double> numbers(const json& j, const std::string& path, std::size_t n) const {
-    if (j.is_number()) return std::vector<double>(n, j.get<double>());  // one value for all
-    if (!j.is_array() || j.size() != n) fail(path, "expected a number or an array of " + std::to_string(n));
-    std::vector<double> out;
-    for (std::size_t k = 0; k < j.size(); ++k) out.push_back(number(j[k], path + "[" + std::to_string(k) + "]"));
-    return out;
-  }
-
- private:
-  std::string file_;
-};
-
-Plate read_plate(const Reader& r, const json& j, const std::string& path, bool moving) {
+Plate read_plate(const JsonReader& r, const json& j, const std::string& path, bool moving) {
   std::set<std::string> keys{"x", "diameter", "mass"};
   if (moving) keys.insert({"displacement", "velocity"});
   r.only_keys(j, path, keys);
@@ -143,7 +93,7 @@ Scene read_scene_json(std::istream& in, const std::string& name) {
   } catch (const json::parse_error& e) {
     throw std::invalid_argument(name + ": not valid JSON (" + e.what() + ")");
   }
-  Reader r(name);
+  const JsonReader r(name);
   r.only_keys(j, "$", {"format", "version", "box", "model", "time", "step", "grains", "bottom_plate", "top_plate",
                        "contacts"});
   if (!j.contains("format") || j["format"] != "jamfarm-scene") r.fail("$.format", "expected \"jamfarm-scene\"");
@@ -154,26 +104,20 @@ Scene read_scene_json(std::istream& in, const std::string& name) {
   s.box.lx = r.number(r.at(b, "$.box", "lx"), "$.box.lx");
   s.box.ly = r.number(r.at(b, "$.box", "ly"), "$.box.ly");
   s.box.lz = r.number(r.at(b, "$.box", "lz"), "$.box.lz");
-  if (b.contains("periodic_z")) {
-    if (!b["periodic_z"].is_boolean()) r.fail("$.box.periodic_z", "expected true or false");
-    s.box.periodic_z = b["periodic_z"].get<bool>();
-  }
+  s.box.periodic_z = r.boolean(b, "$.box", "periodic_z", s.box.periodic_z);
   if (j.contains("model")) {
     const json& m = j["model"];
     r.only_keys(m, "$.model", {"kn", "kt", "gamma_n", "gamma_t", "mu", "dt", "top_plate_mass"});
-    s.model.kn = r.number(m, "$.model", "kn", s.model.kn);
-    s.model.kt = r.number(m, "$.model", "kt", s.model.kt);
-    s.model.gamma_n = r.number(m, "$.model", "gamma_n", s.model.gamma_n);
-    s.model.gamma_t = r.number(m, "$.model", "gamma_t", s.model.gamma_t);
-    s.model.mu = r.number(m, "$.model", "mu", s.model.mu);
-    s.model.dt = r.number(m, "$.model", "dt", s.model.dt);
-    if (m.contains("top_plate_mass")) {
-      if (m["top_plate_mass"] == "plate") s.model.top_plate_mass = ModelParams::TopPlateMass::plate;
-      else if (m["top_plate_mass"] == "grain") s.model.top_plate_mass = ModelParams::TopPlateMass::grain;
-      else r.fail("$.model.top_plate_mass", "expected \"plate\" or \"grain\"");
-    }
+    s.model.kn = any_number(r, m, "$.model", "kn", s.model.kn);
+    s.model.kt = any_number(r, m, "$.model", "kt", s.model.kt);
+    s.model.gamma_n = any_number(r, m, "$.model", "gamma_n", s.model.gamma_n);
+    s.model.gamma_t = any_number(r, m, "$.model", "gamma_t", s.model.gamma_t);
+    s.model.mu = any_number(r, m, "$.model", "mu", s.model.mu);
+    s.model.dt = any_number(r, m, "$.model", "dt", s.model.dt);
+    s.model.top_plate_mass = top_plate_mass_from_string(
+        r.choice(m, "$.model", "top_plate_mass", to_string(s.model.top_plate_mass), {"plate", "grain"}));
   }
-  s.time = r.number(j, "$", "time", 0.0);
+  s.time = any_number(r, j, "$", "time", 0.0);
   if (j.contains("step")) {
     if (!j["step"].is_number_integer()) r.fail("$.step", "expected an integer");
     s.step = j["step"].get<std::int64_t>();

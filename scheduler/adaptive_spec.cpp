@@ -50,7 +50,7 @@ namespace {
 constexpr double kMaxPrecision = 0.05, kMinPrecision = 1e-4;
 
 // "lines": ["J1", ...] and "precision": a number or {"J1": ..., ...}.
-void read_lines(const SpecReader& r, const json& j, const std::string& p, AdaptiveTarget& t) {
+void read_lines(const JsonReader& r, const json& j, const std::string& p, AdaptiveTarget& t) {
   if (const json* l = r.find(j, "lines")) {
     if (!l->is_array() || l->empty()) r.fail(p + ".lines", "expected a non-empty list of lines, e.g. [\"J1\", \"J2\", \"J3\"]");
     t.wanted = {false, false, false};
@@ -83,7 +83,7 @@ void read_lines(const SpecReader& r, const json& j, const std::string& p, Adapti
 
 }  // namespace
 
-AdaptiveSpec read_adaptive(const SpecReader& r, const json& j, const std::vector<double>& sigma,
+AdaptiveSpec read_adaptive(const JsonReader& r, const json& j, const std::vector<double>& sigma,
                            const std::vector<double>& mu, double creep_t_max) {
   const std::string p = "$.adaptive";
   if (!j.is_object()) r.fail(p, "expected an object (lines, precision, phi, seeds, budget, ...)");

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "scheduler/spec_reader.hpp"
+#include "engine/json_reader.hpp"
 
 namespace jamfarm {
 
@@ -49,8 +49,8 @@ struct AdaptiveSpec {
 };
 
 // Reads the section (j at path "$.adaptive") for the (sigma, mu) points of
-// the axes; `creep_t_max` fills the default t_max_limit. Throws SpecError.
-AdaptiveSpec read_adaptive(const SpecReader& r, const nlohmann::json& j, const std::vector<double>& sigma,
+// the axes; `creep_t_max` fills the default t_max_limit. Throws InputError.
+AdaptiveSpec read_adaptive(const JsonReader& r, const nlohmann::json& j, const std::vector<double>& sigma,
                            const std::vector<double>& mu, double creep_t_max);
 nlohmann::json adaptive_json(const AdaptiveSpec& a);
 

@@ -9,7 +9,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "scheduler/spec_reader.hpp"
+#include "engine/json_reader.hpp"
+#include "scheduler/spec_fields.hpp"
 
 namespace jamfarm {
 
@@ -21,7 +22,7 @@ constexpr double kLongestRun = 1e7;  // tau: 1e11 steps, years of a core
 constexpr double kMostTasks = 1e6;   // a campaign larger than this is refused before anything is enumerated
 
 // An axis: a number, a list, or {"from", "to", "step"} / {"from", "to", "count"}.
-std::vector<double> read_axis(const SpecReader& r, const json& j, const std::string& path, double lo, double hi,
+std::vector<double> read_axis(const JsonReader& r, const json& j, const std::string& path, double lo, double hi,
                               bool lo_open, bool zip) {
   std::vector<double> v;
   if (j.is_number()) {
@@ -58,25 +59,107 @@ std::vector<double> read_axis(const SpecReader& r, const json& j, const std::str
   return v;
 }
 
-void read_stop(const SpecReader& r, const json& j, const std::string& p, StopRules& s) {
-  s.t_max = r.number(j, p, "T_max", s.t_max, 0, kLongestRun, true);
-  s.jam_velocity = r.number(j, p, "jam_velocity", s.jam_velocity, 0, kBig, true);
-  s.jam_kinetic = r.number(j, p, "jam_kinetic", s.jam_kinetic, 0, kBig, true);
-  s.jam_dwell = r.number(j, p, "jam_dwell", s.jam_dwell, 0, kBig, true);
-  s.v_rel_error = r.number(j, p, "v_rel_error", s.v_rel_error, 0, 1, true);
-  s.min_flow_time = r.number(j, p, "min_flow_time", s.min_flow_time, 0, kBig);
-  s.watch_for_jam = r.boolean(j, p, "watch_for_jam", s.watch_for_jam);
+// The fields of each section (docs/campaign-spec.md): key, member, range.
+const SpecFields<StopRules> kStopFields{
+    {"T_max", &StopRules::t_max, 0, kLongestRun, true},
+    {"jam_velocity", &StopRules::jam_velocity, 0, kBig, true},
+    {"jam_kinetic", &StopRules::jam_kinetic, 0, kBig, true},
+    {"jam_dwell", &StopRules::jam_dwell, 0, kBig, true},
+    {"v_rel_error", &StopRules::v_rel_error, 0, 1, true},
+    {"min_flow_time", &StopRules::min_flow_time, 0, kBig},
+    {"watch_for_jam", &StopRules::watch_for_jam},
+};
+const SpecFields<CreepSpec> kCreepFields{
+    {"ramp_time", &CreepSpec::ramp_time, 0, kBig},
+    {"sample_interval", &CreepSpec::sample_interval, 0, kBig, true},
+    {"transient_fraction", &CreepSpec::transient_fraction, 0, 0.9},
+    {"flow_min_strain", &CreepSpec::flow_min_strain, 0, kBig},
+    {"unload_test", &CreepSpec::unload_test},
+    {"slip_tolerance", &CreepSpec::slip_tolerance, 0, kBig},
+    {"unload_time", &CreepSpec::unload_time, 0, kBig, true},
+    {"order_threshold", &CreepSpec::order_threshold, 0, 1},
+    {"order_check_interval", &CreepSpec::order_check_interval, 0, kBig, true},
+    {"series_points", &CreepSpec::series_points, 16, 1000000},
+    {"profile_slabs", &CreepSpec::profile_slabs, 1, 10000},
+};
+const SpecFields<CycleSpec> kCycleFields{
+    {"rate", &CycleSpec::rate, 0, kBig, true},
+    {"sample_interval", &CycleSpec::sample_interval, 0, kBig, true},
+    {"relax_max", &CycleSpec::relax_max, 0, kBig, true},
+    {"curve_points", &CycleSpec::curve_points, 16, 1000000},
+};
+const SpecFields<ModulusSpec> kModulusFields{
+    {"d_sigma_fraction", &ModulusSpec::d_sigma_fraction, 0, 1e-3, true},
+    {"n_theta", &ModulusSpec::n_theta, 3, 3600},
+    {"settle_time", &ModulusSpec::settle_time, 0, kBig, true},
+    {"average_time", &ModulusSpec::average_time, 0, kBig, true},
+};
+const SpecFields<Box> kGeometryFields{
+    {"lx", &Box::lx, 3.0, 1e4},
+    {"ly", &Box::ly, 3.0, 1e4},
+    {"lz", &Box::lz, 1.0, 1e4},
+};
+const SpecFields<ModelParams> kModelFields{
+    {"kn", &ModelParams::kn, 0, kBig, true},
+    {"kt", &ModelParams::kt, 0, kBig, true, [](const ModelParams& m) { return 2.0 / 7.0 * m.kn; }},
+    {"gamma_n", &ModelParams::gamma_n, 0, kBig},
+    {"gamma_t", &ModelParams::gamma_t, 0, kBig},
+    {"dt", &ModelParams::dt, 0, 1e-2, true},
+};
+const SpecFields<PreparationSpec> kPreparationFields{
+    {"initial_diameter", &PreparationSpec::initial_diameter, 0, 1, true},
+    {"inflation_time", &PreparationSpec::inflation_time, 0, kBig, true},
+    {"damping", &PreparationSpec::damping, 0, kBig},
+    {"kinetic_threshold", &PreparationSpec::kinetic_threshold, 0, kBig, true},
+    {"max_relax_time", &PreparationSpec::max_relax_time, 0, kBig, true},
+    {"max_final_overlap", &PreparationSpec::max_final_overlap, 0, 0.5, true},
+};
+const SpecFields<PlateSpec> kRandomPlateFields{
+    {"thickness", &PlateSpec::thickness, 0.25, 3.0},
+    {"source_phi", &PlateSpec::source_phi, 0.5, 0.66},
+};
+const SpecFields<PlateSpec> kLatticePlateFields{
+    {"spacing", &PlateSpec::spacing, 0.5, 1.414},
+    {"jitter_xy", &PlateSpec::jitter_xy, 0, 0.5},
+    {"jitter_z", &PlateSpec::jitter_z, 0, 0.5},
+};
+// The lattice's older spelling, flat in $.preparation (and its canonical one).
+SpecFields<PlateSpec> flat_lattice_fields() {
+  SpecFields<PlateSpec> t = kLatticePlateFields;
+  for (auto& f : t) f.key = "plate_" + f.key;
+  return t;
 }
-json stop_json(const StopRules& s) {
-  return {{"T_max", s.t_max}, {"jam_velocity", s.jam_velocity}, {"jam_kinetic", s.jam_kinetic},
-          {"jam_dwell", s.jam_dwell}, {"v_rel_error", s.v_rel_error}, {"min_flow_time", s.min_flow_time},
-          {"watch_for_jam", s.watch_for_jam}};
+const SpecFields<PlateSpec> kFlatLatticePlateFields = flat_lattice_fields();
+const SpecFields<GrainSizes> kUniformSizeFields{{"width", &GrainSizes::width, 0, 0.5, true}};
+const SpecFields<GrainSizes> kBidisperseSizeFields{
+    {"ratio", &GrainSizes::ratio, 1.0, 3.0},
+    {"fraction", &GrainSizes::fraction, 0, 1},
+};
+const SpecFields<CalibrationSpec> kCalibrationFields{
+    {"phi_rcp", &CalibrationSpec::phi_rcp, 0.5, 0.74},
+    {"pressure_threshold", &CalibrationSpec::pressure_threshold, 0, 1, true},
+};
+const SpecFields<EngineOptions> kEngineFields{
+    {"skin", &EngineOptions::skin, 0, 2.0, true},
+    {"max_overlap", &EngineOptions::max_overlap, 0, 1.0, true},
+    {"max_step_displacement", &EngineOptions::max_step_displacement, 0, 1.0, true},
+    {"sort_every", &EngineOptions::sort_every, 0, 1000000},
+};
+
+// A section of fields plus the stop rules (creep, cycle): one object in the spec.
+template <class S>
+void read_with_stop(const JsonReader& r, const json& j, const std::string& p, const SpecFields<S>& table,
+                    std::set<std::string> extra, S& s) {
+  r.only_keys(j, p, spec_keys(kStopFields, spec_keys(table, std::move(extra))));
+  read_spec_fields(r, j, p, table, s);
+  read_spec_fields(r, j, p, kStopFields, s.stop);
 }
-const std::set<std::string> kStopKeys{"T_max", "jam_velocity", "jam_kinetic", "jam_dwell", "v_rel_error",
-                                      "min_flow_time", "watch_for_jam"};
-std::set<std::string> with_stop(std::set<std::string> k) {
-  k.insert(kStopKeys.begin(), kStopKeys.end());
-  return k;
+template <class S>
+json with_stop_json(const SpecFields<S>& table, const S& s) {
+  json j = json::object();
+  write_spec_fields(kStopFields, s.stop, j);
+  write_spec_fields(table, s, j);
+  return j;
 }
 
 // Fields added after catalogs existed: a stored spec (a catalog's, a task's)
@@ -84,32 +167,13 @@ std::set<std::string> with_stop(std::set<std::string> k) {
 // canonical JSON leaves out, so old identities stay the same.
 constexpr double kSolidThresholdOff = 2.0;  // no layer's solid fraction exceeds it
 
-void read_creep(const SpecReader& r, const json& j, const std::string& p, CreepSpec& c, SpecOrigin origin) {
-  r.only_keys(j, p, with_stop({"ramp_time", "sample_interval", "transient_fraction", "flow_min_strain", "unload_test",
-                               "slip_tolerance", "unload_time", "order_threshold", "solid_threshold",
-                               "order_check_interval", "series_points", "profile_slabs"}));
-  c.ramp_time = r.number(j, p, "ramp_time", c.ramp_time, 0, kBig);
-  c.sample_interval = r.number(j, p, "sample_interval", c.sample_interval, 0, kBig, true);
-  c.transient_fraction = r.number(j, p, "transient_fraction", c.transient_fraction, 0, 0.9);
-  c.flow_min_strain = r.number(j, p, "flow_min_strain", c.flow_min_strain, 0, kBig);
-  c.unload_test = r.boolean(j, p, "unload_test", c.unload_test);
-  c.slip_tolerance = r.number(j, p, "slip_tolerance", c.slip_tolerance, 0, kBig);
-  c.unload_time = r.number(j, p, "unload_time", c.unload_time, 0, kBig, true);
-  c.order_threshold = r.number(j, p, "order_threshold", c.order_threshold, 0, 1);
+void read_creep(const JsonReader& r, const json& j, const std::string& p, CreepSpec& c, SpecOrigin origin) {
+  read_with_stop(r, j, p, kCreepFields, {"solid_threshold"}, c);
   c.solid_threshold = r.number(j, p, "solid_threshold", origin == SpecOrigin::stored ? kSolidThresholdOff : c.solid_threshold,
                                0, kSolidThresholdOff);
-  c.order_check_interval = r.number(j, p, "order_check_interval", c.order_check_interval, 0, kBig, true);
-  c.series_points = static_cast<int>(r.integer(j, p, "series_points", c.series_points, 16, 1000000));
-  c.profile_slabs = static_cast<int>(r.integer(j, p, "profile_slabs", c.profile_slabs, 1, 10000));
-  read_stop(r, j, p, c.stop);
 }
 json creep_json(const CreepSpec& c) {
-  json j = stop_json(c.stop);
-  j.update({{"ramp_time", c.ramp_time}, {"sample_interval", c.sample_interval},
-            {"transient_fraction", c.transient_fraction}, {"flow_min_strain", c.flow_min_strain},
-            {"unload_test", c.unload_test}, {"slip_tolerance", c.slip_tolerance}, {"unload_time", c.unload_time},
-            {"order_threshold", c.order_threshold}, {"order_check_interval", c.order_check_interval},
-            {"series_points", c.series_points}, {"profile_slabs", c.profile_slabs}});
+  json j = with_stop_json(kCreepFields, c);
   if (c.solid_threshold != kSolidThresholdOff) j["solid_threshold"] = c.solid_threshold;
   return j;
 }
@@ -118,16 +182,14 @@ json creep_json(const CreepSpec& c) {
 // "spacing", "jitter_xy", "jitter_z"}; the flat plate_* keys of the first
 // catalogs are the lattice's older spelling (and its canonical one, so that
 // lattice specs keep their identities). No plates given: random.
-void read_plates(const SpecReader& r, const json& prep, const std::string& pp, PlateSpec& s) {
+void read_plates(const JsonReader& r, const json& prep, const std::string& pp, PlateSpec& s) {
   const bool flat = prep.contains("plate_spacing") || prep.contains("plate_jitter_xy") || prep.contains("plate_jitter_z");
   const json* pl = r.find(prep, "plates");
   if (flat && pl)
     r.fail(pp + ".plates", "give the plates either here or as the older plate_spacing / plate_jitter_* keys, not both");
   if (flat) {
     s.kind = PlateSpec::Kind::lattice;
-    s.spacing = r.number(prep, pp, "plate_spacing", s.spacing, 0.5, 1.414, false);
-    s.jitter_xy = r.number(prep, pp, "plate_jitter_xy", s.jitter_xy, 0, 0.5);
-    s.jitter_z = r.number(prep, pp, "plate_jitter_z", s.jitter_z, 0, 0.5);
+    read_spec_fields(r, prep, pp, kFlatLatticePlateFields, s);
     return;
   }
   s.kind = PlateSpec::Kind::random;
@@ -135,16 +197,9 @@ void read_plates(const SpecReader& r, const json& prep, const std::string& pp, P
   const std::string p = pp + ".plates";
   if (!pl->is_object()) r.fail(p, "expected an object such as {\"kind\": \"random\"}");
   s.kind = plate_kind_from_string(r.choice(*pl, p, "kind", "random", {"random", "lattice"}));
-  if (s.kind == PlateSpec::Kind::random) {
-    r.only_keys(*pl, p, {"kind", "thickness", "source_phi"});
-    s.thickness = r.number(*pl, p, "thickness", s.thickness, 0.25, 3.0);
-    s.source_phi = r.number(*pl, p, "source_phi", s.source_phi, 0.5, 0.66);
-  } else {
-    r.only_keys(*pl, p, {"kind", "spacing", "jitter_xy", "jitter_z"});
-    s.spacing = r.number(*pl, p, "spacing", s.spacing, 0.5, 1.414, false);
-    s.jitter_xy = r.number(*pl, p, "jitter_xy", s.jitter_xy, 0, 0.5);
-    s.jitter_z = r.number(*pl, p, "jitter_z", s.jitter_z, 0, 0.5);
-  }
+  const auto& table = s.kind == PlateSpec::Kind::random ? kRandomPlateFields : kLatticePlateFields;
+  r.only_keys(*pl, p, spec_keys(table, {"kind"}));
+  read_spec_fields(r, *pl, p, table, s);
   try {
     if (s.kind == PlateSpec::Kind::lattice && s.spacing + 2 * s.jitter_xy >= std::sqrt(2.0) * s.diameter)
       throw std::invalid_argument("spacing + 2 jitter_xy must be below sqrt(2) D, or grains fall through");
@@ -154,15 +209,16 @@ void read_plates(const SpecReader& r, const json& prep, const std::string& pp, P
 }
 void plates_json(const PlateSpec& s, json& prep) {
   if (s.kind == PlateSpec::Kind::lattice) {
-    prep.update({{"plate_spacing", s.spacing}, {"plate_jitter_xy", s.jitter_xy}, {"plate_jitter_z", s.jitter_z}});
+    write_spec_fields(kFlatLatticePlateFields, s, prep);
   } else {
-    prep["plates"] = {{"kind", "random"}, {"thickness", s.thickness}, {"source_phi", s.source_phi}};
+    prep["plates"] = {{"kind", "random"}};
+    write_spec_fields(kRandomPlateFields, s, prep["plates"]);
   }
 }
 
 // Sizes: {"kind": "mono"} (the default, left out of the canonical JSON),
 // {"kind": "uniform", "width"} or {"kind": "bidisperse", "ratio", "fraction"}.
-void read_sizes(const SpecReader& r, const json& prep, const std::string& pp, GrainSizes& g) {
+void read_sizes(const JsonReader& r, const json& prep, const std::string& pp, GrainSizes& g) {
   const json* sz = r.find(prep, "sizes");
   if (!sz) return;
   const std::string p = pp + ".sizes";
@@ -171,19 +227,19 @@ void read_sizes(const SpecReader& r, const json& prep, const std::string& pp, Gr
   if (g.kind == GrainSizes::Kind::mono) {
     r.only_keys(*sz, p, {"kind"});
   } else if (g.kind == GrainSizes::Kind::uniform) {
-    r.only_keys(*sz, p, {"kind", "width"});
+    r.only_keys(*sz, p, spec_keys(kUniformSizeFields, {"kind"}));
     if (!sz->contains("width")) r.fail(p, "kind \"uniform\" needs \"width\" (diameters in [1 - width, 1 + width] D)");
-    g.width = r.number(*sz, p, "width", g.width, 0, 0.5, true);
+    read_spec_fields(r, *sz, p, kUniformSizeFields, g);
     if (g.width >= 0.5) r.fail(p + ".width", "must be below 0.5");
   } else {
-    r.only_keys(*sz, p, {"kind", "ratio", "fraction"});
-    g.ratio = r.number(*sz, p, "ratio", g.ratio, 1.0, 3.0);
-    g.fraction = r.number(*sz, p, "fraction", g.fraction, 0, 1);
+    r.only_keys(*sz, p, spec_keys(kBidisperseSizeFields, {"kind"}));
+    read_spec_fields(r, *sz, p, kBidisperseSizeFields, g);
   }
 }
 json sizes_json(const GrainSizes& g) {
-  if (g.kind == GrainSizes::Kind::uniform) return {{"kind", "uniform"}, {"width", g.width}};
-  return {{"kind", "bidisperse"}, {"ratio", g.ratio}, {"fraction", g.fraction}};
+  json j{{"kind", to_string(g.kind)}};
+  write_spec_fields(g.kind == GrainSizes::Kind::uniform ? kUniformSizeFields : kBidisperseSizeFields, g, j);
+  return j;
 }
 
 }  // namespace
@@ -200,14 +256,24 @@ std::vector<CampaignSpec::Point> CampaignSpec::points() const {
   return out;
 }
 
+const char* to_string(CampaignSpec::PhiMode m) {
+  return m == CampaignSpec::PhiMode::calibrate ? "calibrate" : m == CampaignSpec::PhiMode::fixed ? "fixed" : "nominal";
+}
+
+CampaignSpec::PhiMode phi_mode_from_string(const std::string& s) {
+  for (auto m : {CampaignSpec::PhiMode::calibrate, CampaignSpec::PhiMode::fixed, CampaignSpec::PhiMode::nominal})
+    if (s == to_string(m)) return m;
+  throw std::invalid_argument("phi_calibration.mode: expected calibrate, fixed or nominal, got \"" + s + "\"");
+}
+
 const char* to_string(CalibrationSpec::Criterion c) {
   return c == CalibrationSpec::Criterion::median ? "median" : "all_seeds";
 }
 
 CampaignSpec read_campaign(const std::string& path) {
-  if (std::filesystem::is_directory(path)) throw SpecError(path + ": is a directory, not a campaign spec (a JSON file)");
+  if (std::filesystem::is_directory(path)) throw InputError(path + ": is a directory, not a campaign spec (a JSON file)");
   std::ifstream in(path);
-  if (!in) throw SpecError(path + ": cannot open the campaign spec");
+  if (!in) throw InputError(path + ": cannot open the campaign spec");
   // A key given twice in one object is an error (JSON keeps one silently).
   std::vector<std::set<std::string>> keys;
   std::string duplicate;
@@ -223,55 +289,41 @@ CampaignSpec read_campaign(const std::string& path) {
   try {
     j = json::parse(in, check);
   } catch (const json::exception& e) {  // syntax, and numbers out of range (1e400)
-    throw SpecError(path + ": not valid JSON: " + e.what());
+    throw InputError(path + ": not valid JSON: " + e.what());
   }
-  if (!duplicate.empty()) throw SpecError(path + ": the key \"" + duplicate + "\" appears twice in one object");
+  if (!duplicate.empty()) throw InputError(path + ": the key \"" + duplicate + "\" appears twice in one object");
   return parse_campaign(j, path);
 }
 
 namespace {
 
 // $.geometry: the box.
-void read_geometry(const SpecReader& r, const json& j, CampaignSpec& c) {
+void read_geometry(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* g = r.find(j, "geometry")) {
-    r.only_keys(*g, "$.geometry", {"lx", "ly", "lz"});
-    c.geometry.lx = r.number(*g, "$.geometry", "lx", c.geometry.lx, 3.0, 1e4);
-    c.geometry.ly = r.number(*g, "$.geometry", "ly", c.geometry.ly, 3.0, 1e4);
-    c.geometry.lz = r.number(*g, "$.geometry", "lz", c.geometry.lz, 1.0, 1e4);
+    r.only_keys(*g, "$.geometry", spec_keys(kGeometryFields));
+    read_spec_fields(r, *g, "$.geometry", kGeometryFields, c.geometry);
   }
 }
 
 // $.model: the contact law and the timestep.
-void read_model(const SpecReader& r, const json& j, CampaignSpec& c) {
+void read_model(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* m = r.find(j, "model")) {
-    r.only_keys(*m, "$.model", {"kn", "kt", "gamma_n", "gamma_t", "dt", "top_plate_mass"});
-    c.model.kn = r.number(*m, "$.model", "kn", c.model.kn, 0, kBig, true);
-    c.model.kt = r.number(*m, "$.model", "kt", 2.0 / 7.0 * c.model.kn, 0, kBig, true);
-    c.model.gamma_n = r.number(*m, "$.model", "gamma_n", c.model.gamma_n, 0, kBig);
-    c.model.gamma_t = r.number(*m, "$.model", "gamma_t", c.model.gamma_t, 0, kBig);
-    c.model.dt = r.number(*m, "$.model", "dt", c.model.dt, 0, 1e-2, true);
-    c.model.top_plate_mass = r.choice(*m, "$.model", "top_plate_mass", "plate", {"plate", "grain"}) == "plate"
-                                 ? ModelParams::TopPlateMass::plate
-                                 : ModelParams::TopPlateMass::grain;
+    r.only_keys(*m, "$.model", spec_keys(kModelFields, {"top_plate_mass"}));
+    read_spec_fields(r, *m, "$.model", kModelFields, c.model);
+    c.model.top_plate_mass =
+        top_plate_mass_from_string(r.choice(*m, "$.model", "top_plate_mass", "plate", {"plate", "grain"}));
   }
 }
 
 // $.preparation: how packings are made; random plates by default.
-void read_preparation(const SpecReader& r, const json& j, CampaignSpec& c) {
+void read_preparation(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* p = r.find(j, "preparation")) {
     const std::string pp = "$.preparation";
-    r.only_keys(*p, pp, {"variant", "initial_diameter", "inflation_time", "damping", "kinetic_threshold",
-                         "max_relax_time", "max_final_overlap", "plates", "sizes", "plate_spacing", "plate_jitter_xy",
-                         "plate_jitter_z"});
+    r.only_keys(*p, pp, spec_keys(kPreparationFields, spec_keys(kFlatLatticePlateFields, {"variant", "plates", "sizes"})));
     auto& s = c.preparation;
     s.variant = preparation_variant_from_string(r.choice(*p, pp, "variant", "no-friction", {"no-friction", "friction"}));
-    s.initial_diameter = r.number(*p, pp, "initial_diameter", s.initial_diameter, 0, 1, true);
+    read_spec_fields(r, *p, pp, kPreparationFields, s);
     if (s.initial_diameter >= 1) r.fail(pp + ".initial_diameter", "must be below 1 (a fraction of the final diameter)");
-    s.inflation_time = r.number(*p, pp, "inflation_time", s.inflation_time, 0, kBig, true);
-    s.damping = r.number(*p, pp, "damping", s.damping, 0, kBig);
-    s.kinetic_threshold = r.number(*p, pp, "kinetic_threshold", s.kinetic_threshold, 0, kBig, true);
-    s.max_relax_time = r.number(*p, pp, "max_relax_time", s.max_relax_time, 0, kBig, true);
-    s.max_final_overlap = r.number(*p, pp, "max_final_overlap", s.max_final_overlap, 0, 0.5, true);
     read_plates(r, *p, pp, s.plates);
     read_sizes(r, *p, pp, s.sizes);
   } else {
@@ -280,14 +332,11 @@ void read_preparation(const SpecReader& r, const json& j, CampaignSpec& c) {
 }
 
 // $.phi_calibration: calibrated, fixed or nominal phi.
-void read_phi_calibration(const SpecReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
+void read_phi_calibration(const JsonReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
   if (const json* p = r.find(j, "phi_calibration")) {
     const std::string pp = "$.phi_calibration";
-    r.only_keys(*p, pp, {"mode", "dV", "seeds", "phi_rcp", "pressure_threshold", "criterion"});
-    const std::string mode = r.choice(*p, pp, "mode", "calibrate", {"calibrate", "fixed", "nominal"});
-    c.phi_mode = mode == "calibrate" ? CampaignSpec::PhiMode::calibrate
-                 : mode == "fixed"   ? CampaignSpec::PhiMode::fixed
-                                     : CampaignSpec::PhiMode::nominal;
+    r.only_keys(*p, pp, spec_keys(kCalibrationFields, {"mode", "dV", "seeds", "criterion"}));
+    c.phi_mode = phi_mode_from_string(r.choice(*p, pp, "mode", "calibrate", {"calibrate", "fixed", "nominal"}));
     if (c.phi_mode == CampaignSpec::PhiMode::fixed) {
       if (!p->contains("dV")) r.fail(pp, "mode \"fixed\" needs \"dV\" (D^3)");
       c.dV = r.number((*p)["dV"], pp + ".dV", -c.geometry.volume(), c.geometry.volume());
@@ -300,8 +349,7 @@ void read_phi_calibration(const SpecReader& r, const json& j, CampaignSpec& c, S
       for (std::size_t k = 0; k < s->size(); ++k)
         c.calibration.seeds.push_back(static_cast<std::uint64_t>(r.integer((*s)[k], pp + ".seeds[" + std::to_string(k) + "]", 0, 1L << 40)));
     }
-    c.calibration.phi_rcp = r.number(*p, pp, "phi_rcp", c.calibration.phi_rcp, 0.5, 0.74);
-    c.calibration.pressure_threshold = r.number(*p, pp, "pressure_threshold", c.calibration.pressure_threshold, 0, 1, true);
+    read_spec_fields(r, *p, pp, kCalibrationFields, c.calibration);
     // A stored spec without it predates the choice: every seed had to be unjammed.
     const std::string fallback = origin == SpecOrigin::stored ? "all_seeds" : "median";
     c.calibration.criterion = r.choice(*p, pp, "criterion", fallback, {"median", "all_seeds"}) == "median"
@@ -314,7 +362,7 @@ void read_phi_calibration(const SpecReader& r, const json& j, CampaignSpec& c, S
 }
 
 // $.protocols: creep, cycle, modulus.
-void read_protocols(const SpecReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
+void read_protocols(const JsonReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
   if (!j.contains("protocols")) r.fail("$", "missing key \"protocols\" (one or more of creep, cycle, modulus)");
   {
     const json& p = j["protocols"];
@@ -326,24 +374,14 @@ void read_protocols(const SpecReader& r, const json& j, CampaignSpec& c, SpecOri
     }
     if (const json* cy = r.find(p, "cycle")) {
       c.cycle = true;
-      const std::string pp = "$.protocols.cycle";
-      r.only_keys(*cy, pp, with_stop({"rate", "sample_interval", "relax_max", "curve_points"}));
-      auto& s = c.cycle_spec;
-      s.rate = r.number(*cy, pp, "rate", s.rate, 0, kBig, true);
-      s.sample_interval = r.number(*cy, pp, "sample_interval", s.sample_interval, 0, kBig, true);
-      s.relax_max = r.number(*cy, pp, "relax_max", s.relax_max, 0, kBig, true);
-      s.curve_points = static_cast<int>(r.integer(*cy, pp, "curve_points", s.curve_points, 16, 1000000));
-      read_stop(r, *cy, pp, s.stop);
+      read_with_stop(r, *cy, "$.protocols.cycle", kCycleFields, {}, c.cycle_spec);
     }
     if (const json* mo = r.find(p, "modulus")) {
       c.modulus = true;
       const std::string pp = "$.protocols.modulus";
-      r.only_keys(*mo, pp, {"d_sigma_fraction", "n_theta", "settle_time", "average_time", "creep"});
+      r.only_keys(*mo, pp, spec_keys(kModulusFields, {"creep"}));
       auto& s = c.modulus_spec;
-      s.d_sigma_fraction = r.number(*mo, pp, "d_sigma_fraction", s.d_sigma_fraction, 0, 1e-3, true);
-      s.n_theta = static_cast<int>(r.integer(*mo, pp, "n_theta", s.n_theta, 3, 3600));
-      s.settle_time = r.number(*mo, pp, "settle_time", s.settle_time, 0, kBig, true);
-      s.average_time = r.number(*mo, pp, "average_time", s.average_time, 0, kBig, true);
+      read_spec_fields(r, *mo, pp, kModulusFields, s);
       s.creep = c.creep_spec;
       if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep, origin);
     }
@@ -351,7 +389,7 @@ void read_protocols(const SpecReader& r, const json& j, CampaignSpec& c, SpecOri
 }
 
 // $.axes and $.combine: the grid, checked for duplicates and for its size.
-void read_axes(const SpecReader& r, const json& j, CampaignSpec& c, const json* adaptive) {
+void read_axes(const JsonReader& r, const json& j, CampaignSpec& c, const json* adaptive) {
   if (!j.contains("axes")) r.fail("$", "missing key \"axes\" (phi, sigma, mu, seeds)");
   {
     const json& a = j["axes"];
@@ -413,7 +451,7 @@ void read_axes(const SpecReader& r, const json& j, CampaignSpec& c, const json* 
 }
 
 // $.adaptive: the lines to locate, and the first round's phi and seeds.
-void read_adaptive_section(const SpecReader& r, const json& adaptive, CampaignSpec& c) {
+void read_adaptive_section(const JsonReader& r, const json& adaptive, CampaignSpec& c) {
   {
     c.adaptive = read_adaptive(r, adaptive, c.sigma, c.mu, c.creep_spec.stop.t_max);
     bool j1 = false, j2 = false, j3 = false;
@@ -440,62 +478,45 @@ void read_adaptive_section(const SpecReader& r, const json& adaptive, CampaignSp
 }
 
 // $.engine: the engine's options.
-void read_engine(const SpecReader& r, const json& j, CampaignSpec& c) {
+void read_engine(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* e = r.find(j, "engine")) {
-    r.only_keys(*e, "$.engine", {"skin", "max_overlap", "max_step_displacement", "sort_every"});
-    c.engine.skin = r.number(*e, "$.engine", "skin", c.engine.skin, 0, 2.0, true);
-    c.engine.max_overlap = r.number(*e, "$.engine", "max_overlap", c.engine.max_overlap, 0, 1.0, true);
-    c.engine.max_step_displacement =
-        r.number(*e, "$.engine", "max_step_displacement", c.engine.max_step_displacement, 0, 1.0, true);
-    c.engine.sort_every = static_cast<int>(r.integer(*e, "$.engine", "sort_every", c.engine.sort_every, 0, 1000000));
+    r.only_keys(*e, "$.engine", spec_keys(kEngineFields));
+    read_spec_fields(r, *e, "$.engine", kEngineFields, c.engine);
   }
 }
 
 // Every field with its value or default: the spec as stored, and its identity.
 json canonical_json(const CampaignSpec& c) {
-  // The canonical spec: every field with its value or default.
-  const auto& m = c.model;
-  const auto& p = c.preparation;
   json canon;
   canon["name"] = c.name;
-  canon["geometry"] = {{"lx", c.geometry.lx}, {"ly", c.geometry.ly}, {"lz", c.geometry.lz}};
-  canon["model"] = {{"kn", m.kn}, {"kt", m.kt}, {"gamma_n", m.gamma_n}, {"gamma_t", m.gamma_t}, {"dt", m.dt},
-                    {"top_plate_mass", m.top_plate_mass == ModelParams::TopPlateMass::plate ? "plate" : "grain"}};
-  canon["preparation"] = {{"variant", to_string(p.variant)}, {"initial_diameter", p.initial_diameter},
-                          {"inflation_time", p.inflation_time}, {"damping", p.damping},
-                          {"kinetic_threshold", p.kinetic_threshold}, {"max_relax_time", p.max_relax_time},
-                          {"max_final_overlap", p.max_final_overlap}};
-  plates_json(p.plates, canon["preparation"]);
-  if (!p.sizes.monodisperse()) canon["preparation"]["sizes"] = sizes_json(p.sizes);
-  json calib{{"mode", c.phi_mode == CampaignSpec::PhiMode::calibrate ? "calibrate"
-                      : c.phi_mode == CampaignSpec::PhiMode::fixed   ? "fixed"
-                                                                      : "nominal"}};
+  write_spec_fields(kGeometryFields, c.geometry, canon["geometry"]);
+  write_spec_fields(kModelFields, c.model, canon["model"]);
+  canon["model"]["top_plate_mass"] = to_string(c.model.top_plate_mass);
+  json& prep = canon["preparation"];
+  prep["variant"] = to_string(c.preparation.variant);
+  write_spec_fields(kPreparationFields, c.preparation, prep);
+  plates_json(c.preparation.plates, prep);
+  if (!c.preparation.sizes.monodisperse()) prep["sizes"] = sizes_json(c.preparation.sizes);
+  json calib{{"mode", to_string(c.phi_mode)}};
   if (c.phi_mode == CampaignSpec::PhiMode::fixed) calib["dV"] = c.dV;
   if (c.phi_mode == CampaignSpec::PhiMode::calibrate) {
     calib["seeds"] = c.calibration.seeds;
-    calib["phi_rcp"] = c.calibration.phi_rcp;
-    calib["pressure_threshold"] = c.calibration.pressure_threshold;
+    write_spec_fields(kCalibrationFields, c.calibration, calib);
     if (c.calibration.criterion != CalibrationSpec::Criterion::all_seeds)
       calib["criterion"] = to_string(c.calibration.criterion);
   }
   canon["phi_calibration"] = calib;
   json protocols = json::object();
   if (c.creep) protocols["creep"] = creep_json(c.creep_spec);
-  if (c.cycle) {
-    json cy = stop_json(c.cycle_spec.stop);
-    cy.update({{"rate", c.cycle_spec.rate}, {"sample_interval", c.cycle_spec.sample_interval},
-               {"relax_max", c.cycle_spec.relax_max}, {"curve_points", c.cycle_spec.curve_points}});
-    protocols["cycle"] = cy;
+  if (c.cycle) protocols["cycle"] = with_stop_json(kCycleFields, c.cycle_spec);
+  if (c.modulus) {
+    write_spec_fields(kModulusFields, c.modulus_spec, protocols["modulus"]);
+    protocols["modulus"]["creep"] = creep_json(c.modulus_spec.creep);
   }
-  if (c.modulus)
-    protocols["modulus"] = {{"d_sigma_fraction", c.modulus_spec.d_sigma_fraction}, {"n_theta", c.modulus_spec.n_theta},
-                            {"settle_time", c.modulus_spec.settle_time}, {"average_time", c.modulus_spec.average_time},
-                            {"creep", creep_json(c.modulus_spec.creep)}};
   canon["protocols"] = protocols;
   canon["axes"] = {{"phi", c.phi}, {"sigma", c.sigma}, {"mu", c.mu}, {"seeds", c.seeds}};
   canon["combine"] = c.zip ? "zip" : "product";
-  canon["engine"] = {{"skin", c.engine.skin}, {"max_overlap", c.engine.max_overlap},
-                     {"max_step_displacement", c.engine.max_step_displacement}, {"sort_every", c.engine.sort_every}};
+  write_spec_fields(kEngineFields, c.engine, canon["engine"]);
   canon["checkpoint_minutes"] = c.checkpoint_minutes;
   if (c.adaptive) canon["adaptive"] = adaptive_json(*c.adaptive);
   return canon;
@@ -504,7 +525,7 @@ json canonical_json(const CampaignSpec& c) {
 }  // namespace
 
 CampaignSpec parse_campaign(const json& j, const std::string& file, SpecOrigin origin) {
-  const SpecReader r(file);
+  const JsonReader r(file);
   CampaignSpec c;
   c.file = file;
   r.only_keys(j, "$", {"name", "description", "geometry", "model", "preparation", "phi_calibration", "protocols",

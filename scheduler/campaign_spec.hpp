@@ -50,9 +50,11 @@ struct CampaignSpec {
 // (docs/campaign-spec.md, "Fields added later").
 enum class SpecOrigin { file, stored };
 
-// Throws SpecError (file: JSON path: what was expected).
+// Throws InputError (file: JSON path: what was expected).
 CampaignSpec read_campaign(const std::string& path);
 CampaignSpec parse_campaign(const nlohmann::json& j, const std::string& file, SpecOrigin origin = SpecOrigin::file);
 const char* to_string(CalibrationSpec::Criterion c);
+const char* to_string(CampaignSpec::PhiMode m);  // "calibrate", "fixed", "nominal"
+CampaignSpec::PhiMode phi_mode_from_string(const std::string& s);
 
 }  // namespace jamfarm

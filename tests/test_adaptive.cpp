@@ -127,11 +127,11 @@ TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
   EXPECT_GT(unmet, 0);
 }
 
-TEST(Adaptive, SpecErrorsNameTheField) {
+TEST(Adaptive, InputErrorsNameTheField) {
   auto error_of = [](const json& j) {
     try {
       parse_campaign(j, "spec.json");
-    } catch (const SpecError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();

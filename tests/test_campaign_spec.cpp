@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "scheduler/campaign_spec.hpp"
-#include "scheduler/spec_reader.hpp"
+#include "engine/json_reader.hpp"
 #include "scheduler/tasks.hpp"
 
 namespace jamfarm {
@@ -26,7 +26,7 @@ json valid() {
 std::string error_of(const json& j) {
   try {
     parse_campaign(j, "spec.json");
-  } catch (const SpecError& e) {
+  } catch (const InputError& e) {
     return e.what();
   }
   return "";
@@ -49,6 +49,36 @@ TEST(CampaignSpec, ValidSpecEnumeratesTheProductOfItsAxes) {
   json same = valid();
   same["protocols"]["creep"]["ramp_time"] = 0.5;
   EXPECT_EQ(parse_campaign(same, "x").canonical, s.canonical);
+}
+
+// Each section is one table of fields that drives the reading and the
+// canonical JSON: every field given is read, and written back as given.
+TEST(CampaignSpec, EveryFieldGivenIsWrittenBackAsGiven) {
+  json j = valid();
+  j["model"] = {{"kn", 1e5}, {"kt", 3e4}, {"gamma_n", 40}, {"gamma_t", 1}, {"dt", 5e-5}, {"top_plate_mass", "grain"}};
+  j["preparation"] = {{"variant", "friction"}, {"initial_diameter", 0.4}, {"inflation_time", 3},
+                      {"damping", 2}, {"kinetic_threshold", 1e-9}, {"max_relax_time", 50},
+                      {"max_final_overlap", 0.04}, {"plates", {{"kind", "random"}, {"thickness", 1.5}, {"source_phi", 0.6}}},
+                      {"sizes", {{"kind", "bidisperse"}, {"ratio", 1.4}, {"fraction", 0.3}}}};
+  j["protocols"]["creep"] = {{"T_max", 7}, {"jam_velocity", 2e-3}, {"series_points", 99}, {"unload_test", false},
+                             {"solid_threshold", 0.5}, {"watch_for_jam", true}};
+  j["protocols"]["cycle"] = {{"rate", 3e-4}, {"curve_points", 77}, {"jam_dwell", 2}};
+  j["protocols"]["modulus"] = {{"n_theta", 8}, {"settle_time", 3}, {"creep", {{"T_max", 9}}}};
+  j["engine"] = {{"skin", 0.3}, {"sort_every", 5}};
+  const json canon = parse_campaign(j, "spec.json").canonical;
+  for (const char* section : {"model", "engine"})
+    for (auto it = j[section].begin(); it != j[section].end(); ++it)
+      EXPECT_EQ(canon[section][it.key()], it.value()) << section << "." << it.key();
+  for (auto it = j["preparation"].begin(); it != j["preparation"].end(); ++it)
+    EXPECT_EQ(canon["preparation"][it.key()], it.value()) << "preparation." << it.key();
+  for (const char* protocol : {"creep", "cycle"})
+    for (auto it = j["protocols"][protocol].begin(); it != j["protocols"][protocol].end(); ++it)
+      EXPECT_EQ(canon["protocols"][protocol][it.key()], it.value()) << protocol << "." << it.key();
+  EXPECT_EQ(canon["protocols"]["modulus"]["n_theta"], 8);
+  EXPECT_EQ(canon["protocols"]["modulus"]["creep"]["T_max"], 9);
+  EXPECT_TRUE(canon["protocols"]["creep"]["series_points"].is_number_integer());
+  // And the canonical spec reads back to itself.
+  EXPECT_EQ(parse_campaign(canon, "x").canonical, canon);
 }
 
 TEST(CampaignSpec, RangesWithStepOrCount) {
@@ -125,10 +155,10 @@ TEST(CampaignSpec, MissingPieces) {
 }
 
 TEST(CampaignSpec, FileErrorsNameTheFile) {
-  EXPECT_THROW(read_campaign("/nonexistent/spec.json"), SpecError);
+  EXPECT_THROW(read_campaign("/nonexistent/spec.json"), InputError);
   try {
     read_campaign("/nonexistent/spec.json");
-  } catch (const SpecError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/spec.json"), std::string::npos);
   }
 }
@@ -152,7 +182,7 @@ TEST(CampaignSpec, FilesThatAreNotSpecsAndSizesBeyondTheLimitsAreClearErrors) {
   auto message = [](const std::string& path) {
     try {
       read_campaign(path);
-    } catch (const SpecError& e) {
+    } catch (const InputError& e) {
       return std::string(e.what());
     }
     return std::string();

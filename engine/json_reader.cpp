@@ -1,4 +1,4 @@
-#include "scheduler/spec_reader.hpp"
+#include "engine/json_reader.hpp"
 
 #include <algorithm>
 #include <sstream>
@@ -17,11 +17,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-void SpecReader::fail(const std::string& path, const std::string& what) const {
-  throw SpecError(file_ + ": " + path + ": " + what);
+void JsonReader::fail(const std::string& path, const std::string& what) const {
+  throw InputError(file_ + ": " + path + ": " + what);
 }
 
-void SpecReader::only_keys(const nlohmann::json& j, const std::string& path,
+void JsonReader::only_keys(const nlohmann::json& j, const std::string& path,
                            const std::set<std::string>& allowed) const {
   if (!j.is_object()) fail(path, "expected an object");
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -43,10 +43,17 @@ void SpecReader::only_keys(const nlohmann::json& j, const std::string& path,
   }
 }
 
-double SpecReader::number(const nlohmann::json& j, const std::string& path, double lo, double hi,
+const nlohmann::json& JsonReader::at(const nlohmann::json& j, const std::string& path, const char* key) const {
+  if (!j.is_object()) fail(path, "expected an object");
+  if (!j.contains(key)) fail(path, std::string("missing key \"") + key + "\"");
+  return j.at(key);
+}
+
+double JsonReader::number(const nlohmann::json& j, const std::string& path, double lo, double hi,
                           bool lo_open) const {
   if (!j.is_number()) fail(path, "expected a number, got " + std::string(j.type_name()));
   const double v = j.get<double>();
+  if (lo == -kAny && hi == kAny) return v;
   if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi)) {
     std::ostringstream os;
     os << v << " is out of range: expected " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi;
@@ -55,13 +62,13 @@ double SpecReader::number(const nlohmann::json& j, const std::string& path, doub
   return v;
 }
 
-double SpecReader::number(const nlohmann::json& obj, const std::string& path, const char* key, double fallback,
+double JsonReader::number(const nlohmann::json& obj, const std::string& path, const char* key, double fallback,
                           double lo, double hi, bool lo_open) const {
   const auto* v = find(obj, key);
   return v ? number(*v, path + "." + key, lo, hi, lo_open) : fallback;
 }
 
-long SpecReader::integer(const nlohmann::json& j, const std::string& path, long lo, long hi) const {
+long JsonReader::integer(const nlohmann::json& j, const std::string& path, long lo, long hi) const {
   if (!j.is_number_integer()) fail(path, "expected an integer, got " + std::string(j.dump()));
   const long v = j.get<long>();
   if (v < lo || v > hi) fail(path, std::to_string(v) + " is out of range [" + std::to_string(lo) + ", " +
@@ -69,20 +76,20 @@ long SpecReader::integer(const nlohmann::json& j, const std::string& path, long 
   return v;
 }
 
-long SpecReader::integer(const nlohmann::json& obj, const std::string& path, const char* key, long fallback, long lo,
+long JsonReader::integer(const nlohmann::json& obj, const std::string& path, const char* key, long fallback, long lo,
                          long hi) const {
   const auto* v = find(obj, key);
   return v ? integer(*v, path + "." + key, lo, hi) : fallback;
 }
 
-bool SpecReader::boolean(const nlohmann::json& obj, const std::string& path, const char* key, bool fallback) const {
+bool JsonReader::boolean(const nlohmann::json& obj, const std::string& path, const char* key, bool fallback) const {
   const auto* v = find(obj, key);
   if (!v) return fallback;
   if (!v->is_boolean()) fail(path + "." + key, "expected true or false");
   return v->get<bool>();
 }
 
-std::string SpecReader::choice(const nlohmann::json& obj, const std::string& path, const char* key,
+std::string JsonReader::choice(const nlohmann::json& obj, const std::string& path, const char* key,
                                const std::string& fallback, const std::vector<std::string>& allowed) const {
   const auto* v = find(obj, key);
   if (!v) return fallback;
@@ -93,6 +100,31 @@ std::string SpecReader::choice(const nlohmann::json& obj, const std::string& pat
   if (std::find(allowed.begin(), allowed.end(), s) == allowed.end())
     fail(path + "." + key, "\"" + s + "\" is not one of: " + list);
   return s;
+}
+
+Vec2 JsonReader::vec2(const nlohmann::json& j, const std::string& path) const {
+  if (!j.is_array() || j.size() != 2) fail(path, "expected [x, y]");
+  return {number(j[0], path + "[0]"), number(j[1], path + "[1]")};
+}
+
+Vec3 JsonReader::vec3(const nlohmann::json& j, const std::string& path) const {
+  if (!j.is_array() || j.size() != 3) fail(path, "expected [x, y, z]");
+  return {number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
+}
+
+std::vector<Vec3> JsonReader::vec3s(const nlohmann::json& j, const std::string& path) const {
+  if (!j.is_array()) fail(path, "expected an array of [x, y, z]");
+  std::vector<Vec3> out;
+  for (std::size_t k = 0; k < j.size(); ++k) out.push_back(vec3(j[k], path + "[" + std::to_string(k) + "]"));
+  return out;
+}
+
+std::vector<double> JsonReader::numbers(const nlohmann::json& j, const std::string& path, std::size_t n) const {
+  if (j.is_number()) return std::vector<double>(n, j.get<double>());
+  if (!j.is_array() || j.size() != n) fail(path, "expected a number or an array of " + std::to_string(n));
+  std::vector<double> out;
+  for (std::size_t k = 0; k < j.size(); ++k) out.push_back(number(j[k], path + "[" + std::to_string(k) + "]"));
+  return out;
 }
 
 }  // namespace jamfarm
