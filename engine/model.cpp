@@ -1,5 +1,7 @@
 #include "engine/model.hpp"
 
+#include "engine/model_fields.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -10,6 +12,18 @@ ModelParams paper_model(double mu) {
   ModelParams m;
   m.mu = mu;
   return m;
+}
+
+const JsonFields<ModelParams>& model_fields() {
+  constexpr double kBig = 1e300;
+  static const JsonFields<ModelParams> fields{
+      {"kn", &ModelParams::kn, 0, kBig, true},
+      {"kt", &ModelParams::kt, 0, kBig, true, [](const ModelParams& m) { return 2.0 / 7.0 * m.kn; }},
+      {"gamma_n", &ModelParams::gamma_n, 0, kBig},
+      {"gamma_t", &ModelParams::gamma_t, 0, kBig},
+      {"dt", &ModelParams::dt, 0, 1e-2, true},
+  };
+  return fields;
 }
 
 const char* to_string(ModelParams::TopPlateMass m) {

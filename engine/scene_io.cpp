@@ -1,6 +1,7 @@
 #include "engine/scene_io.hpp"
 
 #include "engine/json_reader.hpp"
+#include "engine/model_fields.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -62,8 +63,9 @@ void write_scene_json(const Scene& s, std::ostream& out) {
   j["version"] = 1;
   j["box"] = {{"lx", s.box.lx}, {"ly", s.box.ly}, {"lz", s.box.lz}, {"periodic_z", s.box.periodic_z}};
   const auto& m = s.model;
-  j["model"] = {{"kn", m.kn}, {"kt", m.kt}, {"gamma_n", m.gamma_n}, {"gamma_t", m.gamma_t},
-                {"mu", m.mu}, {"dt", m.dt}, {"top_plate_mass", to_string(m.top_plate_mass)}};
+  write_fields(model_fields(), m, j["model"]);
+  j["model"]["mu"] = m.mu;
+  j["model"]["top_plate_mass"] = to_string(m.top_plate_mass);
   j["time"] = s.time;
   j["step"] = s.step;
   j["grains"] = {{"x", vecs(s.grains.x)},
@@ -107,13 +109,9 @@ Scene read_scene_json(std::istream& in, const std::string& name) {
   s.box.periodic_z = r.boolean(b, "$.box", "periodic_z", s.box.periodic_z);
   if (j.contains("model")) {
     const json& m = j["model"];
-    r.only_keys(m, "$.model", {"kn", "kt", "gamma_n", "gamma_t", "mu", "dt", "top_plate_mass"});
-    s.model.kn = any_number(r, m, "$.model", "kn", s.model.kn);
-    s.model.kt = any_number(r, m, "$.model", "kt", s.model.kt);
-    s.model.gamma_n = any_number(r, m, "$.model", "gamma_n", s.model.gamma_n);
-    s.model.gamma_t = any_number(r, m, "$.model", "gamma_t", s.model.gamma_t);
+    r.only_keys(m, "$.model", field_keys(model_fields(), {"mu", "top_plate_mass"}));
+    read_fields(r, m, "$.model", model_fields(), s.model);
     s.model.mu = any_number(r, m, "$.model", "mu", s.model.mu);
-    s.model.dt = any_number(r, m, "$.model", "dt", s.model.dt);
     s.model.top_plate_mass = top_plate_mass_from_string(
         r.choice(m, "$.model", "top_plate_mass", to_string(s.model.top_plate_mass), {"plate", "grain"}));
   }

@@ -10,7 +10,8 @@
 #include <tuple>
 
 #include "engine/json_reader.hpp"
-#include "scheduler/spec_fields.hpp"
+#include "engine/json_fields.hpp"
+#include "engine/model_fields.hpp"
 
 namespace jamfarm {
 
@@ -60,7 +61,7 @@ std::vector<double> read_axis(const JsonReader& r, const json& j, const std::str
 }
 
 // The fields of each section (docs/campaign-spec.md): key, member, range.
-const SpecFields<StopRules> kStopFields{
+const JsonFields<StopRules> kStopFields{
     {"T_max", &StopRules::t_max, 0, kLongestRun, true},
     {"jam_velocity", &StopRules::jam_velocity, 0, kBig, true},
     {"jam_kinetic", &StopRules::jam_kinetic, 0, kBig, true},
@@ -69,7 +70,7 @@ const SpecFields<StopRules> kStopFields{
     {"min_flow_time", &StopRules::min_flow_time, 0, kBig},
     {"watch_for_jam", &StopRules::watch_for_jam},
 };
-const SpecFields<CreepSpec> kCreepFields{
+const JsonFields<CreepSpec> kCreepFields{
     {"ramp_time", &CreepSpec::ramp_time, 0, kBig},
     {"sample_interval", &CreepSpec::sample_interval, 0, kBig, true},
     {"transient_fraction", &CreepSpec::transient_fraction, 0, 0.9},
@@ -82,31 +83,24 @@ const SpecFields<CreepSpec> kCreepFields{
     {"series_points", &CreepSpec::series_points, 16, 1000000},
     {"profile_slabs", &CreepSpec::profile_slabs, 1, 10000},
 };
-const SpecFields<CycleSpec> kCycleFields{
+const JsonFields<CycleSpec> kCycleFields{
     {"rate", &CycleSpec::rate, 0, kBig, true},
     {"sample_interval", &CycleSpec::sample_interval, 0, kBig, true},
     {"relax_max", &CycleSpec::relax_max, 0, kBig, true},
     {"curve_points", &CycleSpec::curve_points, 16, 1000000},
 };
-const SpecFields<ModulusSpec> kModulusFields{
+const JsonFields<ModulusSpec> kModulusFields{
     {"d_sigma_fraction", &ModulusSpec::d_sigma_fraction, 0, 1e-3, true},
     {"n_theta", &ModulusSpec::n_theta, 3, 3600},
     {"settle_time", &ModulusSpec::settle_time, 0, kBig, true},
     {"average_time", &ModulusSpec::average_time, 0, kBig, true},
 };
-const SpecFields<Box> kGeometryFields{
+const JsonFields<Box> kGeometryFields{
     {"lx", &Box::lx, 3.0, 1e4},
     {"ly", &Box::ly, 3.0, 1e4},
     {"lz", &Box::lz, 1.0, 1e4},
 };
-const SpecFields<ModelParams> kModelFields{
-    {"kn", &ModelParams::kn, 0, kBig, true},
-    {"kt", &ModelParams::kt, 0, kBig, true, [](const ModelParams& m) { return 2.0 / 7.0 * m.kn; }},
-    {"gamma_n", &ModelParams::gamma_n, 0, kBig},
-    {"gamma_t", &ModelParams::gamma_t, 0, kBig},
-    {"dt", &ModelParams::dt, 0, 1e-2, true},
-};
-const SpecFields<PreparationSpec> kPreparationFields{
+const JsonFields<PreparationSpec> kPreparationFields{
     {"initial_diameter", &PreparationSpec::initial_diameter, 0, 1, true},
     {"inflation_time", &PreparationSpec::inflation_time, 0, kBig, true},
     {"damping", &PreparationSpec::damping, 0, kBig},
@@ -114,32 +108,32 @@ const SpecFields<PreparationSpec> kPreparationFields{
     {"max_relax_time", &PreparationSpec::max_relax_time, 0, kBig, true},
     {"max_final_overlap", &PreparationSpec::max_final_overlap, 0, 0.5, true},
 };
-const SpecFields<PlateSpec> kRandomPlateFields{
+const JsonFields<PlateSpec> kRandomPlateFields{
     {"thickness", &PlateSpec::thickness, 0.25, 3.0},
     {"source_phi", &PlateSpec::source_phi, 0.5, 0.66},
 };
-const SpecFields<PlateSpec> kLatticePlateFields{
+const JsonFields<PlateSpec> kLatticePlateFields{
     {"spacing", &PlateSpec::spacing, 0.5, 1.414},
     {"jitter_xy", &PlateSpec::jitter_xy, 0, 0.5},
     {"jitter_z", &PlateSpec::jitter_z, 0, 0.5},
 };
 // The lattice's older spelling, flat in $.preparation (and its canonical one).
-SpecFields<PlateSpec> flat_lattice_fields() {
-  SpecFields<PlateSpec> t = kLatticePlateFields;
+JsonFields<PlateSpec> flat_lattice_fields() {
+  JsonFields<PlateSpec> t = kLatticePlateFields;
   for (auto& f : t) f.key = "plate_" + f.key;
   return t;
 }
-const SpecFields<PlateSpec> kFlatLatticePlateFields = flat_lattice_fields();
-const SpecFields<GrainSizes> kUniformSizeFields{{"width", &GrainSizes::width, 0, 0.5, true}};
-const SpecFields<GrainSizes> kBidisperseSizeFields{
+const JsonFields<PlateSpec> kFlatLatticePlateFields = flat_lattice_fields();
+const JsonFields<GrainSizes> kUniformSizeFields{{"width", &GrainSizes::width, 0, 0.5, true}};
+const JsonFields<GrainSizes> kBidisperseSizeFields{
     {"ratio", &GrainSizes::ratio, 1.0, 3.0},
     {"fraction", &GrainSizes::fraction, 0, 1},
 };
-const SpecFields<CalibrationSpec> kCalibrationFields{
+const JsonFields<CalibrationSpec> kCalibrationFields{
     {"phi_rcp", &CalibrationSpec::phi_rcp, 0.5, 0.74},
     {"pressure_threshold", &CalibrationSpec::pressure_threshold, 0, 1, true},
 };
-const SpecFields<EngineOptions> kEngineFields{
+const JsonFields<EngineOptions> kEngineFields{
     {"skin", &EngineOptions::skin, 0, 2.0, true},
     {"max_overlap", &EngineOptions::max_overlap, 0, 1.0, true},
     {"max_step_displacement", &EngineOptions::max_step_displacement, 0, 1.0, true},
@@ -148,17 +142,17 @@ const SpecFields<EngineOptions> kEngineFields{
 
 // A section of fields plus the stop rules (creep, cycle): one object in the spec.
 template <class S>
-void read_with_stop(const JsonReader& r, const json& j, const std::string& p, const SpecFields<S>& table,
+void read_with_stop(const JsonReader& r, const json& j, const std::string& p, const JsonFields<S>& table,
                     std::set<std::string> extra, S& s) {
-  r.only_keys(j, p, spec_keys(kStopFields, spec_keys(table, std::move(extra))));
-  read_spec_fields(r, j, p, table, s);
-  read_spec_fields(r, j, p, kStopFields, s.stop);
+  r.only_keys(j, p, field_keys(kStopFields, field_keys(table, std::move(extra))));
+  read_fields(r, j, p, table, s);
+  read_fields(r, j, p, kStopFields, s.stop);
 }
 template <class S>
-json with_stop_json(const SpecFields<S>& table, const S& s) {
+json with_stop_json(const JsonFields<S>& table, const S& s) {
   json j = json::object();
-  write_spec_fields(kStopFields, s.stop, j);
-  write_spec_fields(table, s, j);
+  write_fields(kStopFields, s.stop, j);
+  write_fields(table, s, j);
   return j;
 }
 
@@ -189,7 +183,7 @@ void read_plates(const JsonReader& r, const json& prep, const std::string& pp, P
     r.fail(pp + ".plates", "give the plates either here or as the older plate_spacing / plate_jitter_* keys, not both");
   if (flat) {
     s.kind = PlateSpec::Kind::lattice;
-    read_spec_fields(r, prep, pp, kFlatLatticePlateFields, s);
+    read_fields(r, prep, pp, kFlatLatticePlateFields, s);
     return;
   }
   s.kind = PlateSpec::Kind::random;
@@ -198,8 +192,8 @@ void read_plates(const JsonReader& r, const json& prep, const std::string& pp, P
   if (!pl->is_object()) r.fail(p, "expected an object such as {\"kind\": \"random\"}");
   s.kind = plate_kind_from_string(r.choice(*pl, p, "kind", "random", {"random", "lattice"}));
   const auto& table = s.kind == PlateSpec::Kind::random ? kRandomPlateFields : kLatticePlateFields;
-  r.only_keys(*pl, p, spec_keys(table, {"kind"}));
-  read_spec_fields(r, *pl, p, table, s);
+  r.only_keys(*pl, p, field_keys(table, {"kind"}));
+  read_fields(r, *pl, p, table, s);
   try {
     if (s.kind == PlateSpec::Kind::lattice && s.spacing + 2 * s.jitter_xy >= std::sqrt(2.0) * s.diameter)
       throw std::invalid_argument("spacing + 2 jitter_xy must be below sqrt(2) D, or grains fall through");
@@ -209,10 +203,10 @@ void read_plates(const JsonReader& r, const json& prep, const std::string& pp, P
 }
 void plates_json(const PlateSpec& s, json& prep) {
   if (s.kind == PlateSpec::Kind::lattice) {
-    write_spec_fields(kFlatLatticePlateFields, s, prep);
+    write_fields(kFlatLatticePlateFields, s, prep);
   } else {
     prep["plates"] = {{"kind", "random"}};
-    write_spec_fields(kRandomPlateFields, s, prep["plates"]);
+    write_fields(kRandomPlateFields, s, prep["plates"]);
   }
 }
 
@@ -227,18 +221,18 @@ void read_sizes(const JsonReader& r, const json& prep, const std::string& pp, Gr
   if (g.kind == GrainSizes::Kind::mono) {
     r.only_keys(*sz, p, {"kind"});
   } else if (g.kind == GrainSizes::Kind::uniform) {
-    r.only_keys(*sz, p, spec_keys(kUniformSizeFields, {"kind"}));
+    r.only_keys(*sz, p, field_keys(kUniformSizeFields, {"kind"}));
     if (!sz->contains("width")) r.fail(p, "kind \"uniform\" needs \"width\" (diameters in [1 - width, 1 + width] D)");
-    read_spec_fields(r, *sz, p, kUniformSizeFields, g);
+    read_fields(r, *sz, p, kUniformSizeFields, g);
     if (g.width >= 0.5) r.fail(p + ".width", "must be below 0.5");
   } else {
-    r.only_keys(*sz, p, spec_keys(kBidisperseSizeFields, {"kind"}));
-    read_spec_fields(r, *sz, p, kBidisperseSizeFields, g);
+    r.only_keys(*sz, p, field_keys(kBidisperseSizeFields, {"kind"}));
+    read_fields(r, *sz, p, kBidisperseSizeFields, g);
   }
 }
 json sizes_json(const GrainSizes& g) {
   json j{{"kind", to_string(g.kind)}};
-  write_spec_fields(g.kind == GrainSizes::Kind::uniform ? kUniformSizeFields : kBidisperseSizeFields, g, j);
+  write_fields(g.kind == GrainSizes::Kind::uniform ? kUniformSizeFields : kBidisperseSizeFields, g, j);
   return j;
 }
 
@@ -300,16 +294,16 @@ namespace {
 // $.geometry: the box.
 void read_geometry(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* g = r.find(j, "geometry")) {
-    r.only_keys(*g, "$.geometry", spec_keys(kGeometryFields));
-    read_spec_fields(r, *g, "$.geometry", kGeometryFields, c.geometry);
+    r.only_keys(*g, "$.geometry", field_keys(kGeometryFields));
+    read_fields(r, *g, "$.geometry", kGeometryFields, c.geometry);
   }
 }
 
 // $.model: the contact law and the timestep.
 void read_model(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* m = r.find(j, "model")) {
-    r.only_keys(*m, "$.model", spec_keys(kModelFields, {"top_plate_mass"}));
-    read_spec_fields(r, *m, "$.model", kModelFields, c.model);
+    r.only_keys(*m, "$.model", field_keys(model_fields(), {"top_plate_mass"}));
+    read_fields(r, *m, "$.model", model_fields(), c.model);
     c.model.top_plate_mass =
         top_plate_mass_from_string(r.choice(*m, "$.model", "top_plate_mass", "plate", {"plate", "grain"}));
   }
@@ -319,10 +313,10 @@ void read_model(const JsonReader& r, const json& j, CampaignSpec& c) {
 void read_preparation(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* p = r.find(j, "preparation")) {
     const std::string pp = "$.preparation";
-    r.only_keys(*p, pp, spec_keys(kPreparationFields, spec_keys(kFlatLatticePlateFields, {"variant", "plates", "sizes"})));
+    r.only_keys(*p, pp, field_keys(kPreparationFields, field_keys(kFlatLatticePlateFields, {"variant", "plates", "sizes"})));
     auto& s = c.preparation;
     s.variant = preparation_variant_from_string(r.choice(*p, pp, "variant", "no-friction", {"no-friction", "friction"}));
-    read_spec_fields(r, *p, pp, kPreparationFields, s);
+    read_fields(r, *p, pp, kPreparationFields, s);
     if (s.initial_diameter >= 1) r.fail(pp + ".initial_diameter", "must be below 1 (a fraction of the final diameter)");
     read_plates(r, *p, pp, s.plates);
     read_sizes(r, *p, pp, s.sizes);
@@ -335,7 +329,7 @@ void read_preparation(const JsonReader& r, const json& j, CampaignSpec& c) {
 void read_phi_calibration(const JsonReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
   if (const json* p = r.find(j, "phi_calibration")) {
     const std::string pp = "$.phi_calibration";
-    r.only_keys(*p, pp, spec_keys(kCalibrationFields, {"mode", "dV", "seeds", "criterion"}));
+    r.only_keys(*p, pp, field_keys(kCalibrationFields, {"mode", "dV", "seeds", "criterion"}));
     c.phi_mode = phi_mode_from_string(r.choice(*p, pp, "mode", "calibrate", {"calibrate", "fixed", "nominal"}));
     if (c.phi_mode == CampaignSpec::PhiMode::fixed) {
       if (!p->contains("dV")) r.fail(pp, "mode \"fixed\" needs \"dV\" (D^3)");
@@ -349,7 +343,7 @@ void read_phi_calibration(const JsonReader& r, const json& j, CampaignSpec& c, S
       for (std::size_t k = 0; k < s->size(); ++k)
         c.calibration.seeds.push_back(static_cast<std::uint64_t>(r.integer((*s)[k], pp + ".seeds[" + std::to_string(k) + "]", 0, 1L << 40)));
     }
-    read_spec_fields(r, *p, pp, kCalibrationFields, c.calibration);
+    read_fields(r, *p, pp, kCalibrationFields, c.calibration);
     // A stored spec without it predates the choice: every seed had to be unjammed.
     const std::string fallback = origin == SpecOrigin::stored ? "all_seeds" : "median";
     c.calibration.criterion = r.choice(*p, pp, "criterion", fallback, {"median", "all_seeds"}) == "median"
@@ -379,9 +373,9 @@ void read_protocols(const JsonReader& r, const json& j, CampaignSpec& c, SpecOri
     if (const json* mo = r.find(p, "modulus")) {
       c.modulus = true;
       const std::string pp = "$.protocols.modulus";
-      r.only_keys(*mo, pp, spec_keys(kModulusFields, {"creep"}));
+      r.only_keys(*mo, pp, field_keys(kModulusFields, {"creep"}));
       auto& s = c.modulus_spec;
-      read_spec_fields(r, *mo, pp, kModulusFields, s);
+      read_fields(r, *mo, pp, kModulusFields, s);
       s.creep = c.creep_spec;
       if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep, origin);
     }
@@ -480,8 +474,8 @@ void read_adaptive_section(const JsonReader& r, const json& adaptive, CampaignSp
 // $.engine: the engine's options.
 void read_engine(const JsonReader& r, const json& j, CampaignSpec& c) {
   if (const json* e = r.find(j, "engine")) {
-    r.only_keys(*e, "$.engine", spec_keys(kEngineFields));
-    read_spec_fields(r, *e, "$.engine", kEngineFields, c.engine);
+    r.only_keys(*e, "$.engine", field_keys(kEngineFields));
+    read_fields(r, *e, "$.engine", kEngineFields, c.engine);
   }
 }
 
@@ -489,19 +483,19 @@ void read_engine(const JsonReader& r, const json& j, CampaignSpec& c) {
 json canonical_json(const CampaignSpec& c) {
   json canon;
   canon["name"] = c.name;
-  write_spec_fields(kGeometryFields, c.geometry, canon["geometry"]);
-  write_spec_fields(kModelFields, c.model, canon["model"]);
+  write_fields(kGeometryFields, c.geometry, canon["geometry"]);
+  write_fields(model_fields(), c.model, canon["model"]);
   canon["model"]["top_plate_mass"] = to_string(c.model.top_plate_mass);
   json& prep = canon["preparation"];
   prep["variant"] = to_string(c.preparation.variant);
-  write_spec_fields(kPreparationFields, c.preparation, prep);
+  write_fields(kPreparationFields, c.preparation, prep);
   plates_json(c.preparation.plates, prep);
   if (!c.preparation.sizes.monodisperse()) prep["sizes"] = sizes_json(c.preparation.sizes);
   json calib{{"mode", to_string(c.phi_mode)}};
   if (c.phi_mode == CampaignSpec::PhiMode::fixed) calib["dV"] = c.dV;
   if (c.phi_mode == CampaignSpec::PhiMode::calibrate) {
     calib["seeds"] = c.calibration.seeds;
-    write_spec_fields(kCalibrationFields, c.calibration, calib);
+    write_fields(kCalibrationFields, c.calibration, calib);
     if (c.calibration.criterion != CalibrationSpec::Criterion::all_seeds)
       calib["criterion"] = to_string(c.calibration.criterion);
   }
@@ -510,13 +504,13 @@ json canonical_json(const CampaignSpec& c) {
   if (c.creep) protocols["creep"] = creep_json(c.creep_spec);
   if (c.cycle) protocols["cycle"] = with_stop_json(kCycleFields, c.cycle_spec);
   if (c.modulus) {
-    write_spec_fields(kModulusFields, c.modulus_spec, protocols["modulus"]);
+    write_fields(kModulusFields, c.modulus_spec, protocols["modulus"]);
     protocols["modulus"]["creep"] = creep_json(c.modulus_spec.creep);
   }
   canon["protocols"] = protocols;
   canon["axes"] = {{"phi", c.phi}, {"sigma", c.sigma}, {"mu", c.mu}, {"seeds", c.seeds}};
   canon["combine"] = c.zip ? "zip" : "product";
-  write_spec_fields(kEngineFields, c.engine, canon["engine"]);
+  write_fields(kEngineFields, c.engine, canon["engine"]);
   canon["checkpoint_minutes"] = c.checkpoint_minutes;
   if (c.adaptive) canon["adaptive"] = adaptive_json(*c.adaptive);
   return canon;

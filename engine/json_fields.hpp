@@ -1,9 +1,9 @@
 #pragma once
-// A section of the campaign spec as one table: each row is a field's key, the
+// A JSON object's plain fields as one table: each row is a field's key, the
 // member it fills and its range. The table drives the reading, the unknown-key
-// check and the canonical JSON, so that a field is written once. Fields whose
-// reading needs more than a range (choices, nested objects, defaults that
-// depend on the origin) are read beside the table, by hand.
+// check and the writing, so that a field is written once (campaign specs,
+// scene files). Fields whose reading needs more than a range (choices, nested
+// objects, defaults that depend on the origin) are read beside the table.
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -16,7 +16,7 @@
 namespace jamfarm {
 
 template <class S>
-struct SpecField {
+struct JsonField {
   std::string key;
   std::variant<double S::*, int S::*, bool S::*> member;
   double lo = -JsonReader::kAny, hi = JsonReader::kAny;  // integers: [lo, hi]
@@ -27,18 +27,18 @@ struct SpecField {
 };
 
 template <class S>
-using SpecFields = std::vector<SpecField<S>>;
+using JsonFields = std::vector<JsonField<S>>;
 
 template <class S>
-std::set<std::string> spec_keys(const SpecFields<S>& table, std::set<std::string> extra = {}) {
+std::set<std::string> field_keys(const JsonFields<S>& table, std::set<std::string> extra = {}) {
   for (const auto& f : table) extra.insert(f.key);
   return extra;
 }
 
 // Fills s from the keys of object j (at path) that the table names, in table order.
 template <class S>
-void read_spec_fields(const JsonReader& r, const nlohmann::json& j, const std::string& path,
-                      const SpecFields<S>& table, S& s) {
+void read_fields(const JsonReader& r, const nlohmann::json& j, const std::string& path,
+                      const JsonFields<S>& table, S& s) {
   for (const auto& f : table) {
     if (auto* d = std::get_if<double S::*>(&f.member)) {
       const double fallback = f.fallback ? f.fallback(s) : s.*(*d);
@@ -54,7 +54,7 @@ void read_spec_fields(const JsonReader& r, const nlohmann::json& j, const std::s
 
 // Writes every field of the table into out, with its JSON type (an int stays an integer).
 template <class S>
-void write_spec_fields(const SpecFields<S>& table, const S& s, nlohmann::json& out) {
+void write_fields(const JsonFields<S>& table, const S& s, nlohmann::json& out) {
   for (const auto& f : table)
     std::visit([&](auto member) { out[f.key] = s.*member; }, f.member);
 }
