@@ -8,10 +8,19 @@ template <bool Friction>
   const ModelParams p = model;  // a local copy: the array stores cannot alias it
   const int n = b.size;
 #pragma GCC ivdep
-  for (int c = 0; c < n; ++c)
-    touching_contact<Friction>(p, b.dx[c], b.dy[c], b.dz[c], b.vx[c], b.vy[c], b.vz[c], b.wx[c], b.wy[c], b.wz[c],
-                               b.rsum[c], b.m_eff[c], b.ux[c], b.uy[c], b.uz[c], b.fx[c], b.fy[c], b.fz[c], b.cx[c],
-                               b.cy[c], b.cz[c], b.overlap[c], b.sliding[c]);
+  for (int c = 0; c < n; ++c) {
+    const ContactOutputs o = touching_contact<Friction>(
+        p, {b.dx[c], b.dy[c], b.dz[c], b.vx[c], b.vy[c], b.vz[c], b.wx[c], b.wy[c], b.wz[c], b.rsum[c], b.m_eff[c]},
+        b.ux[c], b.uy[c], b.uz[c]);
+    b.fx[c] = o.fx;
+    b.fy[c] = o.fy;
+    b.fz[c] = o.fz;
+    b.cx[c] = o.cx;
+    b.cy[c] = o.cy;
+    b.cz[c] = o.cz;
+    b.overlap[c] = o.overlap;
+    b.sliding[c] = o.sliding;
+  }
 }
 }  // namespace
 

@@ -15,6 +15,21 @@
 
 namespace jamfarm {
 
+// The law's inputs for one pair, and what it returns besides the spring.
+struct ContactInputs {
+  double dx, dy, dz;  // r_ij = r_i - r_j
+  double vx, vy, vz;  // v_ij = v_i - v_j
+  double wx, wy, wz;  // R_i omega_i + R_j omega_j
+  double rsum;        // R_i + R_j
+  double m_eff;
+};
+struct ContactOutputs {
+  double fx, fy, fz;  // force on i
+  double cx, cy, cz;  // n x F_t
+  double overlap;     // R_i + R_j - |r_ij|
+  double sliding;     // 1 if the Coulomb cap was enforced, else 0
+};
+
 // One evaluation of the law for a pair in contact (|r_ij| < R_i + R_j),
 // advancing the stored elastic tangential displacement u (the pair's
 // history) by one step of length p.dt.
@@ -34,11 +49,11 @@ namespace jamfarm {
 // Branch-free, so that a loop over it vectorises. With Friction = false
 // (mu = 0) the tangential part is not computed and u is not touched.
 template <bool Friction>
-[[gnu::always_inline]] inline void touching_contact(const ModelParams& p, double dx, double dy, double dz, double vx,
-                                                    double vy, double vz, double wx, double wy, double wz, double rsum,
-                                                    double m_eff, double& ux, double& uy, double& uz, double& fx,
-                                                    double& fy, double& fz, double& nx_ftx, double& nx_fty,
-                                                    double& nx_ftz, double& overlap, double& sliding) {
+[[gnu::always_inline]] inline ContactOutputs touching_contact(const ModelParams& p, const ContactInputs& in,
+                                                              double& ux, double& uy, double& uz) {
+  const auto [dx, dy, dz, vx, vy, vz, wx, wy, wz, rsum, m_eff] = in;
+  ContactOutputs out;
+  auto& [fx, fy, fz, nx_ftx, nx_fty, nx_ftz, overlap, sliding] = out;
   const double r = std::sqrt(dx * dx + dy * dy + dz * dz), inv_r = 1.0 / r;
   const double nx = dx * inv_r, ny = dy * inv_r, nz = dz * inv_r;
   const double vn = vx * nx + vy * ny + vz * nz;
@@ -82,6 +97,7 @@ template <bool Friction>
     nx_ftx = nx_fty = nx_ftz = 0;
     sliding = 0;
   }
+  return out;
 }
 
 struct PairKinematics {
@@ -113,12 +129,18 @@ inline ContactForce contact_force(const PairKinematics& k, const ModelParams& p,
     return out;
   }
   const Vec3 w = k.radius_i * k.omega_i + k.radius_j * k.omega_j;
-  double sliding = 0;
-  touching_contact<Friction>(p, k.r_ij.x(), k.r_ij.y(), k.r_ij.z(), k.v_ij.x(), k.v_ij.y(), k.v_ij.z(), w.x(), w.y(),
-                             w.z(), rsum, k.m_eff, u_t.x(), u_t.y(), u_t.z(), out.f[0], out.f[1], out.f[2],
-                             out.n_cross_ft[0], out.n_cross_ft[1], out.n_cross_ft[2], out.overlap, sliding);
+  const ContactOutputs c = touching_contact<Friction>(
+      p, {k.r_ij.x(), k.r_ij.y(), k.r_ij.z(), k.v_ij.x(), k.v_ij.y(), k.v_ij.z(), w.x(), w.y(), w.z(), rsum, k.m_eff},
+      u_t.x(), u_t.y(), u_t.z());
+  out.f[0] = c.fx;
+  out.f[1] = c.fy;
+  out.f[2] = c.fz;
+  out.n_cross_ft[0] = c.cx;
+  out.n_cross_ft[1] = c.cy;
+  out.n_cross_ft[2] = c.cz;
+  out.overlap = c.overlap;
   out.in_contact = true;
-  out.sliding = sliding != 0;
+  out.sliding = c.sliding != 0;
   return out;
 }
 
