@@ -57,7 +57,7 @@ std::string fixed(double v, int d) {
 
 json line_json(const LineFit& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
-  return {{"ok", true}, {"method", f.method}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
+  return {{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
           {"exponent_err", f.exponent_err}, {"amplitude", f.amplitude}, {"amplitude_err", f.amplitude_err},
           {"chi2_dof", f.chi2_dof}, {"points", f.points}, {"runs", f.runs}, {"bootstrap_ok", f.bootstrap_ok},
           {"phi_used", f.phi_used}};
@@ -66,11 +66,11 @@ json line_json(const LineFit& f) {
 // What to do about a line that could not be located.
 std::string advice(const LineFit& f, double sigma, double mu) {
   std::ostringstream os;
-  os << f.line << " at sigma " << sigma << ", mu " << mu << ": " << f.reason << ". ";
-  if (f.line == "phi_J1")
+  os << line_name(f.line) << " at sigma " << sigma << ", mu " << mu << ": " << f.reason << ". ";
+  if (f.line == Line::J1)
     os << "It needs at least 4 phi in the Flow & Jam region (some runs flow, some jam) with jamming times: add seeds "
           "there, and run creep with watch_for_jam and a longer T_max so that the flows have time to jam";
-  else if (f.line == "phi_J2")
+  else if (f.line == Line::J2)
     os << "It needs steady flows (v_s resolved) at 4 or more phi below the jamming point: add phi below it, or seeds";
   else
     os << "It needs stress cycles at 4 or more phi with Delta L > 0 and one where Delta L vanishes (or 5 for the "
@@ -146,19 +146,21 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, Expo
   for (const auto& l : lines) {
     csv << num(l.sigma) << ',' << num(l.mu);
     for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) {
-      if (f->ok && !(f->line == "phi_J3" && f->method == "inflection"))
+      if (f->ok && f->method != FitMethod::inflection)
         csv << ',' << num(f->phi_c) << ',' << num(f->phi_c_err) << ',' << num(f->exponent) << ',' << num(f->exponent_err);
       else if (f->ok)
         csv << ',' << num(f->phi_c) << ',' << num(f->phi_c_err) << ",,";
       else
         csv << ",,,,";
     }
-    csv << ',' << (l.j3.ok ? l.j3.method : "") << ',' << l.j1.points << ',' << l.j2.points << ',' << l.j3.points << ','
+    csv << ',' << (l.j3.ok ? to_string(l.j3.method) : "") << ',' << l.j1.points << ',' << l.j2.points << ',' << l.j3.points << ','
         << l.j1.runs << ',' << l.j3.runs << '\n';
-    js.push_back({{"sigma", l.sigma}, {"mu", l.mu}, {"phi_J1", line_json(l.j1)}, {"phi_J2", line_json(l.j2)},
-                  {"phi_J3", line_json(l.j3)},
-                  {"laws", {{"phi_J1", "t_jam = A (phi - phi_J1)^-alpha"}, {"phi_J2", "eta = B (phi_J2 - phi)^-gamma"},
-                            {"phi_J3", "Delta L = C (phi_J3 - phi)^beta, or the inflection of Delta L(phi)"}}}});
+    json row{{"sigma", l.sigma}, {"mu", l.mu}};
+    for (Line line : kLines) {
+      row[line_name(line)] = line_json(l.fit(line));
+      row["laws"][line_name(line)] = info(line).law;
+    }
+    js.push_back(row);
   }
   std::ofstream(dir / "phase_diagram.json") << js.dump(2) << '\n';
   r.files.push_back((dir / "phase_diagram.csv").string());
@@ -212,18 +214,17 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
                                      "'"));
   }
   const char* lstyle[] = {"pt 5 ps 1.5 lc rgb 'red'", "pt 7 ps 1.5 lc rgb 'black'", "pt 13 ps 1.8 lc rgb 'blue'"};
-  const char* lname[] = {"phi_J1 (t_jam diverges)", "phi_J2 (eta diverges)", "phi_J3 (Delta L vanishes)"};
   for (int k = 0; k < 3; ++k) {
     std::ostringstream rows;
     for (const auto& l : lines) {
       if (l.mu != mu) continue;
-      const LineFit& f = k == 0 ? l.j1 : k == 1 ? l.j2 : l.j3;
+      const LineFit& f = l.fit(kLines[k]);
       if (f.ok) rows << 1.0 / f.phi_c << ' ' << l.sigma << ' ' << f.phi_c_err / (f.phi_c * f.phi_c) << '\n';
     }
     if (rows.str().empty()) continue;
     const fs::path f = dir / (name + "_line" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
-    items.push_back(plot_item(f, std::string("using 1:2:3 with xerrorlines ") + lstyle[k] + " lw 2 title '" + lname[k] + "'"));
+    items.push_back(plot_item(f, std::string("using 1:2:3 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
   }
   Gnuplot g(dir, name, r);
   auto& s = g.script();
@@ -243,20 +244,18 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
 }
 
 void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, ExportReport& r) {
-  if (!f.ok || f.method == "inflection") return;
-  const bool j1 = f.line == "phi_J1";
-  const std::string what = j1 ? "tjam" : f.line == "phi_J2" ? "eta" : "slip";
-  const std::string name = "fit_" + what + "_" + tag(sigma, mu);
+  if (!f.ok || f.method == FitMethod::inflection) return;
+  const LineInfo& line = info(f.line);
+  const std::string name = std::string("fit_") + line.quantity + "_" + tag(sigma, mu);
   std::ofstream d(dir / (name + ".dat"));
   for (std::size_t i = 0; i < f.data.phi.size(); ++i)
     d << std::abs(f.data.phi[i] - f.phi_c) << ' ' << f.data.y[i] << ' ' << f.data.err[i] << '\n';
   d.close();
   Gnuplot g(dir, name, r);
   auto& s = g.script();
-  const std::string ylabel = j1 ? "mean t_jam (tau)" : f.line == "phi_J2" ? "eta (k_n tau / D)" : "Delta L (D)";
-  const std::string xlabel = j1 ? "phi - phi_J1" : f.line == "phi_J2" ? "phi_J2 - phi" : "phi_J3 - phi";
-  const double p = f.line == "phi_J3" ? f.exponent : -f.exponent;
-  s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << f.line << " = "
+  const std::string ylabel = line.label, xlabel = line.distance;
+  const double p = line.vanishes ? f.exponent : -f.exponent;
+  s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << line_name(f.line) << " = "
     << fixed(f.phi_c, 4) << " +- " << fixed(f.phi_c_err, 4) << ", exponent " << fixed(f.exponent, 2) << " +- "
     << fixed(f.exponent_err, 2) << ", chi2/dof " << fixed(f.chi2_dof, 2) << "' font ',10'\n"
     << "set logscale xy\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset grid\nset key top right\n"
@@ -272,46 +271,41 @@ void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, Ex
 // Delta L where the packing does not flow.
 void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts, const PhaseLines& l,
                       double slip_tolerance, ExportReport& r) {
-  struct Quantity {
-    const char* what;
-    const char* label;
-    const LineFit* fit;
-  };
-  for (const Quantity& q : {Quantity{"tjam", "mean t_jam (tau)", &l.j1}, Quantity{"eta", "eta (k_n tau / D)", &l.j2},
-                            Quantity{"slip", "Delta L (D)", &l.j3}}) {
-    const std::string w = q.what;
+  for (Line line : kLines) {
+    const LineInfo& q = info(line);
+    const LineFit* fit = &l.fit(line);
     std::ostringstream rows, bounds;
     for (const auto& p : pts) {
       if (p.sigma != l.sigma || p.mu != l.mu) continue;
-      if (w == "tjam" && p.t_jam) rows << p.phi << ' ' << p.t_jam->value << ' ' << p.t_jam->error << '\n';
-      if (w == "tjam" && !p.t_jam && p.creep_runs > 0 && p.t_jam_lower_bound > 0)
+      if (line == Line::J1 && p.t_jam) rows << p.phi << ' ' << p.t_jam->value << ' ' << p.t_jam->error << '\n';
+      if (line == Line::J1 && !p.t_jam && p.creep_runs > 0 && p.t_jam_lower_bound > 0)
         bounds << p.phi << ' ' << p.t_jam_lower_bound << '\n';
-      if (w == "eta" && p.eta) rows << p.phi << ' ' << p.eta->value << ' ' << p.eta->error << '\n';
-      if (w == "slip" && slip_point(p))
+      if (line == Line::J2 && p.eta) rows << p.phi << ' ' << p.eta->value << ' ' << p.eta->error << '\n';
+      if (line == Line::J3 && slip_point(p))
         rows << p.phi << ' ' << std::max(p.slip->value, 0.1 * slip_tolerance) << ' ' << p.slip->error << '\n';
     }
     if (rows.str().empty() && bounds.str().empty()) continue;
-    const std::string name = w + "_vs_phi_" + tag(l.sigma, l.mu);
+    const std::string name = std::string(q.quantity) + "_vs_phi_" + tag(l.sigma, l.mu);
     const fs::path data = dir / (name + ".dat"), lower = dir / (name + "_bound.dat");
     std::ofstream(data) << rows.str();
     std::ofstream(lower) << bounds.str();
     Gnuplot g(dir, name, r);
     auto& s = g.script();
     s << "set title '" << q.label << " against phi, sigma = " << l.sigma << ", mu = " << l.mu;
-    if (q.fit->ok) s << ": " << q.fit->line << " = " << fixed(q.fit->phi_c, 4) << " +- " << fixed(q.fit->phi_c_err, 4);
+    if (fit->ok) s << ": " << line_name(line) << " = " << fixed(fit->phi_c, 4) << " +- " << fixed(fit->phi_c_err, 4);
     s << "'\nset logscale y\nset xlabel 'phi'\nset ylabel '" << q.label << "'\nset grid\nset key top left box opaque\n";
-    if (q.fit->ok) s << "set arrow from " << q.fit->phi_c << ", graph 0 to " << q.fit->phi_c << ", graph 1 nohead dt 2\n";
+    if (fit->ok) s << "set arrow from " << fit->phi_c << ", graph 0 to " << fit->phi_c << ", graph 1 nohead dt 2\n";
     std::vector<std::string> items;
     if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title 'points (mean, error)'"));
     if (!bounds.str().empty())
       items.push_back(plot_item(lower, "using 1:2 with points pt 8 ps 1.5 title 'no jam yet: lower bound'"));
-    if (q.fit->ok && q.fit->method != "inflection") {
-      const double p = q.fit->line == "phi_J3" ? q.fit->exponent : -q.fit->exponent;
-      s << "f(x) = " << q.fit->amplitude << " * abs(x - " << q.fit->phi_c << ")**(" << p << ")\n";
-      const bool above = q.fit->line == "phi_J1";
+    if (fit->ok && fit->method != FitMethod::inflection) {
+      const double p = q.vanishes ? fit->exponent : -fit->exponent;
+      s << "f(x) = " << fit->amplitude << " * abs(x - " << fit->phi_c << ")**(" << p << ")\n";
+      const bool above = q.above;
       s << "set samples 400\n";
-      items.push_back(std::string("[") + (above ? num(q.fit->phi_c + 1e-4) : "") + ":" +
-                      (above ? "" : num(q.fit->phi_c - 1e-4)) + "] f(x) lw 2 title 'fit'");
+      items.push_back(std::string("[") + (above ? num(fit->phi_c + 1e-4) : "") + ":" +
+                      (above ? "" : num(fit->phi_c - 1e-4)) + "] f(x) lw 2 title 'fit'");
     }
     s << "plot ";
     for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");

@@ -97,32 +97,32 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
 // never vanishes), or as the original fit was (the bootstrap keeps it).
 enum class J3Method { from_data, power_law, inflection };
 
-LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, const LineOptions& o, int runs,
+LineFit fit_one(Line line, const std::vector<PointSummary>& pts, const LineOptions& o, int runs,
                 J3Method method) {
   LineFit f;
-  f.line = name;
-  f.method = "power law";
+  f.line = line;
+  f.method = FitMethod::power_law;
   FitData d;
   CriticalSide side = CriticalSide::above_data;
-  if (name == "phi_J1") {
+  if (line == Line::J1) {
     d = j1_data(pts);
     side = CriticalSide::below_data;
-  } else if (name == "phi_J2") {
+  } else if (line == Line::J2) {
     d = j2_data(pts);
   } else {
     bool vanished = false;
     d = j3_data(pts, o.slip_tolerance, vanished);
     if (method == J3Method::from_data) method = vanished ? J3Method::power_law : J3Method::inflection;
   }
-  const bool use_inflection = name == "phi_J3" && method == J3Method::inflection;
+  const bool use_inflection = line == Line::J3 && method == J3Method::inflection;
   // The bound the definition sets: no steady flow above phi_J2; Delta L = 0 above phi_J3.
   double max_gap = 0.5;
-  if (!d.phi.empty() && name != "phi_J1") {
+  if (!d.phi.empty() && line != Line::J1) {
     const double edge = *std::max_element(d.phi.begin(), d.phi.end());
     std::optional<double> above;
     for (const auto& p : pts) {
       if (p.phi <= edge) continue;
-      const bool stops = name == "phi_J2" ? p.creep_runs > 0 && !p.eta : slip_point(p) && p.slip->value <= o.slip_tolerance;
+      const bool stops = line == Line::J2 ? p.creep_runs > 0 && !p.eta : slip_point(p) && p.slip->value <= o.slip_tolerance;
       if (stops && (!above || p.phi < *above)) above = p.phi;
     }
     if (above) {
@@ -136,7 +136,7 @@ LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, c
   f.runs = runs;
   PowerLaw p;
   if (use_inflection) {
-    f.method = "inflection";
+    f.method = FitMethod::inflection;
     p = inflection(pts);
     f.points = p.points;
   } else {
@@ -146,7 +146,7 @@ LineFit fit_one(const std::string& name, const std::vector<PointSummary>& pts, c
   f.at_bound = p.ok && p.at_bound;
   f.reason = p.reason;
   f.phi_c = p.phi_c;
-  f.exponent = name == "phi_J3" ? p.exponent : -p.exponent;  // alpha, gamma quoted positive
+  f.exponent = info(line).vanishes ? p.exponent : -p.exponent;  // alpha, gamma quoted positive
   f.amplitude = p.amplitude;
   f.chi2_dof = p.chi2_dof;
   return f;
@@ -166,14 +166,14 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   const std::vector<PointSummary> pts = summarize_points(runs, o.aggregate);
   int creep = 0, cycles = 0;
   for (const auto& r : runs) (r.protocol == "cycle" ? cycles : creep) += r.protocol != "modulus";
-  out.j1 = fit_one("phi_J1", pts, o, creep, J3Method::from_data);
-  out.j2 = fit_one("phi_J2", pts, o, creep, J3Method::from_data);
-  out.j3 = fit_one("phi_J3", pts, o, cycles, J3Method::from_data);
+  out.j1 = fit_one(Line::J1, pts, o, creep, J3Method::from_data);
+  out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
+  out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);
   // Bootstrap over seeds: resample the runs of each (point, protocol) group.
   std::map<std::pair<double, std::string>, std::vector<RunRecord>> groups;
   for (const auto& r : runs) groups[{r.phi, r.protocol}].push_back(r);
   Random rng(mix_seed(o.seed, static_cast<std::uint64_t>(out.sigma * 1e12), static_cast<std::uint64_t>(out.mu * 1e9)));
-  std::map<std::string, std::vector<double>> pc, ex, am;
+  std::map<Line, std::vector<double>> pc, ex, am;
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<RunRecord> sample;
     for (const auto& [k, g] : groups)
@@ -183,7 +183,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
       if (!f->ok) continue;
       const LineFit r =
-          fit_one(f->line, bp, o, 0, f->method == "inflection" ? J3Method::inflection : J3Method::power_law);
+          fit_one(f->line, bp, o, 0, f->method == FitMethod::inflection ? J3Method::inflection : J3Method::power_law);
       if (!r.ok) continue;
       pc[f->line].push_back(r.phi_c);
       ex[f->line].push_back(r.exponent);
@@ -201,7 +201,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     if (f->at_bound && f->bound && !f->data.phi.empty()) {
       const double edge = *std::max_element(f->data.phi.begin(), f->data.phi.end());
       f->phi_c_err = std::max(f->phi_c_err, 0.5 * (*f->bound - edge));
-      f->method = "power law, held at the bracket";
+      f->method = FitMethod::power_law_at_bracket;
     }
     if (f->bootstrap_ok < o.bootstrap / 2) {
       f->ok = false;

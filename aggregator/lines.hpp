@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "aggregator/line.hpp"
 #include "aggregator/points.hpp"
 #include "aggregator/power_law_fit.hpp"
 
@@ -25,8 +26,8 @@ struct LineOptions {
 };
 
 struct LineFit {
-  std::string line;       // phi_J1, phi_J2, phi_J3
-  std::string method;     // "power law" or "inflection"
+  Line line = Line::J1;
+  FitMethod method = FitMethod::power_law;
   bool ok = false;
   std::string reason;     // what is missing, when !ok
   double phi_c = 0, phi_c_err = 0;
@@ -48,6 +49,7 @@ struct LineFit {
 struct PhaseLines {
   double sigma = 0, mu = 0;
   LineFit j1, j2, j3;
+  const LineFit& fit(Line l) const { return l == Line::J1 ? j1 : l == Line::J2 ? j2 : j3; }
 };
 
 // All lines of the runs at one (sigma, mu).

@@ -19,19 +19,20 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
   std::cout << "phase diagram of " << db << " (" << r.points.size() << " points):\n";
   for (const auto& l : r.lines) {
     std::cout << "  sigma " << l.sigma << ", mu " << l.mu << ":\n";
-    for (const LineFit* f : {&l.j1, &l.j2, &l.j3}) {
-      std::cout << "    " << f->line << ": ";
+    for (Line line : kLines) {
+      const LineFit* f = &l.fit(line);
+      std::cout << "    " << line_name(line) << ": ";
       if (!f->ok) {
         std::cout << "not determined (" << f->reason << ")\n";
         continue;
       }
       std::cout << f->phi_c << " +- " << f->phi_c_err;
-      if (f->method != "inflection")
-        std::cout << ", " << (f->line == "phi_J1" ? "alpha " : f->line == "phi_J2" ? "gamma " : "beta ") << f->exponent
+      if (f->method != FitMethod::inflection)
+        std::cout << ", " << info(line).exponent << " " << f->exponent
                   << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points"
                   << (f->at_bound ? "; held at the bracket's end " + std::to_string(*f->bound) : std::string()) << ")";
       else
-        std::cout << " (" << f->method << ")";
+        std::cout << " (" << to_string(f->method) << ")";
       std::cout << "\n";
     }
   }

@@ -61,8 +61,6 @@ Result evaluate(Catalog& catalog, const std::function<bool(const RunRecord&)>& k
   return r;
 }
 
-const LineFit& fit(const PhaseLines& l, Line line) { return line == Line::J1 ? l.j1 : line == Line::J2 ? l.j2 : l.j3; }
-
 std::string line_text(const LineFit& f) {
   if (!f.ok) return "not located";
   char b[64];
@@ -154,7 +152,7 @@ int main(int argc, char** argv) {
     bool as_good = true;
     for (Line l : kLines) {
       if (!target.wants(l)) continue;
-      const LineFit &fg = fit(r.lines, l), &fa = fit(adaptive.lines, l);
+      const LineFit &fg = r.lines.fit(l), &fa = adaptive.lines.fit(l);
       const double wanted = fa.ok ? std::max(fa.phi_c_err, target.precision_of(l)) : target.precision_of(l);
       as_good = as_good && fg.ok && fg.phi_c_err <= wanted;
     }
@@ -178,7 +176,7 @@ int main(int argc, char** argv) {
   auto row = [&](const std::string& name, const Result& r) {
     std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
     for (Line l : kLines)
-      if (target.wants(l)) std::printf(" %s |", line_text(fit(r.lines, l)).c_str());
+      if (target.wants(l)) std::printf(" %s |", line_text(r.lines.fit(l)).c_str());
   };
   row("adaptive", adaptive);
   char name[96];

@@ -124,7 +124,7 @@ class TargetPlanner {
   }
 
  private:
-  const LineFit& fit(Line l) const { return l == Line::J1 ? lines_.j1 : l == Line::J2 ? lines_.j2 : lines_.j3; }
+  const LineFit& fit(Line l) const { return lines_.fit(l); }
   bool wants_unmet(Line l) const {
     if (!t_.wants(l)) return false;
     const LineFit& f = fit(l);
@@ -342,7 +342,7 @@ class TargetPlanner {
         if (x < v) s = std::max(s, x);
       if (s > 0 && new_phi_between(s, v, prec, mid)) add_point(mid, "J3: bracket where Delta L vanishes", true);
     }
-    if (slipping.size() < 4 && !slipping.empty() && !(f.ok && f.method == "inflection")) {
+    if (slipping.size() < 4 && !slipping.empty() && !(f.ok && f.method == FitMethod::inflection)) {
       // Below the slipping phi, down to the lowest phi that does not flow.
       double from = slipping.front();
       for (const auto& p : points_)

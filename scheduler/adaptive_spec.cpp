@@ -8,30 +8,6 @@ namespace jamfarm {
 
 using nlohmann::json;
 
-const char* to_string(Line l) {
-  switch (l) {
-    case Line::J1: return "J1";
-    case Line::J2: return "J2";
-    case Line::J3: return "J3";
-  }
-  return "?";
-}
-
-const char* line_name(Line l) {
-  switch (l) {
-    case Line::J1: return "phi_J1";
-    case Line::J2: return "phi_J2";
-    case Line::J3: return "phi_J3";
-  }
-  return "?";
-}
-
-Line line_from_string(const std::string& s) {
-  for (Line l : kLines)
-    if (s == to_string(l) || s == line_name(l)) return l;
-  throw std::invalid_argument("\"" + s + "\" is not a line (expected J1, J2 or J3)");
-}
-
 double on_phi_grid(double phi) {
   const double k = std::round(phi / AdaptiveSpec::kPhiGrid);
   return std::stod(std::to_string(k * AdaptiveSpec::kPhiGrid));  // 0.6212, not 0.62120000000000003

@@ -9,15 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "aggregator/line.hpp"
 #include "engine/json_reader.hpp"
 
 namespace jamfarm {
 
-enum class Line { J1, J2, J3 };
-const char* to_string(Line l);                   // "J1", "J2", "J3"
-const char* line_name(Line l);                   // "phi_J1", ...
-Line line_from_string(const std::string& s);     // throws std::invalid_argument
-inline constexpr std::array<Line, 3> kLines{Line::J1, Line::J2, Line::J3};
 
 // The lines wanted at one (sigma, mu), each with its precision (the target
 // bootstrap error of phi_J).
