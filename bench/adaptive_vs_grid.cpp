@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     double size;  // runs x run length: the order they are tried in
   };
   std::vector<Grid> grids;
-  const double t0 = spec.creep_spec.stop.t_max;
+  const double t0 = spec.protocol_specs.creep.stop.t_max;
   for (double f : {4.0, 2.0, 1.0, 0.5})
     for (int m : {1, 2, 4, 8, 16})
       for (double tf : {1.0, 2.0, 4.0}) {

@@ -22,10 +22,26 @@ const char* to_string(Protocol p) {
   return "?";
 }
 
+std::string protocol_names() {
+  std::string names;
+  for (Protocol p : kProtocols) names += std::string(names.empty() ? "" : ", ") + to_string(p);
+  return names;
+}
+
 Protocol protocol_from_string(std::string_view name) {
-  for (Protocol p : {Protocol::creep, Protocol::cycle, Protocol::modulus})
+  for (Protocol p : kProtocols)
     if (name == to_string(p)) return p;
-  throw std::invalid_argument("unknown protocol \"" + std::string(name) + "\" (expected creep, cycle or modulus)");
+  throw std::invalid_argument("unknown protocol \"" + std::string(name) + "\" (expected one of " + protocol_names() + ")");
+}
+
+double longest_run(Protocol p, const ProtocolSpecs& s, double sigma) {
+  switch (p) {
+    case Protocol::creep: return s.creep.stop.t_max;
+    case Protocol::cycle: return 2 * sigma / s.cycle.rate + s.cycle.relax_max;  // up, down, rest
+    case Protocol::modulus:
+      return s.modulus.creep.stop.t_max + 2 * (s.modulus.n_theta + 1) * (s.modulus.settle_time + s.modulus.average_time);
+  }
+  return 0;
 }
 
 namespace {

@@ -1,8 +1,8 @@
 #pragma once
-// The run protocols by name, and the one dispatch from a protocol to its run,
-// shared by the farm (scheduler/task_runner.cpp) and `jamfarm run-one`.
-// A new protocol: its spec (protocol_spec.hpp), its run (its own file), its
-// case here, and its campaign fields (scheduler/campaign_spec.cpp).
+// The run protocols by name, the one dispatch from a protocol to its run,
+// shared by the farm (scheduler/task_runner.cpp) and `jamfarm run-one`, and
+// how long each runs at most (for the plan's cost). Adding a protocol:
+// protocol_spec.hpp.
 #include <atomic>
 #include <functional>
 #include <optional>
@@ -16,16 +16,13 @@
 
 namespace jamfarm {
 
-enum class Protocol { creep, cycle, modulus };
 const char* to_string(Protocol p);
+std::string protocol_names();  // "creep, cycle, modulus"
 // Throws std::invalid_argument naming the protocols there are.
 Protocol protocol_from_string(std::string_view name);
 
-struct ProtocolSpecs {
-  CreepSpec creep;
-  CycleSpec cycle;
-  ModulusSpec modulus;
-};
+// The simulated time protocol p runs at most, at stress sigma, in tau.
+double longest_run(Protocol p, const ProtocolSpecs& specs, double sigma);
 
 // How a creep run is checkpointed (the farm's runs; run-one has none): the
 // bytes of the last checkpoint to continue from, and where a new one goes

@@ -1,7 +1,15 @@
 #pragma once
-// The parameters of the run protocols, each with its unit and default
-// (docs/campaign-spec.md lists them as campaign fields).
+// The run protocols and their parameters, each with its unit and default
+// (docs/campaign-spec.md lists them as campaign fields). A new protocol: its
+// name here (Protocol, kProtocols) with its spec and a member of
+// ProtocolSpecs; its run in a file of its own; its name, dispatch and
+// duration in protocol.cpp; its campaign fields in scheduler/campaign_spec.cpp.
+#include <array>
+
 namespace jamfarm {
+
+enum class Protocol { creep, cycle, modulus };
+inline constexpr std::array<Protocol, 3> kProtocols{Protocol::creep, Protocol::cycle, Protocol::modulus};
 
 // When a creep run may stop before T_max, and what counts as jammed.
 struct StopRules {
@@ -72,6 +80,13 @@ struct ModulusSpec {
   int n_theta = 16;                // directions over 0..2 pi
   double settle_time = 2.0;        // tau after each change of direction before measuring
   double average_time = 1.0;       // tau over which the plate position is averaged
+};
+
+// Every protocol's spec: a campaign's, or run-one's.
+struct ProtocolSpecs {
+  CreepSpec creep;
+  CycleSpec cycle;
+  ModulusSpec modulus;
 };
 
 }  // namespace jamfarm

@@ -71,7 +71,7 @@ class TargetPlanner {
     points_ = summarize_points(runs_);
     LineOptions lo;
     lo.bootstrap = bootstrap;
-    lo.slip_tolerance = spec.creep_spec.slip_tolerance;
+    lo.slip_tolerance = spec.protocol_specs.creep.slip_tolerance;
     lines_ = fit_lines(runs_, lo);
   }
 
@@ -131,7 +131,7 @@ class TargetPlanner {
     return !(f.ok && f.phi_c_err <= t_.precision_of(l));
   }
   bool has_protocol(const char* p) const { return spec_.canonical["protocols"].contains(p); }
-  double creep_t_max() const { return spec_.creep_spec.stop.t_max; }
+  double creep_t_max() const { return spec_.protocol_specs.creep.stop.t_max; }
 
   // Seeds placed (or proposed) at a point for a protocol.
   int count(double phi, const std::string& protocol) const {
@@ -313,7 +313,7 @@ class TargetPlanner {
   // phi_J3: Delta L of the stress cycles where the packing does not flow,
   // bracketed where it vanishes, or its inflection when it never does.
   void plan_j3() {
-    const double tol = spec_.creep_spec.slip_tolerance, prec = t_.precision_of(Line::J3);
+    const double tol = spec_.protocol_specs.creep.slip_tolerance, prec = t_.precision_of(Line::J3);
     std::vector<double> slipping, vanished, stuck_without_cycle;
     double top_cycle = 0;
     for (const auto& p : points_) {

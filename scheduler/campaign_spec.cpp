@@ -238,6 +238,8 @@ json sizes_json(const GrainSizes& g) {
 
 }  // namespace
 
+bool CampaignSpec::runs(Protocol p) const { return std::find(protocols.begin(), protocols.end(), p) != protocols.end(); }
+
 std::vector<CampaignSpec::Point> CampaignSpec::points() const {
   std::vector<Point> out;
   if (zip) {
@@ -357,27 +359,29 @@ void read_phi_calibration(const JsonReader& r, const json& j, CampaignSpec& c, S
 
 // $.protocols: creep, cycle, modulus.
 void read_protocols(const JsonReader& r, const json& j, CampaignSpec& c, SpecOrigin origin) {
-  if (!j.contains("protocols")) r.fail("$", "missing key \"protocols\" (one or more of creep, cycle, modulus)");
+  if (!j.contains("protocols")) r.fail("$", "missing key \"protocols\" (one or more of " + protocol_names() + ")");
   {
     const json& p = j["protocols"];
-    r.only_keys(p, "$.protocols", {"creep", "cycle", "modulus"});
-    if (p.empty()) r.fail("$.protocols", "no protocol: give one or more of creep, cycle, modulus");
-    if (const json* cr = r.find(p, "creep")) {
-      c.creep = true;
-      read_creep(r, *cr, "$.protocols.creep", c.creep_spec, origin);
-    }
-    if (const json* cy = r.find(p, "cycle")) {
-      c.cycle = true;
-      read_with_stop(r, *cy, "$.protocols.cycle", kCycleFields, {}, c.cycle_spec);
-    }
-    if (const json* mo = r.find(p, "modulus")) {
-      c.modulus = true;
-      const std::string pp = "$.protocols.modulus";
-      r.only_keys(*mo, pp, field_keys(kModulusFields, {"creep"}));
-      auto& s = c.modulus_spec;
-      read_fields(r, *mo, pp, kModulusFields, s);
-      s.creep = c.creep_spec;
-      if (const json* cr = r.find(*mo, "creep")) read_creep(r, *cr, pp + ".creep", s.creep, origin);
+    std::set<std::string> names;
+    for (Protocol k : kProtocols) names.insert(to_string(k));
+    r.only_keys(p, "$.protocols", names);
+    if (p.empty()) r.fail("$.protocols", "no protocol: give one or more of " + protocol_names());
+    ProtocolSpecs& s = c.protocol_specs;
+    for (Protocol k : kProtocols) {
+      const json* section = r.find(p, to_string(k));
+      if (!section) continue;
+      c.protocols.push_back(k);
+      const std::string pp = std::string("$.protocols.") + to_string(k);
+      switch (k) {
+        case Protocol::creep: read_creep(r, *section, pp, s.creep, origin); break;
+        case Protocol::cycle: read_with_stop(r, *section, pp, kCycleFields, {}, s.cycle); break;
+        case Protocol::modulus:
+          r.only_keys(*section, pp, field_keys(kModulusFields, {"creep"}));
+          read_fields(r, *section, pp, kModulusFields, s.modulus);
+          s.modulus.creep = s.creep;  // the campaign's creep, read before
+          if (const json* cr = r.find(*section, "creep")) read_creep(r, *cr, pp + ".creep", s.modulus.creep, origin);
+          break;
+      }
     }
   }
 }
@@ -396,7 +400,7 @@ void read_axes(const JsonReader& r, const json& j, CampaignSpec& c, const json* 
     c.zip = r.choice(j, "$", "combine", "product", {"product", "zip"}) == "zip";
     if (adaptive && c.zip) r.fail("$.combine", "an adaptive campaign combines its axes as a product");
     if (a.contains("phi")) c.phi = read_axis(r, a["phi"], "$.axes.phi", 0, 0.7405, true, c.zip);
-    const bool needs_stress = c.creep || c.modulus;
+    const bool needs_stress = c.runs(Protocol::creep) || c.runs(Protocol::modulus);
     c.sigma = read_axis(r, a["sigma"], "$.axes.sigma", 0, 1.0, needs_stress, c.zip);
     c.mu = read_axis(r, a["mu"], "$.axes.mu", 0, 10.0, false, c.zip);
     const json& s = a.contains("seeds") ? a["seeds"] : json(0);
@@ -434,7 +438,7 @@ void read_axes(const JsonReader& r, const json& j, CampaignSpec& c, const json* 
                                 : static_cast<double>(c.phi.size()) * static_cast<double>(c.sigma.size()) *
                                       static_cast<double>(c.mu.size());
     const double tasks = points * static_cast<double>(std::max<std::size_t>(c.seeds.size(), 1)) *
-                         (static_cast<int>(c.creep) + static_cast<int>(c.cycle) + static_cast<int>(c.modulus));
+                         static_cast<double>(c.protocols.size());
     if (tasks > kMostTasks) {
       std::ostringstream os;
       os << "the axes give " << tasks << " tasks (points x seeds x protocols), more than the " << kMostTasks
@@ -447,17 +451,17 @@ void read_axes(const JsonReader& r, const json& j, CampaignSpec& c, const json* 
 // $.adaptive: the lines to locate, and the first round's phi and seeds.
 void read_adaptive_section(const JsonReader& r, const json& adaptive, CampaignSpec& c) {
   {
-    c.adaptive = read_adaptive(r, adaptive, c.sigma, c.mu, c.creep_spec.stop.t_max);
+    c.adaptive = read_adaptive(r, adaptive, c.sigma, c.mu, c.protocol_specs.creep.stop.t_max);
     bool j1 = false, j2 = false, j3 = false;
     for (const auto& x : c.adaptive->targets) {
       j1 = j1 || x.wants(Line::J1);
       j2 = j2 || x.wants(Line::J2);
       j3 = j3 || x.wants(Line::J3);
     }
-    if ((j1 || j2) && !c.creep) r.fail("$.protocols", "locating phi_J1 or phi_J2 needs the creep protocol");
-    if (j1 && !c.creep_spec.stop.watch_for_jam)
+    if ((j1 || j2) && !c.runs(Protocol::creep)) r.fail("$.protocols", "locating phi_J1 or phi_J2 needs the creep protocol");
+    if (j1 && !c.protocol_specs.creep.stop.watch_for_jam)
       r.fail("$.protocols.creep.watch_for_jam", "locating phi_J1 needs creep runs that watch for a jam (true)");
-    if (j3 && !c.cycle) r.fail("$.protocols", "locating phi_J3 needs the cycle protocol");
+    if (j3 && !c.runs(Protocol::cycle)) r.fail("$.protocols", "locating phi_J3 needs the cycle protocol");
     // The first round: the axes' phi and seeds if given, else the section's.
     if (c.phi.empty()) c.phi = initial_phi(*c.adaptive);
     for (double x : c.phi) {
@@ -501,11 +505,17 @@ json canonical_json(const CampaignSpec& c) {
   }
   canon["phi_calibration"] = calib;
   json protocols = json::object();
-  if (c.creep) protocols["creep"] = creep_json(c.creep_spec);
-  if (c.cycle) protocols["cycle"] = with_stop_json(kCycleFields, c.cycle_spec);
-  if (c.modulus) {
-    write_fields(kModulusFields, c.modulus_spec, protocols["modulus"]);
-    protocols["modulus"]["creep"] = creep_json(c.modulus_spec.creep);
+  const ProtocolSpecs& s = c.protocol_specs;
+  for (Protocol k : c.protocols) {
+    json& out = protocols[to_string(k)];
+    switch (k) {
+      case Protocol::creep: out = creep_json(s.creep); break;
+      case Protocol::cycle: out = with_stop_json(kCycleFields, s.cycle); break;
+      case Protocol::modulus:
+        write_fields(kModulusFields, s.modulus, out);
+        out["creep"] = creep_json(s.modulus.creep);
+        break;
+    }
   }
   canon["protocols"] = protocols;
   canon["axes"] = {{"phi", c.phi}, {"sigma", c.sigma}, {"mu", c.mu}, {"seeds", c.seeds}};

@@ -10,7 +10,7 @@
 #include "engine/engine.hpp"
 #include "engine/preparation.hpp"
 #include "protocols/phi_calibration.hpp"
-#include "protocols/protocol_spec.hpp"
+#include "protocols/protocol.hpp"
 #include "scheduler/adaptive_spec.hpp"
 
 namespace jamfarm {
@@ -23,10 +23,8 @@ struct CampaignSpec {
   enum class PhiMode { calibrate, fixed, nominal } phi_mode = PhiMode::calibrate;
   double dV = 0;  // fixed mode
   CalibrationSpec calibration;
-  bool creep = false, cycle = false, modulus = false;
-  CreepSpec creep_spec;
-  CycleSpec cycle_spec;
-  ModulusSpec modulus_spec;
+  std::vector<Protocol> protocols;  // those the campaign runs, in kProtocols' order
+  ProtocolSpecs protocol_specs;     // every protocol's spec (defaults for those not run)
   std::vector<double> phi, sigma, mu;
   std::vector<long> seeds;
   bool zip = false;  // combine the axes element by element instead of the full product
@@ -42,6 +40,7 @@ struct CampaignSpec {
     double phi, sigma, mu;
   };
   std::vector<Point> points() const;
+  bool runs(Protocol p) const;
 };
 
 // Where a spec comes from decides what a missing field means: in a user's

@@ -45,10 +45,9 @@ TaskResult run_task(const TaskInput& input, const CheckpointSink& save_checkpoin
   std::istringstream in(input.packing);
   Scene scene = read_scene_json(in, "packing " + task.packing_hash);
   scene.model.mu = task.mu;
-  const ProtocolSpecs specs{s.creep_spec, s.cycle_spec, s.modulus_spec};
   const CreepCheckpoints checkpoints{input.checkpoint, save_checkpoint, s.checkpoint_minutes};
   const std::optional<RunOutcome> out =
-      run_protocol(protocol_from_string(task.protocol), scene, task.sigma, specs, s.engine, stop, &checkpoints);
+      run_protocol(protocol_from_string(task.protocol), scene, task.sigma, s.protocol_specs, s.engine, stop, &checkpoints);
   TaskResult result;
   if (!out) {
     result.interrupted = true;  // a creep run saved a checkpoint; the others start again on resume

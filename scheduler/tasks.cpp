@@ -48,10 +48,7 @@ double task_cost(const CampaignSpec& s) {
   const double particles = 0.65 * s.geometry.volume() / (std::numbers::pi / 6) + 2 * area_grains * plate_density;
   const double dt = s.model.dt;
   double t = 0;
-  if (s.creep) t += s.creep_spec.stop.t_max;
-  if (s.cycle) t += 2 * s.sigma.front() / s.cycle_spec.rate + s.cycle_spec.relax_max;
-  if (s.modulus) t += s.modulus_spec.creep.stop.t_max + 2 * (s.modulus_spec.n_theta + 1) *
-                                                            (s.modulus_spec.settle_time + s.modulus_spec.average_time);
+  for (Protocol p : s.protocols) t += longest_run(p, s.protocol_specs, s.sigma.front());
   return particles * t / dt;
 }
 
@@ -94,12 +91,10 @@ TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec
 
 TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
   TaskPlan plan;
-  const json& c = spec.canonical;
   for (const auto& pt : spec.points())
     for (long seed : spec.seeds)
-      for (const char* protocol : {"creep", "cycle", "modulus"}) {
-        if (!c["protocols"].contains(protocol)) continue;
-        TaskPlan::Task t = make_task(spec, dV, pt, seed, protocol);
+      for (Protocol protocol : spec.protocols) {
+        TaskPlan::Task t = make_task(spec, dV, pt, seed, to_string(protocol));
         plan.packings[t.record.packing_hash] = t.packing;
         plan.tasks.push_back(std::move(t.record));
       }

@@ -49,7 +49,7 @@ class SyntheticExecutor : public TaskExecutor {
       o["steps"] = 1000;
       return {false, o, nlohmann::json::object()};
     }
-    const double t_max = s.creep_spec.stop.t_max;
+    const double t_max = s.protocol_specs.creep.stop.t_max;
     if (phi < l_.j2) {
       const double eta = l_.eta_amplitude * std::pow(l_.j2 - phi, -l_.gamma) * (1 + l_.noise * gauss());
       double t_jam = 1e300;

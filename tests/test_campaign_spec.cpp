@@ -256,14 +256,14 @@ TEST(CampaignSpec, AStoredSpecMeansWhatTheJamfarmThatWroteItMeant) {
   j["preparation"]["plates"] = {{"kind", "lattice"}};
   const CampaignSpec now = parse_campaign(j, "x");
   EXPECT_EQ(now.calibration.criterion, CalibrationSpec::Criterion::median);
-  EXPECT_EQ(now.creep_spec.solid_threshold, 0.5);
+  EXPECT_EQ(now.protocol_specs.creep.solid_threshold, 0.5);
   // A canonical spec of the first catalogs: no criterion, no solid_threshold.
   json old = now.canonical;
   old["phi_calibration"].erase("criterion");
   old["protocols"]["creep"].erase("solid_threshold");
   const CampaignSpec stored = parse_campaign(old, "catalog", SpecOrigin::stored);
   EXPECT_EQ(stored.calibration.criterion, CalibrationSpec::Criterion::all_seeds);
-  EXPECT_GT(stored.creep_spec.solid_threshold, 1.0);  // layers not looked at
+  EXPECT_GT(stored.protocol_specs.creep.solid_threshold, 1.0);  // layers not looked at
   EXPECT_EQ(stored.preparation.plates.kind, PlateSpec::Kind::lattice);
   EXPECT_EQ(stored.canonical, old);  // so its tasks keep their identities
   EXPECT_EQ(plan_tasks(stored, 0.0).tasks.front().hash, plan_tasks(parse_campaign(old, "catalog", SpecOrigin::stored), 0.0).tasks.front().hash);

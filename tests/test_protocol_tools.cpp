@@ -202,7 +202,7 @@ TEST(Protocol, NamesRoundTripAndAnUnknownOneIsAnErrorNotADefault) {
     protocol_from_string("shake");
     FAIL() << "an unknown protocol was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"shake\" (expected creep, cycle or modulus)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"shake\" (expected one of creep, cycle, modulus)"), std::string::npos) << e.what();
   }
 }
 
