@@ -196,7 +196,6 @@ bool CreepRun::advance(std::int64_t samples) {
 
 RunOutcome CreepRun::finish() {
   State& s = *s_;
-  const StopRules& stop = spec_.stop;
   RunOutcome out;
   out.protocol = "creep";
   out.sigma = spec_.sigma;
@@ -204,9 +203,24 @@ RunOutcome CreepRun::finish() {
   out.stop_reason = stop_text(s.stop);
   out.t_end = s.t;
   out.profile = gap_profile(e_, spec_.profile_slabs);
+  const bool jammed = classify(out);
+  record_order(out);
+  // Slip or elastic? Unload a packing that jammed without flowing and see
+  // whether the plate comes back.
+  if (jammed && out.regime != Regime::flow_then_jam && spec_.unload_test) unload(out);
+  out.series = s.series.samples();
+  out.steps = e_.step_count() - s.steps0;
+  out.sim_time = e_.time() - s.t0;
+  const auto now = std::chrono::steady_clock::now();
+  out.wall_seconds = s.wall + std::chrono::duration<double>(now - s.wall_mark).count();
+  return out;
+}
+
+bool CreepRun::classify(RunOutcome& out) {
+  State& s = *s_;
   const double x_end = e_.plate_displacement().x() - s.x0;
   // Run to t_max: a jam seen on the way counts if the plate stayed where it stopped.
-  const bool stayed_jammed = stop.run_to_t_max && s.stop == Stop::t_max && s.dwell_start >= 0 &&
+  const bool stayed_jammed = spec_.stop.run_to_t_max && s.stop == Stop::t_max && s.dwell_start >= 0 &&
                              std::abs(x_end - s.dwell_x) <= spec_.slip_tolerance;
   const bool jammed = s.stop == Stop::jammed || stayed_jammed;
   if (s.stop == Stop::runaway) {
@@ -242,6 +256,11 @@ RunOutcome CreepRun::finish() {
     set_steady_flow(out, s.track, from, s.t);
     out.averages = average(s.series.samples(), from, s.t);
   }
+  return jammed;
+}
+
+void CreepRun::record_order(RunOutcome& out) {
+  State& s = *s_;
   const Scene end = e_.scene();
   const LocalOrder local = check_order(&end);
   out.q6 = bond_order_q6(end).q6;
@@ -257,7 +276,10 @@ RunOutcome CreepRun::finish() {
     GapProfile mean = s.profiles.mean(*out.steady_from, *out.steady_to);
     if (!mean.z.empty()) out.profile = std::move(mean);
   }
+}
 
+void CreepRun::unload(RunOutcome& out) {
+  State& s = *s_;
   auto sample = [&] {
     Sample smp = take_sample(e_);
     smp.t -= s.t0;
@@ -265,31 +287,21 @@ RunOutcome CreepRun::finish() {
     s.series.push(smp);
     return smp;
   };
-  // Slip or elastic? Unload a packing that jammed without flowing and see
-  // whether the plate comes back.
-  if (jammed && out.regime != Regime::flow_then_jam && spec_.unload_test) {
-    const auto ku = steps_in(spec_.unload_time, s.ds);
-    for (std::int64_t k = 0; k < ku; ++k) {
-      e_.set_applied_stress({spec_.sigma * (1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(ku)), 0});
-      e_.run(s.sps);
-      sample();
-    }
-    e_.set_applied_stress({0, 0});
-    RestDetector unloaded(stop, s.grains);
-    for (double tr = 0; tr < stop.t_max; tr += s.ds) {
-      e_.run(s.sps);
-      const Sample smp = sample();
-      if (unloaded.feed(tr, smp.x, smp.K_t)) break;
-    }
-    out.residual = e_.plate_displacement().x() - s.x0;
-    out.regime = std::abs(*out.residual) > spec_.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
+  const auto ku = steps_in(spec_.unload_time, s.ds);
+  for (std::int64_t k = 0; k < ku; ++k) {
+    e_.set_applied_stress({spec_.sigma * (1.0 - (static_cast<double>(k) + 0.5) / static_cast<double>(ku)), 0});
+    e_.run(s.sps);
+    sample();
   }
-  out.series = s.series.samples();
-  out.steps = e_.step_count() - s.steps0;
-  out.sim_time = e_.time() - s.t0;
-  const auto now = std::chrono::steady_clock::now();
-  out.wall_seconds = s.wall + std::chrono::duration<double>(now - s.wall_mark).count();
-  return out;
+  e_.set_applied_stress({0, 0});
+  RestDetector unloaded(spec_.stop, s.grains);
+  for (double tr = 0; tr < spec_.stop.t_max; tr += s.ds) {
+    e_.run(s.sps);
+    const Sample smp = sample();
+    if (unloaded.feed(tr, smp.x, smp.K_t)) break;
+  }
+  out.residual = e_.plate_displacement().x() - s.x0;
+  out.regime = std::abs(*out.residual) > spec_.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
 }
 
 namespace {

@@ -40,6 +40,11 @@ class CreepRun {
   // Measures the order now (of `now` if given: the engine's current scene),
   // updates the run's maxima and the time it was first found ordered.
   LocalOrder check_order(const Scene* now = nullptr);
+  // finish()'s parts: the regime from how the run stopped (true if it
+  // jammed), the order and profile at the end, the unloading test.
+  bool classify(RunOutcome& out);
+  void record_order(RunOutcome& out);
+  void unload(RunOutcome& out);
   struct State;
   Engine& e_;
   CreepSpec spec_;
