@@ -7,6 +7,7 @@
 #include <atomic>
 #include <optional>
 #include <chrono>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -177,6 +178,84 @@ FarmPlan runnable_plan(Catalog& catalog, const FarmOptions& o, const std::map<st
   return f;
 }
 
+namespace {
+
+// Stage 1 of a farm: every packing the tasks need, each prepared once.
+// Returns why each one that could not be prepared failed.
+std::map<std::string, std::string> prepare_packings(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o,
+                                                    const FarmPlan& plan, CatalogFailure& catalog_failure,
+                                                    const std::function<bool()>& should_stop) {
+  std::map<std::string, std::string> packing_error;
+  std::mutex error_mutex;
+  const auto& missing = plan.missing_packings;
+  Progress prepared("packings", static_cast<int>(missing.size()), o.progress, o.progress_interval);
+  int ready = 0;
+  std::atomic<int> preparing{0};
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    if (should_stop()) continue;
+    const json& p = plan.packing_params.at(missing[k]);
+    bool ok = true;
+    ++preparing;
+    const struct Done { std::atomic<int>& n; ~Done() { --n; } } leaving{preparing};
+    try {
+      const PackingResult pk =
+          o.executor ? o.executor->prepare(p, spec.engine, o.stop) : prepare_packing(p, spec.engine, o.stop);
+      catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
+    } catch (const StopRequested&) {
+      continue;  // prepared again on resume
+    } catch (const sql::SqliteError& e) {
+      catalog_failure.keep(e);
+      continue;
+    } catch (const std::exception& e) {
+      std::lock_guard lock(error_mutex);
+      packing_error[missing[k]] = e.what();
+      ok = false;
+    }
+    std::lock_guard lock(error_mutex);
+    ready += ok;
+    prepared.update(ready, static_cast<int>(packing_error.size()), preparing.load() - 1);
+  }
+  return packing_error;
+}
+
+enum class TaskEnd { done, failed, interrupted, catalog_failed };
+
+// One task of stage 2: marked running, run from its packing (and checkpoint),
+// its outcome or its failure stored.
+TaskEnd run_stored_task(const TaskRecord& t, Catalog& catalog, const FarmOptions& o,
+                        const std::map<std::string, std::string>& packing_error, CatalogFailure& catalog_failure) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  try {
+    catalog.start(t.id, o.host);
+    if (auto it = packing_error.find(t.packing_hash); it != packing_error.end())
+      throw std::runtime_error("the packing cannot be prepared: " + it->second);
+    const auto packing = catalog.packing(t.packing_hash);
+    if (!packing) throw std::runtime_error("its packing " + t.packing_hash + " is not in the catalog");
+    const TaskInput input{t, *packing, catalog.checkpoint(t.id)};
+    const CheckpointSink sink = [&](const std::string& bytes, double time) { catalog.store_checkpoint(t.id, bytes, time); };
+    const TaskResult r = o.executor ? o.executor->run(input, sink, o.stop) : run_task(input, sink, o.stop);
+    if (r.interrupted) return TaskEnd::interrupted;
+    catalog.finish(t.id, r.outcome, r.series, seconds());
+    return TaskEnd::done;
+  } catch (const sql::SqliteError& e) {
+    catalog_failure.keep(e);  // the catalog itself failed: nothing more can be recorded
+    return TaskEnd::catalog_failed;
+  } catch (const std::exception& e) {
+    try {
+      catalog.fail(t.id, e.what(), seconds());
+    } catch (const std::exception& f) {
+      // The task stays 'running' (resume retries it); say why it is not marked failed.
+      std::cerr << "jamfarm: task " << t.id << " failed (" << e.what() << ") and the catalog could not record it: "
+                << f.what() << "\n";
+    }
+    return TaskEnd::failed;
+  }
+}
+
+}  // namespace
+
 void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, const FarmPlan& plan,
               FarmReport& report) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
@@ -188,43 +267,10 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   // first one is kept, the loop hands out nothing more, and it is thrown
   // after. What was stored before stays; tasks left running are resumed.
   CatalogFailure catalog_failure;
-  const auto should_stop = [&] { return (o.stop && o.stop->load()) || catalog_failure.failed(); };
+  const std::function<bool()> should_stop = [&] { return (o.stop && o.stop->load()) || catalog_failure.failed(); };
 
-  // Stage 1: every packing the tasks need, each prepared once.
-  std::map<std::string, std::string> packing_error;
-  std::mutex error_mutex;
-  const auto& missing = plan.missing_packings;
-  {
-    Progress prepared("packings", static_cast<int>(missing.size()), o.progress, o.progress_interval);
-    int ready = 0;
-    std::atomic<int> preparing{0};
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t k = 0; k < missing.size(); ++k) {
-      if (should_stop()) continue;
-      const json& p = plan.packing_params.at(missing[k]);
-      bool ok = true;
-      ++preparing;
-      const struct Done { std::atomic<int>& n; ~Done() { --n; } } leaving{preparing};
-      try {
-        const PackingResult pk =
-            o.executor ? o.executor->prepare(p, spec.engine, o.stop) : prepare_packing(p, spec.engine, o.stop);
-        catalog.store_packing(missing[k], p.dump(), pk.scene_json, pk.meta);
-      } catch (const StopRequested&) {
-        continue;  // prepared again on resume
-      } catch (const sql::SqliteError& e) {
-        catalog_failure.keep(e);
-        continue;
-      } catch (const std::exception& e) {
-        std::lock_guard lock(error_mutex);
-        packing_error[missing[k]] = e.what();
-        ok = false;
-      }
-      std::lock_guard lock(error_mutex);
-      ready += ok;
-      prepared.update(ready, static_cast<int>(packing_error.size()), preparing.load() - 1);
-    }
-  }
-
+  const std::map<std::string, std::string> packing_error =
+      prepare_packings(spec, catalog, o, plan, catalog_failure, should_stop);
   catalog_failure.rethrow();
 
   // Stage 2: the runs, most expensive first.
@@ -235,7 +281,6 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
   std::atomic<int> running{0};
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::size_t k = 0; k < todo.size(); ++k) {
-    const TaskRecord& t = todo[k];
     if (should_stop()) {
       std::lock_guard lock(report_mutex);
       ++report.skipped;
@@ -243,39 +288,12 @@ void run_plan(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o, 
     }
     ++running;
     const struct Done { std::atomic<int>& n; ~Done() { --n; } } leaving{running};
-    const auto t0 = std::chrono::steady_clock::now();
-    auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-    bool ok = false, interrupted = false;
-    try {
-      catalog.start(t.id, o.host);
-      if (auto it = packing_error.find(t.packing_hash); it != packing_error.end())
-        throw std::runtime_error("the packing cannot be prepared: " + it->second);
-      const auto packing = catalog.packing(t.packing_hash);
-      if (!packing) throw std::runtime_error("its packing " + t.packing_hash + " is not in the catalog");
-      const TaskInput input{t, *packing, catalog.checkpoint(t.id)};
-      const CheckpointSink sink = [&](const std::string& bytes, double time) { catalog.store_checkpoint(t.id, bytes, time); };
-      const TaskResult r = o.executor ? o.executor->run(input, sink, o.stop) : run_task(input, sink, o.stop);
-      interrupted = r.interrupted;
-      if (!interrupted) {
-        catalog.finish(t.id, r.outcome, r.series, seconds());
-        ok = true;
-      }
-    } catch (const sql::SqliteError& e) {
-      catalog_failure.keep(e);  // the catalog itself failed: nothing more can be recorded
-      continue;
-    } catch (const std::exception& e) {
-      try {
-        catalog.fail(t.id, e.what(), seconds());
-      } catch (const std::exception& f) {
-        // The task stays 'running' (resume retries it); say why it is not marked failed.
-        std::cerr << "jamfarm: task " << t.id << " failed (" << e.what() << ") and the catalog could not record it: "
-                  << f.what() << "\n";
-      }
-    }
+    const TaskEnd end = run_stored_task(todo[k], catalog, o, packing_error, catalog_failure);
+    if (end == TaskEnd::catalog_failed) continue;
     std::lock_guard lock(report_mutex);
-    if (interrupted) {
+    if (end == TaskEnd::interrupted) {
       ++report.interrupted;
-    } else if (ok) {
+    } else if (end == TaskEnd::done) {
       ++report.done;
       ++done;
     } else {
