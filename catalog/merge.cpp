@@ -38,30 +38,8 @@ void merge_keyed(sql::Db& db, const std::string& table, const std::string& key, 
             " FROM src." + table + " WHERE " + value + " <> '')");
 }
 
-}  // namespace
-
-void check_mergeable(const std::string& into, const std::vector<std::string>& source_paths) {
-  std::optional<std::string> name, named_by;
-  if (std::filesystem::exists(into)) {
-    Catalog target(into, Catalog::Access::read_only);
-    name = target.campaign_name();
-    if (name) named_by = into;
-  }
-  for (const auto& path : source_paths) {
-    Catalog source(path, Catalog::Access::read_only);  // a clear error if it is not a catalog
-    const auto n = source.campaign_name();
-    if (!n) throw std::runtime_error(path + ": holds no campaign: nothing to merge");
-    if (name && *n != *name)
-      throw std::runtime_error(path + " holds campaign \"" + *n + "\", " + *named_by + " holds \"" + *name +
-                               "\": only catalogs of one campaign merge (nothing was merged)");
-    if (!name) {
-      name = n;
-      named_by = path;
-    }
-  }
-}
-
-MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
+// The source catalog holds the target's campaign, and the target is not a shard.
+void check_merge_source(Catalog& into, const std::string& source_path) {
   std::string source_name;
   {
     Catalog source(source_path, Catalog::Access::read_only);  // a clear error if it is not a catalog
@@ -77,28 +55,33 @@ MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
     throw std::runtime_error(into.path() + " is shard " + into.shard() +
                              " of its campaign: merge into a new file or a whole-campaign catalog");
 
-  std::lock_guard lock(into.mutex());
-  sql::Db& db = into.db();
-  {
+}
+
+// The source catalog attached to the target's connection as "src", for the
+// life of the object.
+class AttachedSource {
+ public:
+  AttachedSource(sql::Db& db, const std::string& path) : db_(db) {
     sql::Statement attach(db, "ATTACH DATABASE ? AS src");
-    attach.bind(1, source_path).run();
+    attach.bind(1, path).run();
   }
-  struct Detach {
-    sql::Db& db;
-    ~Detach() {
-      try {
-        db.exec("DETACH DATABASE src");
-      } catch (...) {
-      }
+  ~AttachedSource() {
+    try {
+      db_.exec("DETACH DATABASE src");
+    } catch (...) {
     }
-  } detach{db};
+  }
+  AttachedSource(const AttachedSource&) = delete;
+  AttachedSource& operator=(const AttachedSource&) = delete;
 
-  MergeReport r;
-  sql::Transaction t(db);
-  merge_keyed(db, "campaigns", "spec_hash", "spec", "campaign spec", r);
-  merge_keyed(db, "calibrations", "hash", "result", "calibration", r);
-  merge_keyed(db, "packings", "hash", "scene", "packing", r, /*empty_is_absent=*/true);
+ private:
+  sql::Db& db_;
+};
 
+// The tasks by identity: new ones added with their results, ones the target
+// has not finished completed (or given the later checkpoint), finished ones
+// compared.
+void merge_tasks(sql::Db& db, MergeReport& r) {
   const std::string task_cols = columns_of(db, "tasks", "id");
   const std::string outcome_cols = columns_of(db, "outcomes", "task_id");
   sql::Statement insert_task(db, "INSERT INTO main.tasks(" + task_cols + ") SELECT " + task_cols +
@@ -158,6 +141,42 @@ MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
       ++r.unchanged;
     }
   }
+}
+
+}  // namespace
+
+void check_mergeable(const std::string& into, const std::vector<std::string>& source_paths) {
+  std::optional<std::string> name, named_by;
+  if (std::filesystem::exists(into)) {
+    Catalog target(into, Catalog::Access::read_only);
+    name = target.campaign_name();
+    if (name) named_by = into;
+  }
+  for (const auto& path : source_paths) {
+    Catalog source(path, Catalog::Access::read_only);  // a clear error if it is not a catalog
+    const auto n = source.campaign_name();
+    if (!n) throw std::runtime_error(path + ": holds no campaign: nothing to merge");
+    if (name && *n != *name)
+      throw std::runtime_error(path + " holds campaign \"" + *n + "\", " + *named_by + " holds \"" + *name +
+                               "\": only catalogs of one campaign merge (nothing was merged)");
+    if (!name) {
+      name = n;
+      named_by = path;
+    }
+  }
+}
+
+MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
+  check_merge_source(into, source_path);
+  std::lock_guard lock(into.mutex());
+  sql::Db& db = into.db();
+  const AttachedSource attached(db, source_path);
+  MergeReport r;
+  sql::Transaction t(db);
+  merge_keyed(db, "campaigns", "spec_hash", "spec", "campaign spec", r);
+  merge_keyed(db, "calibrations", "hash", "result", "calibration", r);
+  merge_keyed(db, "packings", "hash", "scene", "packing", r, /*empty_is_absent=*/true);
+  merge_tasks(db, r);
   t.commit();
   return r;
 }
