@@ -39,6 +39,29 @@ struct Prober {
 // while it is still jammed (plates that protrude far fill much of the gap).
 constexpr double kBracketStep = 0.04, kLowestPhi = 0.30;
 
+// The largest N at which `jammed(N)` is false: a lower end found by stepping
+// nominal phi down from phi_low (to kLowestPhi at most), then a bisection up
+// to hi. lo is the answer when bracketed, else the last lower end tried.
+struct Bisection {
+  bool bracketed;
+  std::size_t lo;
+};
+template <class Jammed>
+Bisection largest_unjammed(const Box& box, const GrainSizes& sizes, double phi_low, std::size_t hi, Jammed&& jammed) {
+  std::size_t lo = grains_for_phi(box, phi_low, 0, sizes);
+  bool low_jammed;
+  while ((low_jammed = jammed(lo)) && phi_low - kBracketStep >= kLowestPhi) {
+    phi_low -= kBracketStep;
+    lo = grains_for_phi(box, phi_low, 0, sizes);
+  }
+  if (low_jammed || !jammed(hi)) return {false, lo};
+  while (hi - lo > 1) {
+    const std::size_t mid = lo + (hi - lo) / 2;
+    (jammed(mid) ? hi : lo) = mid;
+  }
+  return {true, lo};
+}
+
 }  // namespace
 
 Calibration calibrate_phi(const Box& box, const ModelParams& model, const PreparationSpec& prep,
@@ -78,19 +101,9 @@ Calibration calibrate_phi(const Box& box, const ModelParams& model, const Prepar
       c.probes.push_back(probe);
       return probe.jammed;
     };
-    double phi_low = spec.phi_low;
-    std::size_t lo = grains_for_phi(box, phi_low, 0, sizes), hi = hi0;
-    while (jammed(lo)) {
-      if (phi_low - kBracketStep < kLowestPhi) throw not_bracketed(lo, hi);
-      phi_low -= kBracketStep;
-      lo = grains_for_phi(box, phi_low, 0, sizes);
-    }
-    if (!jammed(hi)) throw not_bracketed(lo, hi);
-    while (hi - lo > 1) {
-      const std::size_t mid = lo + (hi - lo) / 2;
-      (jammed(mid) ? hi : lo) = mid;
-    }
-    c.n_max = lo;
+    const Bisection b = largest_unjammed(box, sizes, spec.phi_low, hi0, jammed);
+    if (!b.bracketed) throw not_bracketed(b.lo, hi0);
+    c.n_max = b.lo;
   } else {
     // Each seed's own bisection, the seeds in parallel (each search serial:
     // the result does not depend on the thread count), then the median.
@@ -104,21 +117,9 @@ Calibration calibrate_phi(const Box& box, const ModelParams& model, const Prepar
         probes[k].push_back(prober.probe(n, spec.seeds[k]));
         return probes[k].back().jammed;
       };
-      double phi_low = spec.phi_low;
-      std::size_t lo = grains_for_phi(box, phi_low, 0, sizes), hi = hi0;
-      while (jammed(lo) && phi_low - kBracketStep >= kLowestPhi) {
-        phi_low -= kBracketStep;
-        lo = grains_for_phi(box, phi_low, 0, sizes);
-      }
-      if (probes[k].back().jammed || !jammed(hi)) {
-        bracketed[k] = 0;
-        continue;
-      }
-      while (hi - lo > 1) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        (jammed(mid) ? hi : lo) = mid;
-      }
-      n_max[k] = lo;
+      const Bisection b = largest_unjammed(box, sizes, spec.phi_low, hi0, jammed);
+      bracketed[k] = b.bracketed;
+      if (b.bracketed) n_max[k] = b.lo;
     }
     for (std::size_t k = 0; k < spec.seeds.size(); ++k) {
       if (!bracketed[k]) throw not_bracketed(grains_for_phi(box, kLowestPhi, 0, sizes), hi0);
