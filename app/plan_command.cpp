@@ -51,6 +51,36 @@ json adaptive_plan_json(const AdaptiveSpec& a) {
   return j;
 }
 
+// Particle-steps per second per core for the cost, and where it comes from:
+// --rate, else the catalog's finished runs, else jamfarm bench's cached
+// measurement, else the reference scene's.
+std::pair<double, std::string> cost_rate(const PlanOptions& o, Catalog* catalog) {
+  double rate = o.rate;
+  std::string rate_from = "--rate";
+  if (rate <= 0 && catalog) {
+    const Spent s = catalog->spent();
+    if (s.finished_core_hours > 0 && s.particle_steps > 0) {
+      rate = s.particle_steps / (s.finished_core_hours * 3600);
+      rate_from = "measured: the finished runs of " + o.db;
+    }
+  }
+  if (rate <= 0 && !engine_rate_file().empty() && std::filesystem::exists(engine_rate_file())) {
+    try {
+      const json b = json::parse(std::ifstream(engine_rate_file()));
+      rate = b.at("particle_steps_per_s").get<double>();
+      rate_from = "measured by jamfarm bench on " + b.value("host", std::string("?")) + " at " +
+                  b.value("when", std::string("?")) + ", one thread (" + engine_rate_file().string() + ")";
+    } catch (const std::exception&) {
+      rate = 0;  // a damaged cache: the reference below
+    }
+  }
+  if (rate <= 0) {
+    rate = kReferenceRate;
+    rate_from = "the reference scene's (bench/README.md); jamfarm bench measures this machine's, --db a catalog's";
+  }
+  return {rate, rate_from};
+}
+
 json plan_json(const PlanOptions& o) {
   const CampaignSpec spec = read_campaign(o.spec);
   std::optional<Catalog> catalog;
@@ -102,29 +132,7 @@ json plan_json(const PlanOptions& o) {
                                  ? kCalibrationPreparations * static_cast<double>(spec.calibration.seeds.size()) *
                                        grains * kPreparationSteps
                                  : 0.0;
-  double rate = o.rate;
-  std::string rate_from = "--rate";
-  if (rate <= 0 && catalog) {
-    const Spent s = catalog->spent();
-    if (s.finished_core_hours > 0 && s.particle_steps > 0) {
-      rate = s.particle_steps / (s.finished_core_hours * 3600);
-      rate_from = "measured: the finished runs of " + o.db;
-    }
-  }
-  if (rate <= 0 && !engine_rate_file().empty() && std::filesystem::exists(engine_rate_file())) {
-    try {
-      const json b = json::parse(std::ifstream(engine_rate_file()));
-      rate = b.at("particle_steps_per_s").get<double>();
-      rate_from = "measured by jamfarm bench on " + b.value("host", std::string("?")) + " at " +
-                  b.value("when", std::string("?")) + ", one thread (" + engine_rate_file().string() + ")";
-    } catch (const std::exception&) {
-      rate = 0;  // a damaged cache: the reference below
-    }
-  }
-  if (rate <= 0) {
-    rate = kReferenceRate;
-    rate_from = "the reference scene's (bench/README.md); jamfarm bench measures this machine's, --db a catalog's";
-  }
+  const auto [rate, rate_from] = cost_rate(o, catalog ? &*catalog : nullptr);
   j["by_protocol"] = by_protocol;
   if (catalog) {
     j["catalog"] = {{"db", o.db}, {"by_status", by_status}, {"tasks_in_catalog", stored.size()}};
