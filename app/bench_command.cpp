@@ -49,11 +49,12 @@ void remember_rate(double rate, const BenchArgs& a) {
   if (out) out << j.dump() << "\n";
 }
 
-void run_bench(const BenchArgs& a) {
+// The scene timed: a file's, or the reference scene prepared (prep_seconds).
+Scene bench_scene(const BenchArgs& a, double& prep_seconds) {
   ModelParams model = paper_model(a.mu);
   if (a.lammps_plate_mass) model.top_plate_mass = ModelParams::TopPlateMass::grain;
   Scene scene;
-  double prep_seconds = 0;
+  prep_seconds = 0;
   if (!a.scene_file.empty()) {
     scene = read_scene_file(a.scene_file, model);
     scene.model.mu = a.mu;
@@ -64,13 +65,12 @@ void run_bench(const BenchArgs& a) {
     scene = prepare_packing(box, grains_for_phi(box, a.phi), model, {}, a.seed).scene;
     prep_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
-  if (!a.save_scene.empty()) write_scene_json(scene, a.save_scene);
-  EngineOptions opt;
-  opt.skin = a.skin;
-  opt.prune_skin = a.prune_skin;
-  Engine e(scene, opt);
-  e.set_applied_stress({a.sigma, 0});
-  const PhaseTimers before = e.timers();
+  return scene;
+}
+
+// Runs a.steps steps; the seconds they took (with --series, sampled every
+// a.every steps, the observables' cost kept out of the timing).
+double timed_run(Engine& e, const BenchArgs& a) {
   double seconds = 0;
   if (a.series.empty()) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -90,6 +90,30 @@ void run_bench(const BenchArgs& a) {
     }
     write_series_csv(samples, out);
   }
+  return seconds;
+}
+
+void print_profile(const Engine& e) {
+  const GapProfile p = gap_profile(e, 8);
+  std::cout << "velocity profile across the gap (wall slip " << p.wall_slip() << "):\n"
+            << "  z/D     phi     v_x (D/tau)\n";
+  std::cout << "  top plate        " << p.top_velocity_x << "\n";
+  for (int s = static_cast<int>(p.z.size()) - 1; s >= 0; --s)
+    std::cout << "  " << p.z[s] << "  " << p.packing[s] << "  " << p.velocity_x[s] << "\n";
+  std::cout << "  bottom plate     " << p.bottom_velocity_x << "\n";
+}
+
+void run_bench(const BenchArgs& a) {
+  double prep_seconds = 0;
+  const Scene scene = bench_scene(a, prep_seconds);
+  if (!a.save_scene.empty()) write_scene_json(scene, a.save_scene);
+  EngineOptions opt;
+  opt.skin = a.skin;
+  opt.prune_skin = a.prune_skin;
+  Engine e(scene, opt);
+  e.set_applied_stress({a.sigma, 0});
+  const PhaseTimers before = e.timers();
+  const double seconds = timed_run(e, a);
   const PhaseTimers& t = e.timers();
   const auto particles = static_cast<double>(scene.particle_count());
   const double rate = particles * static_cast<double>(a.steps) / seconds;
@@ -136,15 +160,7 @@ void run_bench(const BenchArgs& a) {
             << " contacts per grain at the end\n"
             << "  plate velocity " << o.plate_velocity.x() << " D/tau, displacement " << o.plate_displacement.x()
             << " D at t = " << o.time << " tau\n";
-  if (a.profile) {
-    const GapProfile p = gap_profile(e, 8);
-    std::cout << "velocity profile across the gap (wall slip " << p.wall_slip() << "):\n"
-              << "  z/D     phi     v_x (D/tau)\n";
-    std::cout << "  top plate        " << p.top_velocity_x << "\n";
-    for (int s = static_cast<int>(p.z.size()) - 1; s >= 0; --s)
-      std::cout << "  " << p.z[s] << "  " << p.packing[s] << "  " << p.velocity_x[s] << "\n";
-    std::cout << "  bottom plate     " << p.bottom_velocity_x << "\n";
-  }
+  if (a.profile) print_profile(e);
 }
 }  // namespace
 
