@@ -158,12 +158,28 @@ Scene read_scene_json(const std::string& path) {
   return read_scene_json(in, path);
 }
 
-Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::string& name,
-                       const LammpsTypes& types) {
+namespace {
+
+[[noreturn]] void data_error(const std::string& name, int line, const std::string& what) {
+  throw std::invalid_argument(name + ":" + std::to_string(line) + ": " + what);
+}
+
+struct LammpsAtom {
+  int type;
+  double d, rho;
+  Vec3 x, v = Vec3::Zero(), w = Vec3::Zero();
+};
+struct LammpsData {
+  std::map<long, LammpsAtom> atoms;
+  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+  int lines = 0;
+};
+
+// The atoms (Atoms # sphere, Velocities) and the box in x and y of a data
+// file, with errors naming the line.
+LammpsData parse_lammps_data(std::istream& in, const std::string& name) {
   int lineno = 0;
-  auto fail = [&](int line, const std::string& what) -> void {
-    throw std::invalid_argument(name + ":" + std::to_string(line) + ": " + what);
-  };
+  auto fail = [&](int line, const std::string& what) { data_error(name, line, what); };
   // Whole-token numbers, or an error naming the line.
   auto real = [&](const std::string& t) {
     std::size_t used = 0;
@@ -180,13 +196,9 @@ Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::st
     if (v != std::floor(v)) fail(lineno, "\"" + t + "\" is not an integer");
     return static_cast<long>(v);
   };
-  struct Atom {
-    int type;
-    double d, rho;
-    Vec3 x, v = Vec3::Zero(), w = Vec3::Zero();
-  };
-  std::map<long, Atom> atoms;
-  double xlo = 0, xhi = 0, ylo = 0, yhi = 0;
+  LammpsData data;
+  auto& atoms = data.atoms;
+  double &xlo = data.xlo, &xhi = data.xhi, &ylo = data.ylo, &yhi = data.yhi;
   bool have_x = false, have_y = false;
   long natoms = -1;
   std::string line, section;
@@ -211,7 +223,7 @@ Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::st
       if (tok.size() == 4 && tok[2] == "ylo") { ylo = real(tok[0]); yhi = real(tok[1]); have_y = true; }
     } else if (section == "Atoms") {
       if (tok.size() < 7) fail(lineno, "expected id type diameter density x y z");
-      Atom a{static_cast<int>(whole(tok[1])), real(tok[2]), real(tok[3]), Vec3(real(tok[4]), real(tok[5]), real(tok[6]))};
+      LammpsAtom a{static_cast<int>(whole(tok[1])), real(tok[2]), real(tok[3]), Vec3(real(tok[4]), real(tok[5]), real(tok[6]))};
       atoms[whole(tok[0])] = a;
     } else if (section == "Velocities") {
       if (tok.size() < 7) fail(lineno, "expected id vx vy vz wx wy wz");
@@ -224,6 +236,19 @@ Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::st
   if (!have_x || !have_y) fail(lineno, "missing xlo xhi or ylo yhi");
   if (natoms >= 0 && static_cast<long>(atoms.size()) != natoms)
     fail(lineno, "header says " + std::to_string(natoms) + " atoms, found " + std::to_string(atoms.size()));
+  data.lines = lineno;
+  return data;
+}
+
+}  // namespace
+
+Scene read_lammps_data(std::istream& in, const ModelParams& model, const std::string& name,
+                       const LammpsTypes& types) {
+  const LammpsData data = parse_lammps_data(in, name);
+  const int lineno = data.lines;
+  auto fail = [&](int line, const std::string& what) { data_error(name, line, what); };
+  const auto& atoms = data.atoms;
+  const double xlo = data.xlo, xhi = data.xhi, ylo = data.ylo, yhi = data.yhi;
   Scene s;
   s.model = model;
   s.box.lx = xhi - xlo;
