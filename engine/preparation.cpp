@@ -42,6 +42,72 @@ double phi_of_grains(const Box& box, std::size_t n, double dV, const GrainSizes&
   return sizes.volume(n) / (box.volume() - dV);
 }
 
+namespace {
+
+// Hard spheres placed so far, on a hash grid of cells at least a contact
+// distance wide (periodic in x and y, and in z in a bulk box; in a gap, z
+// cells counted from zbase, below every plate grain).
+class PlacementGrid {
+ public:
+  PlacementGrid(const Box& box, double cell, double zbase)
+      : box_(box),
+        cell_(cell),
+        zbase_(zbase),
+        bulk_(box.periodic_z),
+        nx_(std::max(1, static_cast<int>(box.lx / cell))),
+        ny_(std::max(1, static_cast<int>(box.ly / cell))),
+        nzb_(bulk_ ? std::max(1, static_cast<int>(box.lz / cell)) : 0),
+        cx_(box.lx / nx_),
+        cy_(box.ly / ny_) {}
+
+  void insert(const Vec3& p, double d) {
+    int ix, iy, iz;
+    cell_of(p, ix, iy, iz);
+    spheres_[key(ix, iy, iz)].push_back({p, d});
+  }
+
+  // No placed sphere overlaps a sphere of diameter d at p.
+  bool free_at(const Vec3& p, double d) const {
+    int ix, iy, iz;
+    cell_of(p, ix, iy, iz);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int jz = bulk_ ? ((iz + dz) % nzb_ + nzb_) % nzb_ : iz + dz;
+          auto it = spheres_.find(key(ix + dx, iy + dy, jz));
+          if (it == spheres_.end()) continue;
+          for (const Sphere& q : it->second) {
+            const double reach = 0.5 * (d + q.d) * 1.0001;
+            if (box_.nearest_image(p - q.x).squaredNorm() < reach * reach) return false;
+          }
+        }
+    return true;
+  }
+
+ private:
+  struct Sphere {
+    Vec3 x;
+    double d;
+  };
+  long key(int ix, int iy, int iz) const {
+    return (static_cast<long>(iz) * ny_ + ((iy % ny_ + ny_) % ny_)) * nx_ + ((ix % nx_ + nx_) % nx_);
+  }
+  void cell_of(const Vec3& p, int& ix, int& iy, int& iz) const {
+    ix = static_cast<int>(std::floor(p.x() / cx_));
+    iy = static_cast<int>(std::floor(p.y() / cy_));
+    iz = bulk_ ? static_cast<int>(std::floor(p.z() / (box_.lz / nzb_))) : static_cast<int>(std::floor((p.z() - zbase_) / cell_));
+  }
+
+  const Box& box_;
+  double cell_, zbase_;
+  bool bulk_;
+  int nx_, ny_, nzb_;
+  double cx_, cy_;
+  std::unordered_map<long, std::vector<Sphere>> spheres_;
+};
+
+}  // namespace
+
 Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates,
                    const GrainSizes& sizes, double scale, std::uint64_t seed) {
   Scene s;
@@ -68,43 +134,9 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
   double zbase = 0;  // below every plate grain
   for (const Plate* p : {&s.bottom, &s.top})
     for (const Vec3& x : p->x) zbase = std::min(zbase, x.z() - cell);
-  const int nx = std::max(1, static_cast<int>(box.lx / cell)), ny = std::max(1, static_cast<int>(box.ly / cell));
-  const double cx = box.lx / nx, cy = box.ly / ny;
-  std::unordered_map<long, std::vector<Vec3>> grid;
-  std::unordered_map<long, std::vector<double>> grid_d;
-  auto key = [&](int ix, int iy, int iz) { return (static_cast<long>(iz) * ny + ((iy % ny + ny) % ny)) * nx + ((ix % nx + nx) % nx); };
-  // z cells from below the bottom plate; in a bulk box, z wraps like x and y.
-  const int nzb = bulk ? std::max(1, static_cast<int>(box.lz / cell)) : 0;
-  auto cell_of = [&](const Vec3& p, int& ix, int& iy, int& iz) {
-    ix = static_cast<int>(std::floor(p.x() / cx));
-    iy = static_cast<int>(std::floor(p.y() / cy));
-    iz = bulk ? static_cast<int>(std::floor(p.z() / (box.lz / nzb))) : static_cast<int>(std::floor((p.z() - zbase) / cell));
-  };
-  auto insert = [&](const Vec3& p, double d) {
-    int ix, iy, iz;
-    cell_of(p, ix, iy, iz);
-    grid[key(ix, iy, iz)].push_back(p);
-    grid_d[key(ix, iy, iz)].push_back(d);
-  };
-  auto free_at = [&](const Vec3& p, double d) {
-    int ix, iy, iz;
-    cell_of(p, ix, iy, iz);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int jz = bulk ? ((iz + dz) % nzb + nzb) % nzb : iz + dz;
-          auto it = grid.find(key(ix + dx, iy + dy, jz));
-          if (it == grid.end()) continue;
-          const auto& ds = grid_d[it->first];
-          for (std::size_t k = 0; k < it->second.size(); ++k) {
-            const double reach = 0.5 * (d + ds[k]) * 1.0001;
-            if (box.nearest_image(p - it->second[k]).squaredNorm() < reach * reach) return false;
-          }
-        }
-    return true;
-  };
+  PlacementGrid grid(box, cell, zbase);
   for (const Plate* p : {&s.bottom, &s.top})
-    for (std::size_t k = 0; k < p->size(); ++k) insert(p->x[k], p->diameter[k]);
+    for (std::size_t k = 0; k < p->size(); ++k) grid.insert(p->x[k], p->diameter[k]);
   std::size_t tries = 0;
   while (s.grains.size() < n) {
     if (++tries > 200 * n + 1000) {
@@ -116,8 +148,8 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
     const double d = scale * diameter[s.grains.size()];
     const double zlo = bulk ? 0.0 : 0.5 * d + 1e-3, zhi = bulk ? box.lz : box.lz - 0.5 * d - 1e-3;
     const Vec3 p(place.uniform(0, box.lx), place.uniform(0, box.ly), place.uniform(zlo, zhi));
-    if (!free_at(p, d)) continue;
-    insert(p, d);
+    if (!grid.free_at(p, d)) continue;
+    grid.insert(p, d);
     const double final_d = diameter[s.grains.size()];
     s.grains.add(p, d, final_d * final_d * final_d);
   }
