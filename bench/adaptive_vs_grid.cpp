@@ -68,6 +68,73 @@ std::string line_text(const LineFit& f) {
   return b;
 }
 
+struct Grid {
+  double step;
+  int seeds;
+  double t_max;
+  double size;  // runs x run length: the order they are tried in
+};
+
+// Uniform grids, cheapest first: step in {4, 2, 1, 1/2} x the finest
+// precision, seeds in {1, 2, 4, 8, 16} x seeds.min, creep runs of 1, 2 or
+// 4 x the spec's T_max (the adaptive campaign may run longer where jams are
+// rare).
+std::vector<Grid> candidate_grids(const CampaignSpec& spec) {
+  const AdaptiveSpec& a = *spec.adaptive;
+  const AdaptiveTarget& target = a.targets.front();
+  double finest = 1;
+  for (Line l : kLines)
+    if (target.wants(l)) finest = std::min(finest, target.precision_of(l));
+  std::vector<Grid> grids;
+  const double t0 = spec.protocol_specs.creep.stop.t_max;
+  for (double f : {4.0, 2.0, 1.0, 0.5})
+    for (int m : {1, 2, 4, 8, 16})
+      for (double tf : {1.0, 2.0, 4.0}) {
+        if (tf * t0 > a.t_max_limit) continue;
+        const double step = on_phi_grid(f * finest);
+        const double points = std::floor((a.phi_max - a.phi_min) / step + 1e-9) + 1;
+        grids.push_back({step, m * a.seeds_min, tf * t0, points * m * a.seeds_min * (1 + tf)});
+      }
+  std::stable_sort(grids.begin(), grids.end(), [](const Grid& x, const Grid& y) { return x.size < y.size; });
+  return grids;
+}
+
+// Every targeted line located with an error at most the adaptive one's (or its target).
+bool as_good_as(const Result& r, const Result& adaptive, const AdaptiveTarget& target) {
+  bool as_good = true;
+  for (Line l : kLines) {
+    if (!target.wants(l)) continue;
+    const LineFit &fg = r.lines.fit(l), &fa = adaptive.lines.fit(l);
+    const double wanted = fa.ok ? std::max(fa.phi_c_err, target.precision_of(l)) : target.precision_of(l);
+    as_good = as_good && fg.ok && fg.phi_c_err <= wanted;
+  }
+  return as_good;
+}
+
+void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
+                 const std::optional<Grid>& winner) {
+  std::printf("| campaign | runs | particle-steps | core-hours |");
+  for (Line l : kLines)
+    if (target.wants(l)) std::printf(" %s |", line_name(l));
+  std::printf("\n| --- | --- | --- | --- |");
+  for (Line l : kLines)
+    if (target.wants(l)) std::printf(" --- |");
+  auto row = [&](const std::string& name, const Result& r) {
+    std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
+    for (Line l : kLines)
+      if (target.wants(l)) std::printf(" %s |", line_text(r.lines.fit(l)).c_str());
+  };
+  row("adaptive", adaptive);
+  char name[96];
+  if (winner)
+    std::snprintf(name, sizeof name, "grid, step %g, %d seeds, T_max %g", winner->step, winner->seeds, winner->t_max);
+  else
+    std::snprintf(name, sizeof name, "densest grid tried (not as good)");
+  row(name, grid);
+  std::printf("\n\nparticle-steps, grid / adaptive: %.2f%s\n", grid.cost.particle_steps / adaptive.cost.particle_steps,
+              winner ? "" : " (a lower bound: no grid tried was as good)");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -109,31 +176,9 @@ int main(int argc, char** argv) {
     adaptive = evaluate(c, [](const RunRecord&) { return true; });
   }
 
-  // (b) Uniform grids, cheapest first: step in {4, 2, 1, 1/2} x the finest
-  // precision, seeds in {1, 2, 4, 8, 16} x seeds.min, creep runs of 1, 2 or
-  // 4 x the spec's T_max (the adaptive campaign may run longer where jams
-  // are rare); the first whose every targeted error is at most the adaptive
-  // one's (or its target) wins.
-  double finest = 1;
-  for (Line l : kLines)
-    if (target.wants(l)) finest = std::min(finest, target.precision_of(l));
-  struct Grid {
-    double step;
-    int seeds;
-    double t_max;
-    double size;  // runs x run length: the order they are tried in
-  };
-  std::vector<Grid> grids;
-  const double t0 = spec.protocol_specs.creep.stop.t_max;
-  for (double f : {4.0, 2.0, 1.0, 0.5})
-    for (int m : {1, 2, 4, 8, 16})
-      for (double tf : {1.0, 2.0, 4.0}) {
-        if (tf * t0 > a.t_max_limit) continue;
-        const double step = on_phi_grid(f * finest);
-        const double points = std::floor((a.phi_max - a.phi_min) / step + 1e-9) + 1;
-        grids.push_back({step, m * a.seeds_min, tf * t0, points * m * a.seeds_min * (1 + tf)});
-      }
-  std::stable_sort(grids.begin(), grids.end(), [](const Grid& x, const Grid& y) { return x.size < y.size; });
+  // (b) Uniform grids, cheapest first (candidate_grids): the first as good
+  // as the adaptive campaign wins.
+  const std::vector<Grid> grids = candidate_grids(spec);
   std::optional<Grid> winner;
   Result grid;
   for (const Grid& g : grids) {
@@ -149,13 +194,7 @@ int main(int argc, char** argv) {
     Catalog c(gdb, Catalog::Access::read_write);
     run_campaign(gs, c, o);
     const Result r = evaluate(c, [&](const RunRecord& x) { return phis.count(x.phi) && x.seed <= g.seeds; });
-    bool as_good = true;
-    for (Line l : kLines) {
-      if (!target.wants(l)) continue;
-      const LineFit &fg = r.lines.fit(l), &fa = adaptive.lines.fit(l);
-      const double wanted = fa.ok ? std::max(fa.phi_c_err, target.precision_of(l)) : target.precision_of(l);
-      as_good = as_good && fg.ok && fg.phi_c_err <= wanted;
-    }
+    const bool as_good = as_good_as(r, adaptive, target);
     std::cerr << "grid step " << g.step << " x " << g.seeds << " seeds x T " << g.t_max << ": " << r.cost.runs << " runs, "
               << r.cost.particle_steps << " particle-steps, " << (as_good ? "as good" : "not yet") << "\n";
     if (as_good) {
@@ -167,25 +206,6 @@ int main(int argc, char** argv) {
     if (r.cost.particle_steps > max_ratio * adaptive.cost.particle_steps) break;  // a lower bound is enough
   }
 
-  std::printf("| campaign | runs | particle-steps | core-hours |");
-  for (Line l : kLines)
-    if (target.wants(l)) std::printf(" %s |", line_name(l));
-  std::printf("\n| --- | --- | --- | --- |");
-  for (Line l : kLines)
-    if (target.wants(l)) std::printf(" --- |");
-  auto row = [&](const std::string& name, const Result& r) {
-    std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
-    for (Line l : kLines)
-      if (target.wants(l)) std::printf(" %s |", line_text(r.lines.fit(l)).c_str());
-  };
-  row("adaptive", adaptive);
-  char name[96];
-  if (winner)
-    std::snprintf(name, sizeof name, "grid, step %g, %d seeds, T_max %g", winner->step, winner->seeds, winner->t_max);
-  else
-    std::snprintf(name, sizeof name, "densest grid tried (not as good)");
-  row(name, grid);
-  std::printf("\n\nparticle-steps, grid / adaptive: %.2f%s\n", grid.cost.particle_steps / adaptive.cost.particle_steps,
-              winner ? "" : " (a lower bound: no grid tried was as good)");
+  print_table(target, adaptive, grid, winner);
   return 0;
 }
