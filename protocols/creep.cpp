@@ -305,10 +305,24 @@ void CreepRun::unload(RunOutcome& out) {
 }
 
 namespace {
-// The state's plain fields, one list for both directions (io: BinaryWriter
-// or BinaryReader), in the order of the checkpoint format.
+// A part of the state that saves and loads itself.
+template <class T>
+void part(BinaryWriter& w, const T& x) {
+  x.save(w);
+}
+template <class T>
+void part(BinaryReader& r, T& x) {
+  x.load(r);
+}
+
+// The state, one list for both directions (io: BinaryWriter or
+// BinaryReader), in the order of the checkpoint format.
 template <class IO, class S>
-void plain_fields(IO& io, S& s) {
+void state_fields(IO& io, S& s) {
+  part(io, s.series);
+  part(io, s.track.data());
+  part(io, s.rest);
+  part(io, s.profiles);
   for (auto* v : {&s.t0, &s.x0, &s.ds, &s.grains, &s.t, &s.next_check, &s.next_order, &s.dwell_start, &s.dwell_x,
                   &s.q6_max, &s.runaway_time, &s.solid_max, &s.layer_solid_max, &s.ordered_at})
     io.pod(*v);
@@ -322,22 +336,14 @@ void plain_fields(IO& io, S& s) {
 void CreepRun::save(std::ostream& os) const {
   const State& s = *s_;
   BinaryWriter w(os);
-  s.series.save(w);
-  s.track.data().save(w);
-  s.rest.save(w);
-  s.profiles.save(w);
-  plain_fields(w, s);
+  state_fields(w, s);
   w.pod(s.wall + std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_mark).count());
 }
 
 void CreepRun::load(std::istream& is) {
   State& s = *s_;
   BinaryReader r(is);
-  s.series.load(r);
-  s.track.data().load(r);
-  s.rest.load(r);
-  s.profiles.load(r);
-  plain_fields(r, s);
+  state_fields(r, s);
   r.pod(s.wall);
   s.wall_mark = std::chrono::steady_clock::now();
 }
