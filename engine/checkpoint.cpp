@@ -18,54 +18,32 @@ constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '4'};
 
 }  // namespace
 
-// One list of the members, used by both directions, so save and load cannot drift apart.
-#define JAMFARM_CHECKPOINT_FIELDS(io, self)                                                                      \
-  io.pod(self.box_);                                                                                          \
-  io.pod(self.model_);                                                                                          \
-  io.pod(self.options_);                                                                                        \
-  io.pod(self.n_);                                                                                              \
-  io.pod(self.nb_);                                                                                             \
-  io.pod(self.nt_);                                                                                             \
-  io.pod(self.first_top_);                                                                                      \
-  io.vec(self.x_);                                                                                              \
-  io.vec(self.v_);                                                                                              \
-  io.vec(self.omega_);                                                                                          \
-  io.vec(self.f_);                                                                                              \
-  io.vec(self.torque_);                                                                                         \
-  io.vec(self.radius_);                                                                                         \
-  io.vec(self.inv_contact_mass_);                                                                               \
-  io.vec(self.mass_);                                                                                           \
-  io.vec(self.inv_mass_);                                                                                       \
-  io.vec(self.inv_inertia_);                                                                                    \
-  io.vec(self.id_);                                                                                            \
-  io.vec(self.slot_);                                                                                          \
-  io.vec(self.identity_);                                                                                      \
-  io.vec(self.bottom_ref_);                                                                                     \
-  io.vec(self.top_ref_);                                                                                        \
-  io.vec(self.top_grain_mass_);                                                                                 \
-  io.vec(self.bottom_mass_);                                                                                    \
-  io.pod(self.plate_mass_);                                                                                     \
-  io.pod(self.plate_x_);                                                                                        \
-  io.pod(self.plate_v_);                                                                                        \
-  io.pod(self.plate_force_);                                                                                    \
-  io.pod(self.top_frozen_);                                                                                     \
-  io.pod(self.sigma_);                                                                                          \
-  io.pod(self.damping_);                                                                                        \
-  io.pod(self.backstop_low_);                                                                                   \
-  io.pod(self.backstop_high_);                                                                                  \
-  ListValidity::fields(io, self.built_);                                                                   \
-  io.pod(self.contact_range_);                                                                                  \
-  io.pod(self.rebuild_requested_);                                                                              \
-  io.pod(self.max_overlap_);                                                                                    \
-  io.pod(self.worst_pair_);                                                                                     \
-  io.pod(self.time_);                                                                                           \
+// The checkpoint: each part by its own field list, in the order of the
+// format; one list for both directions (io: BinaryWriter or BinaryReader).
+template <class IO, class Self>
+void Engine::checkpoint_fields(IO& io, Self& self) {
+  io.pod(self.box_);
+  io.pod(self.model_);
+  io.pod(self.options_);
+  ParticleArrays::fields(io, self.p_);
+  PlateState::fields(io, self.plates_);
+  io.pod(self.damping_);
+  io.pod(self.backstop_low_);
+  io.pod(self.backstop_high_);
+  ListValidity::fields(io, self.built_);
+  io.pod(self.contact_range_);
+  io.pod(self.rebuild_requested_);
+  io.pod(self.max_overlap_);
+  io.pod(self.worst_pair_);
+  io.pod(self.time_);
   io.pod(self.step_);
+  NeighborList::fields(io, self.neighbors_);
+}
 
 void Engine::save_checkpoint(std::ostream& out) const {
   out.write(kMagic, sizeof kMagic);
   BinaryWriter w(out);
-  JAMFARM_CHECKPOINT_FIELDS(w, (*this))
-  NeighborList::fields(w, neighbors_);
+  checkpoint_fields(w, *this);
   if (!out) throw std::runtime_error("checkpoint: write failed");
 }
 
@@ -78,13 +56,10 @@ Engine Engine::load_checkpoint(std::istream& in) {
   if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error("checkpoint: not a jamfarm engine checkpoint");
   Engine e;
   BinaryReader r(in);
-  JAMFARM_CHECKPOINT_FIELDS(r, e)
-  NeighborList::fields(r, e.neighbors_);
+  checkpoint_fields(r, e);
   e.update_owners();
   if (e.pruning()) e.prune_neighbors();
   return e;
 }
-
-#undef JAMFARM_CHECKPOINT_FIELDS
 
 }  // namespace jamfarm

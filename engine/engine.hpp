@@ -13,6 +13,8 @@
 #include "engine/engine_error.hpp"
 #include "engine/list_validity.hpp"
 #include "engine/neighbor_list.hpp"
+#include "engine/particles.hpp"
+#include "engine/plate_state.hpp"
 #include "engine/observables.hpp"
 #include "engine/pair_scan.hpp"
 #include "engine/phase_timers.hpp"
@@ -65,7 +67,7 @@ class Engine {
   // Applied shear stress on the top plate, in units of kn/D (x: the drive,
   // y: a perturbation); the force is sigma * kn * lx * ly.
   void set_applied_stress(const Vec2& sigma);
-  Vec2 applied_stress() const { return sigma_; }
+  Vec2 applied_stress() const { return plates_.sigma; }
   // Friction coefficient; switching friction off erases the tangential history.
   void set_mu(double mu);
   // Viscous drag -gamma M v on every grain (preparation), gamma in 1/tau.
@@ -86,19 +88,19 @@ class Engine {
   const Box& box() const { return box_; }
   double time() const { return time_; }
   std::int64_t step_count() const { return step_; }
-  std::size_t grain_count() const { return n_; }
-  Vec2 plate_displacement() const { return plate_x_; }
-  Vec2 plate_velocity() const { return plate_v_; }
+  std::size_t grain_count() const { return p_.n; }
+  Vec2 plate_displacement() const { return plates_.x; }
+  Vec2 plate_velocity() const { return plates_.v; }
   double kinetic_energy() const;  // K_t of the grains, cheap
   const PhaseTimers& timers() const { return timers_; }
   const EngineOptions& options() const { return options_; }
   // Grain state by the grain's index in the scene (positions unwrapped since
   // the last neighbour rebuild).
-  const Vec3& position(std::size_t id) const { return x_[slot_[id]]; }
-  const Vec3& velocity(std::size_t id) const { return v_[slot_[id]]; }
-  const Vec3& angular_velocity(std::size_t id) const { return omega_[slot_[id]]; }
-  const Vec3& force(std::size_t id) const { return f_[slot_[id]]; }
-  double diameter(std::size_t id) const { return 2.0 * radius_[slot_[id]]; }
+  const Vec3& position(std::size_t id) const { return p_.x[p_.slot[id]]; }
+  const Vec3& velocity(std::size_t id) const { return p_.v[p_.slot[id]]; }
+  const Vec3& angular_velocity(std::size_t id) const { return p_.omega[p_.slot[id]]; }
+  const Vec3& force(std::size_t id) const { return p_.f[p_.slot[id]]; }
+  double diameter(std::size_t id) const { return 2.0 * p_.radius[p_.slot[id]]; }
 
   void force_neighbor_rebuild() { rebuild_requested_ = true; }
   std::size_t neighbor_pairs() const { return neighbors_.pairs(); }
@@ -125,29 +127,16 @@ class Engine {
   bool pruning() const { return options_.prune_skin > 0 && options_.prune_skin < options_.skin; }
   void prune_neighbors();
   [[noreturn]] void fail(EngineError::Kind k, const std::string& what) const;
+  template <class IO, class Self>
+  static void checkpoint_fields(IO& io, Self& self);  // checkpoint.cpp
 
   Box box_;
   ModelParams model_;
   EngineOptions options_;
-  std::size_t n_ = 0, nb_ = 0, nt_ = 0;  // grains, bottom-plate and top-plate grains
-  std::size_t first_top_ = 0;
-
-  // All particles: grains 0..n-1, bottom plate, then top plate.
-  std::vector<Vec3> x_, v_, omega_, f_, torque_;
-  std::vector<double> radius_, inv_contact_mass_;
-  // Grains only.
-  std::vector<double> mass_, inv_mass_, inv_inertia_;
-  // Grains sit in memory in spatial order: slot -> scene index and back.
-  std::vector<std::uint32_t> id_, slot_, identity_;
+  ParticleArrays p_;
   CellList sort_cells_;
 
-  std::vector<Vec3> bottom_ref_, top_ref_;  // plate grains at zero displacement
-  std::vector<double> top_grain_mass_, bottom_mass_;
-  double plate_mass_ = 0;
-  Vec2 plate_x_ = Vec2::Zero(), plate_v_ = Vec2::Zero();
-  Vec3 plate_force_ = Vec3::Zero();  // force of the grains on the top plate
-  bool top_frozen_ = false;
-  Vec2 sigma_ = Vec2::Zero();
+  PlateState plates_;
   double damping_ = 0;
   // Frictionless safety planes behind the plates (z of the plane): a grain
   // touches one only while squeezing through a hole of its plate.
