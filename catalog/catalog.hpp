@@ -132,12 +132,9 @@ class Catalog {
   // databases never mix.
   void claim_shard(const std::string& shard);
   std::string shard();
-  // Raw SQL, for the catalog's own parts (merge, slim, snapshot, the results
-  // query) and for tests; everything else uses the named reads above.
-  sql::Db& db() { return db_; }
-  std::mutex& mutex() { return mutex_; }
-
  private:
+  // The raw SQL and its lock: for the catalog's own parts only (catalog_sql.hpp).
+  friend struct CatalogSql;
   void create_schema();
   // Tables added after schema 1 was frozen (settings, adaptive rounds),
   // created on demand by a writer; readers of older files do without them.

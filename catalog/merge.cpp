@@ -1,5 +1,7 @@
 #include "catalog/merge.hpp"
 
+#include "catalog/catalog_sql.hpp"
+
 #include <filesystem>
 #include <optional>
 
@@ -168,8 +170,8 @@ void check_mergeable(const std::string& into, const std::vector<std::string>& so
 
 MergeReport merge_catalog(Catalog& into, const std::string& source_path) {
   check_merge_source(into, source_path);
-  std::lock_guard lock(into.mutex());
-  sql::Db& db = into.db();
+  std::lock_guard lock(CatalogSql::mutex(into));
+  sql::Db& db = CatalogSql::db(into);
   const AttachedSource attached(db, source_path);
   MergeReport r;
   sql::Transaction t(db);

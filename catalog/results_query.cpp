@@ -1,5 +1,7 @@
 #include "catalog/results_query.hpp"
 
+#include "catalog/catalog_sql.hpp"
+
 #include <cctype>
 #include <chrono>
 #include <map>
@@ -27,9 +29,9 @@ std::string result_unit(const std::string& column) {
 }
 
 std::vector<std::string> result_columns(Catalog& catalog) {
-  std::lock_guard lock(catalog.mutex());
+  std::lock_guard lock(CatalogSql::mutex(catalog));
   std::vector<std::string> names;
-  sql::Statement info(catalog.db(), "SELECT name FROM pragma_table_info('results')");
+  sql::Statement info(CatalogSql::db(catalog), "SELECT name FROM pragma_table_info('results')");
   while (info.step()) names.push_back(info.text(0));
   return names;
 }
@@ -92,17 +94,17 @@ ResultsTable query_results(Catalog& catalog, const ResultsQuery& query) {
                            (query.where.empty() ? "" : " WHERE " + query.where) +
                            " ORDER BY sigma, mu, phi, protocol, seed";
   const std::vector<std::string> valid = result_columns(catalog);
-  std::lock_guard lock(catalog.mutex());
+  std::lock_guard lock(CatalogSql::mutex(catalog));
   std::optional<sql::Statement> prepared;
   try {
-    prepared.emplace(catalog.db(), text);
+    prepared.emplace(CatalogSql::db(catalog), text);
   } catch (const sql::SqliteError& e) {
     throw std::invalid_argument(std::string("query: ") + e.what() + " (the results columns: " + join(valid) + ")");
   }
   sql::Statement& q = *prepared;
   ResultsTable table;
   for (int i = 0; i < q.columns(); ++i) table.columns.push_back(q.column_name(i));
-  const QueryDeadline deadline(catalog.db(), query.time_limit);
+  const QueryDeadline deadline(CatalogSql::db(catalog), query.time_limit);
   while (true) {
     try {
       if (!q.step()) break;

@@ -1,5 +1,7 @@
 #include "catalog/snapshot.hpp"
 
+#include "catalog/catalog_sql.hpp"
+
 #include <cerrno>
 #include <filesystem>
 #include <signal.h>
@@ -15,8 +17,8 @@ namespace fs = std::filesystem;
 void vacuum_into(const std::string& source, const std::string& target) {
   if (fs::exists(target)) throw std::invalid_argument(target + ": exists already");
   Catalog catalog(source, Catalog::Access::read_only);  // refuses what is not a jamfarm catalog
-  std::lock_guard lock(catalog.mutex());
-  sql::Statement into(catalog.db(), "VACUUM INTO ?");
+  std::lock_guard lock(CatalogSql::mutex(catalog));
+  sql::Statement into(CatalogSql::db(catalog), "VACUUM INTO ?");
   into.bind(1, target);
   into.step();
 }
@@ -54,8 +56,8 @@ SnapshotReport snapshot_catalog(const std::string& source, const std::string& ta
   try {
     vacuum_into(source, tmp);
     Catalog copy(tmp, Catalog::Access::read_only);  // schema and application id
-    std::lock_guard lock(copy.mutex());
-    sql::Statement check(copy.db(), "PRAGMA quick_check");
+    std::lock_guard lock(CatalogSql::mutex(copy));
+    sql::Statement check(CatalogSql::db(copy), "PRAGMA quick_check");
     const std::string result = check.step() ? check.text(0) : "no answer";
     if (result != "ok") throw std::runtime_error(tmp + ": the copy fails its check: " + result);
   } catch (...) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "catalog/catalog_sql.hpp"
 #include "catalog/catalog.hpp"
 #include "scheduler/farm.hpp"
 
@@ -43,7 +44,7 @@ inline std::string temp_db(const std::string& name) {
 // The outcomes that must not depend on threads, ranks, order or interruptions.
 inline std::map<std::string, std::string> outcome_table(const std::string& db) {
   Catalog c(db, Catalog::Access::read_only);
-  sql::Statement q(c.db(), "SELECT t.hash, o.json FROM tasks t JOIN outcomes o ON o.task_id = t.id");
+  sql::Statement q(CatalogSql::db(c), "SELECT t.hash, o.json FROM tasks t JOIN outcomes o ON o.task_id = t.id");
   std::map<std::string, std::string> out;
   while (q.step()) {
     json o = json::parse(q.text(1));
@@ -64,7 +65,7 @@ inline FarmReport run_farm(const json& spec, const std::string& db, int threads,
 
 inline std::string integrity(const std::string& db) {
   Catalog c(db, Catalog::Access::read_only);
-  sql::Statement ic(c.db(), "PRAGMA integrity_check");
+  sql::Statement ic(CatalogSql::db(c), "PRAGMA integrity_check");
   return ic.step() ? ic.text(0) : "no answer";
 }
 

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "catalog/catalog_sql.hpp"
 #include "test_scenes.hpp"
 #include "catalog/catalog.hpp"
 #include "engine/preparation.hpp"
@@ -122,7 +123,7 @@ TEST(Catalog, ReadOnlyFileIsAClearErrorAndKeepsItsData) {
   } else {
     // root writes through file permissions: make the connection read-only instead.
     Catalog c(db, Catalog::Access::read_write);
-    c.db().exec("PRAGMA query_only = ON");
+    CatalogSql::db(c).exec("PRAGMA query_only = ON");
     FarmOptions o;
     o.code_version = "test";
     try {
@@ -143,9 +144,9 @@ TEST(Catalog, FullDiskFailsTheWriteAndLosesNothingStored) {
   const auto before = outcome_table(db);
   {
     Catalog c(db, Catalog::Access::read_write);
-    sql::Statement pages(c.db(), "PRAGMA page_count");
+    sql::Statement pages(CatalogSql::db(c), "PRAGMA page_count");
     pages.step();
-    c.db().exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0)));
+    CatalogSql::db(c).exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0)));
     TaskRecord t;
     t.hash = "x";
     t.params = std::string(1 << 20, 'p');  // a megabyte will not fit
@@ -204,7 +205,7 @@ TEST(Checkpoint, OneFromAnotherVersionRestartsTheRunFromItsPacking) {
   TaskRecord task;
   for (const auto& t : c.tasks())
     if (t.protocol == "creep") task = t;
-  sql::Statement q(c.db(), "SELECT json FROM outcomes WHERE task_id = ?");
+  sql::Statement q(CatalogSql::db(c), "SELECT json FROM outcomes WHERE task_id = ?");
   q.bind(1, task.id);
   ASSERT_TRUE(q.step());
   json stored = json::parse(q.text(0));
@@ -258,7 +259,7 @@ TEST(Farm, KilledAndResumedEqualsUninterrupted) {
   // Only the tasks in flight at a kill (2 threads) ran again.
   EXPECT_LE(attempts, tasks + 2 * kills);
   EXPECT_EQ(integrity(db), "ok");
-  sql::Statement dup(c.db(), "SELECT count(*) FROM outcomes");
+  sql::Statement dup(CatalogSql::db(c), "SELECT count(*) FROM outcomes");
   dup.step();
   EXPECT_EQ(dup.integer(0), 8);
 }
@@ -280,7 +281,7 @@ TEST(Catalog, OneWrittenBeforeTheLaterFieldsResumesWithNothingNew) {
   Catalog c(db, Catalog::Access::read_only);
   EXPECT_EQ(c.tasks().size(), 8u);
   EXPECT_EQ(c.calibrations().size(), 1u);
-  sql::Statement q(c.db(), "SELECT count(*) FROM campaigns");
+  sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM campaigns");
   q.step();
   EXPECT_EQ(q.integer(0), 1);  // no new version of the spec either
 }
@@ -404,7 +405,7 @@ TEST(Snapshot, ACheckedCopyReplacesThePreviousOneAndAFailureLeavesItAlone) {
   EXPECT_EQ(outcome_table(to + ".prev").size(), 4u);
   {
     Catalog copy(to, Catalog::Access::read_only);
-    sql::Statement mode(copy.db(), "PRAGMA journal_mode");
+    sql::Statement mode(CatalogSql::db(copy), "PRAGMA journal_mode");
     mode.step();
     EXPECT_EQ(mode.text(0), "delete");  // no WAL on shared storage
   }
@@ -484,9 +485,9 @@ TEST(Catalog, AFullDiskInsideTheParallelStageIsAnErrorNotAnAbortAndResumeFinishe
   ASSERT_EQ(before.size(), 4u);
   {
     Catalog c(db, Catalog::Access::read_write);
-    sql::Statement pages(c.db(), "PRAGMA page_count");
+    sql::Statement pages(CatalogSql::db(c), "PRAGMA page_count");
     pages.step();
-    c.db().exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0) + 64));  // 256 KiB more
+    CatalogSql::db(c).exec("PRAGMA max_page_count = " + std::to_string(pages.integer(0) + 64));  // 256 KiB more
     BloatedSeries bloated;
     const FarmOptions o = with_executor(bloated, 2);
     try {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <thread>
 
+#include "catalog/catalog_sql.hpp"
 #include "tests/farm_fixtures.hpp"
 
 namespace jamfarm {
@@ -49,7 +50,7 @@ int done_tasks(const std::string& db) {
   if (!fs::exists(db)) return 0;
   try {
     Catalog c(db, Catalog::Access::read_only);
-    sql::Statement q(c.db(), "SELECT count(*) FROM outcomes");
+    sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM outcomes");
     return q.step() ? static_cast<int>(q.integer(0)) : 0;
   } catch (const std::exception&) {
     return 0;  // not created yet
@@ -112,7 +113,7 @@ TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
   EXPECT_LT(stopped.size(), reference.size());
   {
     Catalog c(db, Catalog::Access::read_only);
-    sql::Statement q(c.db(), "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL");
+    sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL");
     q.step();
     EXPECT_GE(q.integer(0), 1) << "the creep runs in flight left checkpoints";
   }

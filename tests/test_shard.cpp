@@ -1,6 +1,7 @@
 // `run --shard i/n` and `merge`: shards of a campaign, merged, equal one run.
 #include <gtest/gtest.h>
 
+#include "catalog/catalog_sql.hpp"
 #include "catalog/merge.hpp"
 #include "scheduler/shard.hpp"
 #include "tests/farm_fixtures.hpp"
@@ -82,7 +83,7 @@ TEST(Merge, DifferingOutcomesAreFlaggedAndTheTargetsAreKept) {
   run_farm(tiny_spec(), b, 2);
   {
     Catalog c(b, Catalog::Access::read_write);
-    c.db().exec("UPDATE outcomes SET json = json_set(json, '$.v_s', 1.0) WHERE task_id = 1");
+    CatalogSql::db(c).exec("UPDATE outcomes SET json = json_set(json, '$.v_s', 1.0) WHERE task_id = 1");
   }
   Catalog m(merged, Catalog::Access::read_write);
   EXPECT_TRUE(merge_catalog(m, a).conflicts.empty());
