@@ -13,6 +13,10 @@ namespace jamfarm {
 
 namespace {
 
+// Run times are sums of sample intervals: a time reached within this (tau)
+// counts as reached, whatever the round-off of the sum.
+constexpr double kTimeTolerance = 1e-9;
+
 // Plate positions at every sample, decimated; entry k is at time k * spacing().
 class Track {
  public:
@@ -23,8 +27,8 @@ class Track {
   std::vector<double> window(double t0, double t1) const {
     const auto& x = x_.samples();
     const double s = spacing();
-    const auto a = static_cast<std::size_t>(std::ceil(std::max(0.0, t0) / s - 1e-9));
-    const auto b = std::min(x.size() - 1, static_cast<std::size_t>(std::floor(t1 / s + 1e-9)));
+    const auto a = static_cast<std::size_t>(std::ceil(std::max(0.0, t0) / s - kTimeTolerance));
+    const auto b = std::min(x.size() - 1, static_cast<std::size_t>(std::floor(t1 / s + kTimeTolerance)));
     if (a >= b) return {};
     return {x.begin() + static_cast<std::ptrdiff_t>(a), x.begin() + static_cast<std::ptrdiff_t>(b) + 1};
   }
@@ -166,7 +170,7 @@ bool CreepRun::advance(std::int64_t samples) {
     // (Run to t_max: a jam the plate left again is forgotten; a later one counts.)
     if (stop.run_to_t_max && s.dwell_start >= 0 && std::abs(smp.x - s.dwell_x) > spec_.slip_tolerance)
       s.dwell_start = -1;
-    if (s.rest.feed(s.t, smp.x, smp.K_t) && s.rest.since() >= spec_.ramp_time - 1e-9 && s.dwell_start < 0) {
+    if (s.rest.feed(s.t, smp.x, smp.K_t) && s.rest.since() >= spec_.ramp_time - kTimeTolerance && s.dwell_start < 0) {
       s.dwell_start = s.rest.since();
       s.dwell_x = s.rest.x_since();
       if (!stop.run_to_t_max) {
@@ -174,15 +178,15 @@ bool CreepRun::advance(std::int64_t samples) {
         break;
       }
     }
-    if (s.t >= s.next_order - 1e-9) {
+    if (s.t >= s.next_order - kTimeTolerance) {
       check_order();
       s.next_order += spec_.order_check_interval;
     }
-    if (s.t >= stop.t_max - 1e-9) {
+    if (s.t >= stop.t_max - kTimeTolerance) {
       s.stop = Stop::t_max;
       break;
     }
-    if (!stop.watch_for_jam && !stop.run_to_t_max && s.t >= s.next_check - 1e-9) {
+    if (!stop.watch_for_jam && !stop.run_to_t_max && s.t >= s.next_check - kTimeTolerance) {
       s.next_check += 1.0;  // once per tau
       const double from = spec_.ramp_time + spec_.transient_fraction * (s.t - spec_.ramp_time);
       if (velocity_known(s.track.window(from, s.t), s.track.spacing(), stop.v_rel_error)) {

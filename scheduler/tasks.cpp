@@ -40,12 +40,22 @@ json packing_params(const CampaignSpec& spec, double dV, double phi, double mu, 
 }
 }  // namespace
 
+namespace {
+// A task's cost: the grains near jamming, and two plates of grains per D^2
+// (random plates: a slab 1 D thick of a packing at 0.64; lattice plates at
+// the default spacing).
+constexpr double kPhiNearJamming = 0.65;
+constexpr double kRandomPlateDensity = 1.25, kLatticePlateDensity = 0.56;
+// A task's priority: runs near the expected transitions go to T_max, so
+// those first (a Gaussian weight about the paper's phi_J2, width 0.03).
+constexpr double kExpectedTransition = 0.625, kTransitionWidth = 0.03;
+}  // namespace
+
 double task_cost(const CampaignSpec& s) {
   const double area_grains = s.geometry.lx * s.geometry.ly;
-  // Grains near jamming and two plates of ~0.56 grains per D^2 (or 1.25 for
-  // random plates, a slab 1 D thick of a packing at 0.64).
-  const double plate_density = s.preparation.plates.kind == PlateSpec::Kind::random ? 1.25 : 0.56;
-  const double particles = 0.65 * s.geometry.volume() / (std::numbers::pi / 6) + 2 * area_grains * plate_density;
+  const double plate_density =
+      s.preparation.plates.kind == PlateSpec::Kind::random ? kRandomPlateDensity : kLatticePlateDensity;
+  const double particles = kPhiNearJamming * s.geometry.volume() / (std::numbers::pi / 6) + 2 * area_grains * plate_density;
   const double dt = s.model.dt;
   double t = 0;
   for (Protocol p : s.protocols) t += longest_run(p, s.protocol_specs, s.sigma.front());
@@ -83,8 +93,7 @@ TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec
   r.mu = pt.mu;
   r.seed = seed;
   const CampaignSpec one = parse_campaign(t, "task", SpecOrigin::stored);
-  // Near the expected transitions runs go to T_max: those first.
-  const double near = std::exp(-std::pow((pt.phi - 0.625) / 0.03, 2));
+  const double near = std::exp(-std::pow((pt.phi - kExpectedTransition) / kTransitionWidth, 2));
   r.priority = task_cost(one) * (0.5 + near);
   return out;
 }
