@@ -44,15 +44,12 @@ nlohmann::json outcome_to_json(const RunOutcome& o, bool with_series) {
     for (const auto& [dx, dy] : o.response) r.push_back({dx, dy});
     j["response"] = r;
   }
-  const Averages& a = o.averages;
-  j["Z"] = a.Z;
-  j["P"] = a.P;
-  j["K_t"] = a.K_t;
-  j["K_r"] = a.K_r;
-  j["U_n"] = a.U_n;
-  j["U_t"] = a.U_t;
-  j["sliding_fraction"] = a.sliding;
-  j["averages"] = averages_json(a);
+  // The averages also at the top level (the results view's columns), the
+  // sliding fraction under its older name.
+  const nlohmann::json averages = averages_json(o.averages);
+  for (const char* k : {"Z", "P", "K_t", "K_r", "U_n", "U_t"}) j[k] = averages[k];
+  j["sliding_fraction"] = averages["sliding"];
+  j["averages"] = averages;
   j["flowing"] = o.flowing ? averages_json(*o.flowing) : nlohmann::json(nullptr);
   j["q6"] = o.q6;
   j["q6_max"] = o.q6_max;
