@@ -46,3 +46,7 @@ endif()
 add_test(NAME SlurmChain.StopSnapshotResubmitResume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_chain.sh $<TARGET_FILE:jamfarm> ${PROJECT_SOURCE_DIR}/scripts/slurm)
 set_tests_properties(SlurmChain.StopSnapshotResubmitResume PROPERTIES TIMEOUT 300)
+
+# The committed result tables are what export makes of the committed catalogs.
+add_test(NAME Results.TablesAreReproducedByExport
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/results_reproduce.sh $<TARGET_FILE:jamfarm> ${PROJECT_SOURCE_DIR}/results)
