@@ -4,26 +4,26 @@
 
 namespace jamfarm {
 
-const char* to_string(Line l) { return l == Line::J1 ? "J1" : l == Line::J2 ? "J2" : "J3"; }
+const LineInfo& info(Line l) {
+  static const LineInfo lines[] = {
+      {"J1", "phi_J1", "t_jam = A (phi - phi_J1)^-alpha", "alpha", "tjam", "mean t_jam (tau)", "phi_J1 (t_jam diverges)",
+       "phi - phi_J1", true, false},
+      {"J2", "phi_J2", "eta = B (phi_J2 - phi)^-gamma", "gamma", "eta", "eta (k_n tau / D)", "phi_J2 (eta diverges)", "phi_J2 - phi",
+       false, false},
+      {"J3", "phi_J3", "Delta L = C (phi_J3 - phi)^beta, or the inflection of Delta L(phi)", "beta", "slip", "Delta L (D)",
+       "phi_J3 (Delta L vanishes)", "phi_J3 - phi", false, true},
+  };
+  return lines[static_cast<int>(l)];
+}
 
-const char* line_name(Line l) { return l == Line::J1 ? "phi_J1" : l == Line::J2 ? "phi_J2" : "phi_J3"; }
+const char* to_string(Line l) { return info(l).key; }
+
+const char* line_name(Line l) { return info(l).name; }
 
 Line line_from_string(const std::string& s) {
   for (Line l : kLines)
     if (s == to_string(l) || s == line_name(l)) return l;
   throw std::invalid_argument("\"" + s + "\" is not a line (expected J1, J2 or J3)");
-}
-
-const LineInfo& info(Line l) {
-  static const LineInfo lines[] = {
-      {"t_jam = A (phi - phi_J1)^-alpha", "alpha", "tjam", "mean t_jam (tau)", "phi_J1 (t_jam diverges)",
-       "phi - phi_J1", true, false},
-      {"eta = B (phi_J2 - phi)^-gamma", "gamma", "eta", "eta (k_n tau / D)", "phi_J2 (eta diverges)", "phi_J2 - phi",
-       false, false},
-      {"Delta L = C (phi_J3 - phi)^beta, or the inflection of Delta L(phi)", "beta", "slip", "Delta L (D)",
-       "phi_J3 (Delta L vanishes)", "phi_J3 - phi", false, true},
-  };
-  return lines[static_cast<int>(l)];
 }
 
 const char* to_string(FitMethod m) {

@@ -14,6 +14,8 @@ const char* line_name(Line l);                // "phi_J1", ...
 Line line_from_string(const std::string& s);  // either spelling; throws std::invalid_argument
 
 struct LineInfo {
+  const char* key;       // "J1": in specs
+  const char* name;      // "phi_J1": in tables and messages
   const char* law;       // the power law fitted, as the tables state it
   const char* exponent;  // its exponent's name: alpha, gamma, beta
   const char* quantity;  // the measured quantity, in file names: tjam, eta, slip

@@ -79,7 +79,7 @@ class TargetPlanner {
     std::vector<LineStatus> out;
     for (Line l : kLines) {
       if (!t_.wants(l)) continue;
-      const LineFit& f = fit(l);
+      const LineFit& f = lines_.fit(l);
       LineStatus s;
       s.sigma = t_.sigma;
       s.mu = t_.mu;
@@ -124,10 +124,9 @@ class TargetPlanner {
   }
 
  private:
-  const LineFit& fit(Line l) const { return lines_.fit(l); }
   bool wants_unmet(Line l) const {
     if (!t_.wants(l)) return false;
-    const LineFit& f = fit(l);
+    const LineFit& f = lines_.fit(l);
     return !(f.ok && f.phi_c_err <= t_.precision_of(l));
   }
   bool has_protocol(const char* p) const { return spec_.canonical["protocols"].contains(p); }
