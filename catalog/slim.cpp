@@ -65,9 +65,11 @@ SlimReport slim_copy(const std::string& source, const std::string& target, bool 
     sql::Db db(target, sql::Db::Mode::read_write);
     sql::Transaction t(db);
     // The row stays (its grain count prices the finished runs); the scene
-    // goes, and is prepared again, to the same bytes, if a later task needs it.
+    // goes, and is prepared again, to the same bytes, when a task starts on
+    // it. Only a run that stopped mid-way (its checkpoint) keeps its scene.
     db.exec("UPDATE packings SET scene = '' WHERE scene <> '' AND hash NOT IN "
-            "(SELECT packing_hash FROM tasks WHERE status IN ('pending', 'running'))");
+            "(SELECT packing_hash FROM tasks WHERE status IN ('pending', 'running') "
+            "AND checkpoint IS NOT NULL)");
     r.packings_dropped = db.changes();
     db.exec("UPDATE tasks SET checkpoint = NULL, checkpoint_time = NULL "
             "WHERE status IN ('done', 'failed') AND checkpoint IS NOT NULL");

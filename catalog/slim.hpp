@@ -1,12 +1,14 @@
 #pragma once
 // `jamfarm slim`: a small copy of a catalog to commit or send, with every
 // outcome, series, task, round and calibration it holds, and nothing that can
-// be recomputed: the prepared packings of finished tasks (their scenes:
-// deterministic from their parameters; the rows and grain counts stay) and the checkpoints of finished tasks; of the time series,
-// those `jamfarm export` draws (or all, when asked), to 6 significant digits
-// (what a figure shows). The copy resumes like the original (unfinished tasks
-// keep their packings and checkpoints) and exports the same phase diagram and
-// figures: the outcomes are untouched.
+// be recomputed: the prepared packings of every task that is not stopped
+// mid-run (their scenes: deterministic from their parameters; the rows and
+// grain counts stay), the checkpoints of finished tasks, and of the time
+// series all but those `jamfarm export` draws (or none, when asked), to 6
+// significant digits (what a figure shows). The copy resumes like the
+// original (a task stopped mid-run keeps its packing and checkpoint; one not
+// started prepares its packing again, to the same bytes) and exports the same
+// phase diagram and figures: the outcomes are untouched.
 #include <cstdint>
 #include <vector>
 #include <string>

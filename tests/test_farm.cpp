@@ -24,6 +24,7 @@
 #include "tests/synthetic_executor.hpp"
 #include "catalog/results_query.hpp"
 #include "catalog/snapshot.hpp"
+#include "catalog/slim.hpp"
 
 namespace jamfarm {
 namespace {
@@ -64,6 +65,41 @@ TEST(Farm, ExtendingASpecAddsOnlyTheNewTasks) {
   EXPECT_EQ(outcome_table(db).size(), 12u);
 }
 
+
+// A slim copy of a stopped farm keeps no scene for the tasks not started:
+// resumed, it prepares them again, to the same bytes, and ends with the
+// outcomes of an uninterrupted run.
+TEST(Farm, ASlimCopyOfAStoppedFarmPreparesItsPackingsAgainAndResumesAlike) {
+  const std::string db = temp_db("slim_stopped"), slim = temp_db("slim_stopped_copy"), ref = temp_db("slim_ref");
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    std::atomic<bool> stop{false};
+    FarmOptions o;
+    o.threads = 1;
+    o.code_version = "test";
+    o.stop = &stop;
+    o.after_task = [&](int finished) { if (finished == 2) stop = true; };
+    const FarmReport r = run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
+    ASSERT_TRUE(r.stopped);
+    ASSERT_EQ(r.done, 2);
+  }
+  const auto scenes = [](const std::string& file) {
+    Catalog c(file, Catalog::Access::read_only);
+    sql::Statement q(CatalogSql::db(c), "SELECT hash, scene FROM packings WHERE scene <> '' ORDER BY hash");
+    std::map<std::string, std::string> out;
+    while (q.step()) out[q.text(0)] = q.text(1);
+    return out;
+  };
+  const auto prepared = scenes(db);
+  ASSERT_EQ(prepared.size(), 4u);  // 2 phi x 2 seeds, all prepared before the first run
+  const SlimReport s = slim_copy(db, slim);
+  EXPECT_EQ(s.packings_dropped, 4);
+  EXPECT_TRUE(scenes(slim).empty());
+  EXPECT_EQ(run_farm(tiny_spec(), slim, 2).done, 6);
+  EXPECT_EQ(scenes(slim), prepared);
+  run_farm(tiny_spec(), ref, 1);
+  EXPECT_EQ(outcome_table(slim), outcome_table(ref));
+}
 TEST(Catalog, AnotherCampaignIsRefusedAndNothingIsLost) {
   const std::string db = temp_db("other");
   run_farm(tiny_spec(), db, 2);
