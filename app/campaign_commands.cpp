@@ -209,8 +209,9 @@ void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session) {
     auto db = std::make_shared<std::string>();
     auto out = std::make_shared<std::string>();
     auto all_series = std::make_shared<bool>(false);
-    auto* c = app.add_subcommand("slim", "A small copy of a catalog to commit or send: every outcome kept, the packings "
-                                         "and checkpoints of finished tasks dropped, the time series export draws kept "
+    auto* c = app.add_subcommand("slim", "A small copy of a catalog to commit or send: every outcome kept, the packing "
+                                         "scenes (prepared again when needed) and finished tasks' checkpoints dropped "
+                                         "except those of runs stopped mid-way, the time series export draws kept "
                                          "(to 6 digits); it resumes and exports like the original");
     c->add_flag("--all-series", *all_series, "keep every run's time series (to 6 digits)");
     c->add_option("--db", *db, "catalog file (only read; a farm may be writing it)")->required()->check(CLI::ExistingFile);
@@ -218,7 +219,7 @@ void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session) {
     c->callback([=] {
       const SlimReport r = slim_copy(*db, *out, *all_series);
       std::cout << *out << ": " << r.bytes_after / 1024 << " KiB (from " << r.bytes_before / 1024 << " KiB): "
-                << r.packings_dropped << " packings and " << r.checkpoints_dropped
+                << r.packings_dropped << " packing scenes and " << r.checkpoints_dropped
                 << " checkpoints of finished tasks dropped, " << r.series_dropped
                 << " time series that export does not draw dropped, " << r.series_rounded << " kept to 6 digits\n";
     });

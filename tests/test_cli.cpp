@@ -141,7 +141,7 @@ TEST(CampaignCommands, PlanStatusQueryAndSlimSayWhatTheCatalogHolds) {
 
   r = run("slim --db " + db + " --out " + slim);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("2 packings"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 packing scenes"), std::string::npos) << r.output;
   EXPECT_EQ(run("query --db " + slim + " --columns phi,v_s,t_jam --format csv").output,
             run("query --db " + db + " --columns phi,v_s,t_jam --format csv").output);
   r = run("resume --db " + slim + " --threads 1");
