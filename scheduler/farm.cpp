@@ -136,6 +136,9 @@ void check_same_set_up(const CampaignSpec& spec, Catalog& catalog) {
 }  // namespace
 
 FarmPlan plan_farm(const CampaignSpec& spec, Catalog& catalog, const FarmOptions& o) {
+  // --threads holds from the start: the phi calibration prepares its seeds'
+  // packings in parallel too.
+  if (o.threads > 0) omp_set_num_threads(o.threads);
   check_same_set_up(spec, catalog);
   catalog.register_campaign(spec.name, spec.canonical.dump(), content_hash(spec.canonical.dump()), o.code_version);
   catalog.claim_shard(o.shard.text());

@@ -1,5 +1,6 @@
 // The task farm and its catalog: reproducible, resumable, crash-safe.
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -320,6 +321,20 @@ TEST(Catalog, OneWrittenBeforeTheLaterFieldsResumesWithNothingNew) {
   sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM campaigns");
   q.step();
   EXPECT_EQ(q.integer(0), 1);  // no new version of the spec either
+}
+
+// --threads 1 holds from the start of a farm, before the phi calibration
+// (which prepares its seeds in parallel): a campaign sharing the machine
+// takes one core from its first second.
+TEST(Farm, TheThreadCountHoldsBeforeThePhiCalibration) {
+  omp_set_num_threads(2);
+  const std::string db = temp_db("threads_first");
+  Catalog c(db, Catalog::Access::read_write);
+  FarmOptions o;
+  o.threads = 1;
+  o.code_version = "test";
+  plan_farm(parse_campaign(tiny_spec(), "tiny.json"), c, o);
+  EXPECT_EQ(omp_get_max_threads(), 1);
 }
 
 // --calibration-from: a calibration of the same set-up in another catalog
