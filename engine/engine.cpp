@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/contact_batch.hpp"
+#include "engine/integration.hpp"
 #include "engine/pair_scan.hpp"
 
 namespace jamfarm {
@@ -340,16 +341,12 @@ void Engine::step() {
   {
     ScopedTimer timer(timers_.integrate);
     // First half: kick to t + dt/2, drift to t + dt.
-    const Vec3* const at_build = built_.grains().data();
-    const Vec3* const at_prune = prune ? pruned_at_.grains().data() : nullptr;
-    for (std::size_t i = 0; i < p_.n; ++i) {
-      p_.v[i] += (half * p_.inv_mass[i]) * p_.f[i];
-      p_.x[i] += dt * p_.v[i];
-      max_disp2 = std::max(max_disp2, (p_.x[i] - at_build[i]).squaredNorm());
-      if (prune) max_disp2_pruned = std::max(max_disp2_pruned, (p_.x[i] - at_prune[i]).squaredNorm());
-    }
-    if (friction)
-      for (std::size_t i = 0; i < p_.n; ++i) p_.omega[i] += (half * p_.inv_inertia[i]) * p_.torque[i];
+    const DriftMaxima moved = kick_and_drift(p_.x.data(), p_.v.data(), p_.f.data(), p_.inv_mass.data(), half, dt,
+                                             p_.n, built_.grains().data(),
+                                             prune ? pruned_at_.grains().data() : nullptr);
+    max_disp2 = moved.since_build;
+    max_disp2_pruned = moved.since_prune;
+    if (friction) half_kick(p_.omega.data(), p_.torque.data(), p_.inv_inertia.data(), half, p_.n);
     if (moving_plate) {
       kick_plate(half);
       plates_.x += dt * plates_.v;
@@ -372,12 +369,8 @@ void Engine::step() {
   {
     ScopedTimer timer(timers_.integrate);
     // Second half: kick to t + dt with the new forces.
-    for (std::size_t i = 0; i < p_.n; ++i) {
-      p_.v[i] += (half * p_.inv_mass[i]) * p_.f[i];
-      max_v2 = std::max(max_v2, p_.v[i].squaredNorm());
-    }
-    if (friction)
-      for (std::size_t i = 0; i < p_.n; ++i) p_.omega[i] += (half * p_.inv_inertia[i]) * p_.torque[i];
+    max_v2 = half_kick(p_.v.data(), p_.f.data(), p_.inv_mass.data(), half, p_.n, /*speed=*/true);
+    if (friction) half_kick(p_.omega.data(), p_.torque.data(), p_.inv_inertia.data(), half, p_.n);
     if (moving_plate) {
       kick_plate(half);
       const Vec3 vp(plates_.v.x(), plates_.v.y(), 0);
