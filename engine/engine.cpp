@@ -214,6 +214,7 @@ void Engine::pair_forces(const ModelParams& model) {
   const std::uint32_t* const start = neighbors_.raw_start().data();
   const std::uint32_t* const partner = neighbors_.raw_partner().data();
   ContactBatch& b = *batch_;
+  const std::size_t particles = p_.x.size();  // v and omega have one entry per particle too
   double max_overlap = 0;
   std::uint32_t worst = 0;
 
@@ -234,7 +235,7 @@ void Engine::pair_forces(const ModelParams& model) {
     double most = max_overlap;
     std::uint32_t most_k = worst;
     const int n = bt.size;
-    gather_kinematics(bt, vel, spin, inv, Friction ? spring : nullptr);
+    gather_kinematics(bt, vel, spin, inv, Friction ? spring : nullptr, particles);
     bt.evaluate<Friction>(model);
     for (int c = 0; c < n; ++c) {
       const std::uint32_t i = bt.i[c], j = bt.j[c], k = bt.k[c];
@@ -260,6 +261,7 @@ void Engine::pair_forces(const ModelParams& model) {
 
   PairScan scan{x, radius, inv_m, owner_.data(), partner, shift.data(), state, Friction ? u_t : nullptr};
   if (pruning()) scan.pruned = &pruned_;
+  scan.size = p_.x.size();
   const auto listed = static_cast<std::uint32_t>(pruning() ? pruned_.size() : start[p_.n]);
   b.size = 0;
   for (std::uint32_t k = 0; k < listed;) {

@@ -132,6 +132,33 @@ __attribute__((target("avx512f"))) inline __m512d squared_norm(__m512d dx, __m51
   return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
 }
 
+// One particle's three components (x, y, z: component d at base[3 i + d])
+// for eight lanes i. Gathered, unless every lane's i lies within the five
+// particles from lane 0's (a pair list or batch grouped by owner mostly
+// does): then two loads of the sixteen doubles from 3 i_0 and a two-source
+// permute per component give the same doubles, without the gathers' cost.
+// `size`: particles in the array (the loads stay inside it).
+struct Triple {
+  __m512d d[3];
+};
+__attribute__((target("avx512f,avx512vl"))) inline Triple owner_components(__m256i vi, const double* base,
+                                                                             std::size_t size) {
+  const std::uint32_t first = static_cast<std::uint32_t>(_mm256_cvtsi256_si32(vi));
+  const __m256i rel = _mm256_sub_epi32(vi, _mm256_set1_epi32(static_cast<int>(first)));
+  Triple t;
+  if (_mm256_cmple_epu32_mask(rel, _mm256_set1_epi32(4)) == 0xff && 3 * std::size_t{first} + 16 <= 3 * size) {
+    const double* const w = base + 3 * std::size_t{first};
+    const __m512d lo = _mm512_loadu_pd(w), hi = _mm512_loadu_pd(w + 8);
+    const __m512i rel3 = _mm512_maskz_cvtepu32_epi64(0xff, times3(rel));
+    for (int d = 0; d < 3; ++d)
+      t.d[d] = _mm512_permutex2var_pd(lo, _mm512_add_epi64(rel3, _mm512_set1_epi64(d)), hi);
+  } else {
+    const __m256i i3 = times3(vi);
+    for (int d = 0; d < 3; ++d) t.d[d] = gather(i3, base + d);
+  }
+  return t;
+}
+
 template <bool Pruned>
 __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const PairScan& s, std::uint32_t k,
                                                                        std::uint32_t end, ContactBatch& b) {
@@ -162,9 +189,10 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     // m_eff stored by the prune, else gathered.
     __m512d dx, dy, dz, ri, rj;
     if constexpr (Pruned) {
-      dx = _mm512_add_pd(difference(i3, j3, x), _mm512_loadu_pd(sx + k));
-      dy = _mm512_add_pd(difference(i3, j3, x + 1), _mm512_loadu_pd(sy + k));
-      dz = _mm512_add_pd(difference(i3, j3, x + 2), _mm512_loadu_pd(sz + k));
+      const Triple xi = owner_components(vi, x, s.size);
+      dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], gather(j3, x)), _mm512_loadu_pd(sx + k));
+      dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], gather(j3, x + 1)), _mm512_loadu_pd(sy + k));
+      dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], gather(j3, x + 2)), _mm512_loadu_pd(sz + k));
       ri = _mm512_loadu_pd(pri + k);
       rj = _mm512_loadu_pd(prj + k);
     } else {
@@ -252,8 +280,21 @@ __attribute__((target("avx512f,avx512vl"))) inline __m512d gather_masked(__mmask
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, index, base, 8);
 }
 
+// Component d of base[i] for the lanes of m: owner_components for a full
+// group of eight, masked gathers for the batch's last, partial one.
+__attribute__((target("avx512f,avx512vl"))) inline Triple owner_components_masked(__mmask8 m, __m256i vi,
+                                                                                    const double* base,
+                                                                                    std::size_t size) {
+  if (m == 0xff) return owner_components(vi, base, size);
+  const __m256i i3 = times3(vi);
+  Triple t;
+  for (int d = 0; d < 3; ++d) t.d[d] = gather_masked(m, i3, base + d);
+  return t;
+}
+
 __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, const Vec3* v, const Vec3* omega,
-                                                                const double* inv_m, const Vec3* u_t) {
+                                                                const double* inv_m, const Vec3* u_t,
+                                                                std::size_t size) {
   const double* const vb = v[0].data();
   const double* const wb = omega[0].data();
   const double* const ub = u_t ? u_t[0].data() : nullptr;
@@ -261,10 +302,11 @@ __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, 
     const __mmask8 m = static_cast<__mmask8>(b.size - c >= 8 ? 0xff : (1u << (b.size - c)) - 1);
     const __m256i vi = _mm256_maskz_loadu_epi32(m, b.i + c);
     const __m256i vj = _mm256_maskz_loadu_epi32(m, b.j + c);
-    const __m256i i3 = times3(vi), j3 = times3(vj);
+    const __m256i j3 = times3(vj);
+    const Triple v_i = owner_components_masked(m, vi, vb, size);
     for (int d = 0; d < 3; ++d) {
       double* const out = d == 0 ? b.vx : d == 1 ? b.vy : b.vz;
-      _mm512_mask_storeu_pd(out + c, m, _mm512_sub_pd(gather_masked(m, i3, vb + d), gather_masked(m, j3, vb + d)));
+      _mm512_mask_storeu_pd(out + c, m, _mm512_sub_pd(v_i.d[d], gather_masked(m, j3, vb + d)));
     }
     if (inv_m) {
       const __m512d inv_sum = _mm512_add_pd(gather_masked(m, vi, inv_m), gather_masked(m, vj, inv_m));
@@ -275,11 +317,12 @@ __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, 
     if (ub) {
       const __m512d ri = _mm512_maskz_loadu_pd(m, b.ri + c), rj = _mm512_maskz_loadu_pd(m, b.rj + c);
       const __m256i k3 = times3(_mm256_maskz_loadu_epi32(m, b.k + c));
+      const Triple w_i = owner_components_masked(m, vi, wb, size);
       for (int d = 0; d < 3; ++d) {
         double* const wout = d == 0 ? b.wx : d == 1 ? b.wy : b.wz;
         double* const uout = d == 0 ? b.ux : d == 1 ? b.uy : b.uz;
         _mm512_mask_storeu_pd(wout + c, m,
-                              _mm512_add_pd(_mm512_mul_pd(ri, gather_masked(m, i3, wb + d)),
+                              _mm512_add_pd(_mm512_mul_pd(ri, w_i.d[d]),
                                             _mm512_mul_pd(rj, gather_masked(m, j3, wb + d))));
         _mm512_mask_storeu_pd(uout + c, m, gather_masked(m, k3, ub + d));
       }
@@ -301,10 +344,10 @@ void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omeg
 }
 
 void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
-                       const Vec3* u_t) {
+                       const Vec3* u_t, std::size_t size) {
 #if defined(__x86_64__)
   static const bool avx512 = cpu_has_avx512();
-  if (avx512) return gather_avx512(b, v, omega, inv_contact_mass, u_t);
+  if (avx512) return gather_avx512(b, v, omega, inv_contact_mass, u_t, size);
 #endif
   gather_portable(b, v, omega, inv_contact_mass, u_t);
 }

@@ -39,6 +39,8 @@ struct PairScan {
   // Null: scan the list (owner, partner above). Else scan this pruned subset;
   // its pair q is list pair slot[q] (which indexes state and u_t).
   const PrunedPairs* pruned = nullptr;
+  // Particles in x; 0 (unknown) gathers every owner's position one by one.
+  std::size_t size = 0;
 };
 
 // Scans pairs from k on, until `end` or until the batch has fewer than
@@ -60,9 +62,10 @@ void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, P
 // the effective mass from the inverse contact masses (unless inv_contact_mass
 // is null: the scan of a pruned subset gave it), and with friction (u_t not
 // null) the spin term R_i omega_i + R_j omega_j and the stored springs.
-// AVX-512 when available; the same IEEE operations either way.
+// AVX-512 when available; the same IEEE operations either way. `size`:
+// particles in v and omega (0: unknown, every owner gathered one by one).
 void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
-                       const Vec3* u_t);
+                       const Vec3* u_t, std::size_t size);
 void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
                                 const Vec3* u_t);
 

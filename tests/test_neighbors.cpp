@@ -202,6 +202,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     EXPECT_LT(pp.size(), nk / 2);
     PairScan sub = all;
     sub.pruned = &pp;
+    sub.size = np;  // owners in runs of ~17 pairs: the vector path loads them as windows, gathers near the end
     std::vector<std::uint32_t> picked;
     std::vector<double> dd;
     ContactBatch cb;
@@ -229,22 +230,25 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     v[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
     w[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
   }
+  // Owners scattered (gathered one by one), and grouped as in a batch from
+  // the list, up to the array's end (loaded as windows, gathered at the end).
+  for (bool grouped : {false, true})
   for (int len : {1, 7, 8, 9, 57, ContactBatch::kCapacity}) {
     ContactBatch p, q;
     p.size = q.size = len;
     for (int c = 0; c < len; ++c) {
-      p.i[c] = q.i[c] = static_cast<std::uint32_t>((c * 37) % np);
+      p.i[c] = q.i[c] = static_cast<std::uint32_t>(grouped ? np - 1 - (len - 1 - c) * 2 / 5 : (c * 37) % np);
       p.j[c] = q.j[c] = static_cast<std::uint32_t>((c * 91 + 1) % np);
       p.k[c] = q.k[c] = static_cast<std::uint32_t>((c * 13) % nk);
       p.ri[c] = q.ri[c] = radius[p.i[c]];
       p.rj[c] = q.rj[c] = radius[p.j[c]];
     }
     gather_kinematics_portable(p, v.data(), w.data(), inv_m.data(), u.data());
-    gather_kinematics(q, v.data(), w.data(), inv_m.data(), u.data());
+    gather_kinematics(q, v.data(), w.data(), inv_m.data(), u.data(), np);
     for (int c = 0; c < len; ++c)
       for (auto [a1, a2] : {std::pair{p.vx, q.vx}, {p.vy, q.vy}, {p.vz, q.vz}, {p.m_eff, q.m_eff}, {p.wx, q.wx},
                             {p.wy, q.wy}, {p.wz, q.wz}, {p.ux, q.ux}, {p.uy, q.uy}, {p.uz, q.uz}})
-        ASSERT_EQ(a1[c], a2[c]) << "pair " << c << " of " << len;
+        ASSERT_EQ(a1[c], a2[c]) << "pair " << c << " of " << len << (grouped ? ", grouped" : "");
   }
 }
 
