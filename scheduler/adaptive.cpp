@@ -111,6 +111,7 @@ class TargetPlanner {
     if (wants_unmet(Line::J2)) group([&] { plan_j2(); });
     if (wants_unmet(Line::J1)) group([&] { plan_j1(); });
     if (wants_unmet(Line::J3)) group([&] { plan_j3(); });
+    group([&] { plan_modulus(); });
     std::vector<Proposal> all;
     for (std::size_t k = 0;; ++k) {
       bool any = false;
@@ -360,6 +361,19 @@ class TargetPlanner {
     }
   }
 
+  // Fig. 2's G (and its Z and P): with the modulus protocol in the spec,
+  // seeds.min shear-modulus runs at every point whose creep runs jam (Slip &
+  // Jam, Jam), where a static modulus exists; never at flowing points, where
+  // a modulus run would only creep to its T_max.
+  void plan_modulus() {
+    if (!has_protocol("modulus")) return;
+    for (const auto& p : points_) {
+      const int have = count(p.phi, "modulus");
+      if (jammed_region(p.region) && have < a_.seeds_min)
+        add(p.phi, "modulus", a_.seeds_min - have, std::string("G where the packing jams (") + to_string(p.region) + ")");
+    }
+  }
+
   const CampaignSpec& spec_;
   const AdaptiveSpec& a_;
   const AdaptiveTarget& t_;
@@ -370,6 +384,10 @@ class TargetPlanner {
   std::set<double> phis_;
   std::vector<Proposal> out_;
 };
+
+bool has_modulus(const CampaignSpec& spec) {
+  return std::find(spec.protocols.begin(), spec.protocols.end(), Protocol::modulus) != spec.protocols.end();
+}
 
 }  // namespace
 
@@ -389,14 +407,21 @@ RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vec
     plan.lines.insert(plan.lines.end(), status.begin(), status.end());
     per_target.push_back(planner.plan());
   }
-  const bool converged = std::all_of(plan.lines.begin(), plan.lines.end(), [](const LineStatus& s) { return s.met(); });
+  const bool lines_met = std::all_of(plan.lines.begin(), plan.lines.end(), [](const LineStatus& s) { return s.met(); });
+  const bool moduli_wanted = std::any_of(per_target.begin(), per_target.end(), [](const auto& v) {
+    return std::any_of(v.begin(), v.end(), [](const Proposal& p) { return p.protocol == "modulus"; });
+  });
+  const bool converged = lines_met && !moduli_wanted;
   auto stop = [&](RoundPlan::Stop why, const std::string& text) {
     plan.stop = why;
     plan.stop_text = text;
     plan.proposals.clear();
     return plan;
   };
-  if (converged) return stop(RoundPlan::Stop::converged, "every targeted line is located to its precision");
+  if (converged)
+    return stop(RoundPlan::Stop::converged, has_modulus(spec) ? "every targeted line is located to its precision and "
+                                                                "every jammed point has its modulus runs"
+                                                              : "every targeted line is located to its precision");
   const auto& b = a.budget;
   if (b.particle_steps > 0 && spent.particle_steps >= b.particle_steps)
     return stop(RoundPlan::Stop::budget, "the budget of " + fmt(b.particle_steps, 3) + " particle-steps is spent (" +

@@ -103,6 +103,9 @@ TaskPlan plan_tasks(const CampaignSpec& spec, double dV) {
   for (const auto& pt : spec.points())
     for (long seed : spec.seeds)
       for (Protocol protocol : spec.protocols) {
+        // An adaptive campaign measures G where its runs jam, round by round
+        // (docs/adaptive.md), not on its initial grid.
+        if (spec.adaptive && protocol == Protocol::modulus) continue;
         TaskPlan::Task t = make_task(spec, dV, pt, seed, to_string(protocol));
         plan.packings[t.record.packing_hash] = t.packing;
         plan.tasks.push_back(std::move(t.record));

@@ -19,7 +19,8 @@ struct SyntheticLines {
   double t_jam_at_1 = 0.0158;  // A: mean t_jam = A (phi - phi_J1)^-alpha, tau (50 tau at 0.01 above)
   double eta_amplitude = 1e-4;  // B: eta = B (phi_J2 - phi)^-gamma
   double slip_amplitude = 1e3;  // C: Delta L = C (phi_J3 - phi)^beta, D
-  double noise = 0.03;          // relative scatter of eta and Delta L between seeds
+  double noise = 0.03;          // relative scatter of eta, Delta L and G between seeds
+  double modulus = 2e-3;        // G of the jammed packings, kn/D
 };
 
 class SyntheticExecutor : public TaskExecutor {
@@ -47,6 +48,13 @@ class SyntheticExecutor : public TaskExecutor {
       o["regime"] = "none";
       o["slip"] = phi < l_.j2 ? 50.0 : slip;  // a cycle through a flow travels far
       o["steps"] = 1000;
+      return {false, o, nlohmann::json::object()};
+    }
+    if (t.protocol == "modulus") {  // G where the packing jams, none where it flows
+      const bool jams = phi >= l_.j2;
+      o["regime"] = jams ? (phi < l_.j3 ? "slip_then_jam" : "jam") : "flow";
+      o["G"] = jams ? l_.modulus * (1 + l_.noise * gauss()) : 0.0;
+      o["steps"] = 2000;
       return {false, o, nlohmann::json::object()};
     }
     const double t_max = s.protocol_specs.creep.stop.t_max;

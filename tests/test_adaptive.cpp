@@ -5,6 +5,8 @@
 #include <omp.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "aggregator/runs.hpp"
 #include "farm_fixtures.hpp"
@@ -113,6 +115,34 @@ TEST(Adaptive, OneAndTwoThreadsAndAStoppedThenResumedRunGiveTheSameCatalog) {
     }
     EXPECT_EQ(r->report.adaptive_stop, one.report.adaptive_stop);
   }
+}
+
+// With the modulus protocol: no modulus run on the initial grid, seeds.min
+// of them at every point whose creep runs jam, none where the packing flows,
+// and the campaign converges only when those are run too.
+TEST(Adaptive, ModulusRunsGoWhereThePackingJams) {
+  json j = adaptive_spec();
+  j["protocols"]["modulus"] = json::object();
+  const Outcome r = run_adaptive(j, testing::temp_db("adaptive_modulus"), 2);
+  EXPECT_NE(r.report.adaptive_stop.find("every jammed point has its modulus runs"), std::string::npos)
+      << r.report.adaptive_stop;
+  std::map<double, int> moduli;
+  std::map<std::int64_t, int> round_of;
+  for (const auto& t : r.rounds) round_of[t.task] = t.round;
+  const SyntheticLines truth;
+  for (const auto& t : r.tasks)
+    if (t.protocol == "modulus") {
+      ++moduli[t.phi];
+      EXPECT_GT(round_of.at(t.id), 0) << "a modulus run on the initial grid, phi " << t.phi;
+      EXPECT_GE(t.phi, truth.j2) << "a modulus run where the packing flows";
+    }
+  ASSERT_FALSE(moduli.empty());
+  for (auto [phi, n] : moduli) EXPECT_EQ(n, 4) << phi;  // seeds.min
+  // Every point above phi_J2 (where every creep run jams) has them.
+  std::set<double> jammed;
+  for (const auto& t : r.tasks)
+    if (t.protocol == "creep" && t.phi >= truth.j2) jammed.insert(t.phi);
+  for (double phi : jammed) EXPECT_TRUE(moduli.count(phi)) << "no modulus runs at jammed phi " << phi;
 }
 
 TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
