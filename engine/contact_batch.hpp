@@ -9,7 +9,9 @@
 namespace jamfarm {
 
 struct ContactBatch {
-  static constexpr int kCapacity = 128;  // fits the first-level cache
+  // 256 pairs (~50 KB of arrays, about the first-level cache): the best of
+  // 64, 128, 256 and 512 on the reference scene (bench/README.md).
+  static constexpr int kCapacity = 256;
   int size = 0;
   // Which pair: owner i, partner j, slot k in the neighbour list.
   std::uint32_t i[kCapacity], j[kCapacity], k[kCapacity];
