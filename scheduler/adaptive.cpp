@@ -249,6 +249,10 @@ class TargetPlanner {
            "J2: eta needs 4 flowing phi, has " + std::to_string(flowing.size()), false);
       return;
     }
+    // The top of the range flows: phi_J2 lies above it, where no run can go;
+    // more seeds there would only refine an extrapolation. Nothing is
+    // proposed: the line stays unmet, for the user to raise adaptive.phi.to.
+    if (top_flow >= a_.phi_max - 0.5 * AdaptiveSpec::kPhiGrid) return;
     double mid = 0;
     const double edge = f.ok ? std::min(f.phi_c, lowest_stuck) : lowest_stuck;
     if (new_phi_between(top_flow, edge, prec, mid))

@@ -145,6 +145,24 @@ TEST(Adaptive, ModulusRunsGoWhereThePackingJams) {
   for (double phi : jammed) EXPECT_TRUE(moduli.count(phi)) << "no modulus runs at jammed phi " << phi;
 }
 
+// phi_J2 above the range: every run flows at its top. No seeds are piled
+// there to refine an extrapolation: the campaign ends with what the first
+// runs give (met or not), its estimate above the range.
+TEST(Adaptive, ALineAboveTheRangeGetsNoMoreRunsAtItsTop) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J2"};
+  j["adaptive"]["precision"] = 0.0005;
+  j["adaptive"]["phi"]["to"] = 0.60;  // the synthetic phi_J2 is 0.62
+  j["protocols"].erase("cycle");
+  const Outcome r = run_adaptive(j, testing::temp_db("adaptive_above"), 2);
+  int at_top = 0;
+  for (const auto& t : r.tasks) at_top += t.phi > 0.5999;
+  EXPECT_EQ(at_top, 4) << "seeds.min at the top of the range, no more";
+  EXPECT_NE(r.report.adaptive_stop.find("stalled"), std::string::npos) << r.report.adaptive_stop;
+  const LineStatus& j2 = line(r.report, Line::J2);
+  EXPECT_GT(j2.phi_c, 0.60) << j2.note;
+}
+
 TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
   json j = adaptive_spec();
   j["adaptive"]["budget"] = {{"tasks", 80}};
