@@ -28,14 +28,20 @@ inline double squared_distance(const double* a, const double* b) {
   return (dx * dx + dy * dy) + dz * dz;  // as Eigen's squaredNorm sums it
 }
 
-// max over i < n of |x_i - x0_i|^2, four chains.
-inline double max_squared_displacement(const double* x, const double* x0, std::size_t n) {
+// max over i < n of value(i) >= 0, as four independent chains.
+template <class Value>
+inline double max_over(std::size_t n, Value value) {
   double m[4] = {0, 0, 0, 0};
   std::size_t i = 0;
   for (; i + 4 <= n; i += 4)
-    for (int c = 0; c < 4; ++c) m[c] = std::max(m[c], squared_distance(x + 3 * (i + c), x0 + 3 * (i + c)));
-  for (; i < n; ++i) m[0] = std::max(m[0], squared_distance(x + 3 * i, x0 + 3 * i));
+    for (std::size_t c = 0; c < 4; ++c) m[c] = std::max(m[c], value(i + c));
+  for (; i < n; ++i) m[0] = std::max(m[0], value(i));
   return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+}
+
+// max over i < n of |x_i - x0_i|^2.
+inline double max_squared_displacement(const double* x, const double* x0, std::size_t n) {
+  return max_over(n, [&](std::size_t i) { return squared_distance(x + 3 * i, x0 + 3 * i); });
 }
 
 }  // namespace integration_detail
@@ -51,16 +57,10 @@ inline double half_kick(Vec3* v_vec, const Vec3* f_vec, const double* inv_mass, 
     for (int d = 0; d < 3; ++d) v[3 * i + d] += s * f[3 * i + d];
   }
   if (!speed) return 0;
-  double m[4] = {0, 0, 0, 0};
-  std::size_t i = 0;
-  const auto norm2 = [&](std::size_t k) {
+  return integration_detail::max_over(n, [&](std::size_t k) {
     const double* a = v + 3 * k;
     return (a[0] * a[0] + a[1] * a[1]) + a[2] * a[2];
-  };
-  for (; i + 4 <= n; i += 4)
-    for (int c = 0; c < 4; ++c) m[c] = std::max(m[c], norm2(i + c));
-  for (; i < n; ++i) m[0] = std::max(m[0], norm2(i));
-  return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+  });
 }
 
 // The first half of a step for grains 0..n-1: kick to t + dt/2, drift to

@@ -55,6 +55,10 @@ std::string fmt(double x, int digits = 4) {
 int region_rank(Region r) { return r == Region::none ? -1 : static_cast<int>(r) - 1; }
 bool jammed_region(Region r) { return r == Region::slip_and_jam || r == Region::jam; }
 
+bool has_protocol(const CampaignSpec& spec, Protocol p) {
+  return std::find(spec.protocols.begin(), spec.protocols.end(), p) != spec.protocols.end();
+}
+
 // The proposals of one target (sigma, mu), gathered rule by rule in priority
 // order; seeds are allocated after the ones already placed at each point.
 class TargetPlanner {
@@ -130,7 +134,7 @@ class TargetPlanner {
     const LineFit& f = lines_.fit(l);
     return !(f.ok && f.phi_c_err <= t_.precision_of(l));
   }
-  bool has_protocol(const char* p) const { return spec_.canonical["protocols"].contains(p); }
+  bool has_protocol(Protocol p) const { return jamfarm::has_protocol(spec_, p); }
   double creep_t_max() const { return spec_.protocol_specs.creep.stop.t_max; }
 
   // Seeds placed (or proposed) at a point for a protocol.
@@ -166,10 +170,10 @@ class TargetPlanner {
   // phi_J3 the cycles come first: they measure Delta L, and a round's cap
   // keeps its first proposals.
   void add_point(double phi, const std::string& reason, bool with_cycle, std::optional<double> t_max = std::nullopt) {
-    const bool cycles = with_cycle && has_protocol("cycle");
+    const bool cycles = with_cycle && has_protocol(Protocol::cycle);
     const bool for_j3 = reason.rfind("J3", 0) == 0;
     if (cycles && for_j3) add(phi, "cycle", a_.seeds_min, reason);
-    if (has_protocol("creep")) add(phi, "creep", a_.seeds_min, reason, t_max);
+    if (has_protocol(Protocol::creep)) add(phi, "creep", a_.seeds_min, reason, t_max);
     if (cycles && !for_j3) add(phi, "cycle", a_.seeds_min, reason);
   }
   // Fills [lo, hi] towards `needed` distinct phi: midpoints of the widest
@@ -370,7 +374,7 @@ class TargetPlanner {
   // Jam, Jam), where a static modulus exists; never at flowing points, where
   // a modulus run would only creep to its T_max.
   void plan_modulus() {
-    if (!has_protocol("modulus")) return;
+    if (!has_protocol(Protocol::modulus)) return;
     for (const auto& p : points_) {
       const int have = count(p.phi, "modulus");
       if (jammed_region(p.region) && have < a_.seeds_min)
@@ -388,10 +392,6 @@ class TargetPlanner {
   std::set<double> phis_;
   std::vector<Proposal> out_;
 };
-
-bool has_modulus(const CampaignSpec& spec) {
-  return std::find(spec.protocols.begin(), spec.protocols.end(), Protocol::modulus) != spec.protocols.end();
-}
 
 }  // namespace
 
@@ -423,7 +423,7 @@ RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vec
     return plan;
   };
   if (converged)
-    return stop(RoundPlan::Stop::converged, has_modulus(spec) ? "every targeted line is located to its precision and "
+    return stop(RoundPlan::Stop::converged, has_protocol(spec, Protocol::modulus) ? "every targeted line is located to its precision and "
                                                                 "every jammed point has its modulus runs"
                                                               : "every targeted line is located to its precision");
   const auto& b = a.budget;
