@@ -31,9 +31,13 @@ STUB
 chmod +x "$T/bin/"*
 export PATH="$T/bin:$PATH" JAMFARM="$JAMFARM" JAMFARM_STORE="$T/store" JAMFARM_SNAPSHOT_SECONDS=2 TMPDIR="$T/local"
 export SLURM_JOB_ID=7 SLURM_JOB_NAME=jamfarm-chain
+# Every run flows for its whole T_max (min_flow_time), ~2 s each: long enough
+# that a signal sent when the store's snapshot (2 s behind) shows one finished
+# run always lands mid-campaign. With runs stopped at convergence (~0.7 s) the
+# whole campaign could finish first on an idle machine (seen in CI).
 cat > "$T/chain.json" <<'JSON'
 {"name": "chain", "geometry": {"lx": 5, "ly": 5, "lz": 3}, "preparation": {"plates": {"kind": "lattice"}},
- "phi_calibration": {"mode": "fixed", "dV": 0}, "protocols": {"creep": {"T_max": 30}},
+ "phi_calibration": {"mode": "fixed", "dV": 0}, "protocols": {"creep": {"T_max": 30, "min_flow_time": 30}},
  "axes": {"phi": [0.55, 0.56, 0.57, 0.58], "sigma": [2e-3], "mu": [0.1], "seeds": 4}}
 JSON
 done_in() { "$JAMFARM" status --db "$1" --json | sed -n 's/.*"done": \([0-9]*\).*/\1/p' | tail -1; }
