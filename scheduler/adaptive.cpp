@@ -8,6 +8,7 @@
 
 #include "aggregator/lines.hpp"
 #include "aggregator/points.hpp"
+#include "scheduler/tasks.hpp"
 
 namespace jamfarm {
 
@@ -37,7 +38,7 @@ json RoundPlan::summary() const {
 
 std::vector<PlacedTask> placed_tasks(const std::vector<TaskRecord>& tasks) {
   std::vector<PlacedTask> out;
-  for (const auto& t : tasks) out.push_back({t.phi, t.sigma, t.mu, t.protocol, t.seed});
+  for (const auto& t : tasks) out.push_back({t.phi, t.sigma, t.mu, t.protocol, t.seed, failed_unpackable(t)});
   return out;
 }
 
@@ -65,13 +66,21 @@ class TargetPlanner {
  public:
   TargetPlanner(const CampaignSpec& spec, const AdaptiveTarget& target, const std::vector<RunRecord>& runs,
                 const std::vector<PlacedTask>& placed, int bootstrap)
-      : spec_(spec), a_(*spec.adaptive), t_(target), runs_(runs) {
-    for (const auto& p : placed)
+      : spec_(spec), a_(*spec.adaptive), t_(target), runs_(runs), phi_top_(a_.phi_max) {
+    // A packing is shared by every sigma (and, unless friction is on while
+    // it is prepared, every mu) of its phi and seed.
+    const bool by_mu = spec.preparation.variant == PreparationSpec::Variant::friction;
+    for (const auto& p : placed) {
+      if (p.unpackable && (!by_mu || p.mu == t_.mu) && p.phi <= phi_top_) {
+        unpackable_ = std::min(unpackable_.value_or(p.phi), p.phi);
+        phi_top_ = on_phi_grid(*unpackable_ - AdaptiveSpec::kPhiGrid);
+      }
       if (p.sigma == t_.sigma && p.mu == t_.mu) {
         auto& seeds = seeds_[{p.phi, p.protocol}];
         seeds.insert(p.seed);
         phis_.insert(p.phi);
       }
+    }
     points_ = summarize_points(runs_);
     LineOptions lo;
     lo.bootstrap = bootstrap;
@@ -100,6 +109,9 @@ class TargetPlanner {
     }
     return out;
   }
+
+  // The lowest phi whose packing could not be prepared, if any.
+  std::optional<double> unpackable() const { return unpackable_; }
 
   // Every rule group (region boundaries, then each unmet line), their
   // proposals interleaved one by one, so that a round cut short by its cap
@@ -143,10 +155,12 @@ class TargetPlanner {
     return it == seeds_.end() ? 0 : static_cast<int>(it->second.size());
   }
 
-  // Adds up to n runs at phi (snapped to the grid, within the range).
+  // Adds up to n runs at phi (snapped to the grid, within the range); none
+  // at or above a phi whose packing could not be prepared.
   void add(double phi, const std::string& protocol, int n, const std::string& reason,
            std::optional<double> t_max = std::nullopt) {
     phi = std::clamp(on_phi_grid(phi), a_.phi_min, a_.phi_max);
+    if (phi > phi_top_) return;
     auto& seeds = seeds_[{phi, protocol}];
     n = std::min(n, a_.seeds_max - static_cast<int>(seeds.size()));
     if (t_max && *t_max <= creep_t_max()) t_max.reset();
@@ -240,7 +254,7 @@ class TargetPlanner {
   // divergence the more they pin it.
   void plan_j2() {
     std::vector<double> flowing;
-    double lowest_stuck = a_.phi_max;  // the lowest phi above every flow where nothing flowed steadily
+    double lowest_stuck = phi_top_;  // the lowest phi above every flow where nothing flowed steadily
     for (const auto& p : points_)
       if (p.eta) flowing.push_back(p.phi);
     const double top_flow = flowing.empty() ? a_.phi_min : flowing.back();
@@ -253,10 +267,11 @@ class TargetPlanner {
            "J2: eta needs 4 flowing phi, has " + std::to_string(flowing.size()), false);
       return;
     }
-    // The top of the range flows: phi_J2 lies above it, where no run can go;
-    // more seeds there would only refine an extrapolation. Nothing is
-    // proposed: the line stays unmet, for the user to raise adaptive.phi.to.
-    if (top_flow >= a_.phi_max - 0.5 * AdaptiveSpec::kPhiGrid) return;
+    // The top of the range (or of what packs) flows: phi_J2 lies above it,
+    // where no run can go; more seeds there would only refine an
+    // extrapolation. Nothing is proposed: the line stays unmet, for the user
+    // to raise adaptive.phi.to (when it is the range that ends there).
+    if (top_flow >= phi_top_ - 0.5 * AdaptiveSpec::kPhiGrid) return;
     double mid = 0;
     const double edge = f.ok ? std::min(f.phi_c, lowest_stuck) : lowest_stuck;
     if (new_phi_between(top_flow, edge, prec, mid))
@@ -274,7 +289,7 @@ class TargetPlanner {
   // mean jamming time of a point is known to 1 / sqrt(jams).
   void plan_j1() {
     std::vector<const PointSummary*> fj;
-    double top_flow = a_.phi_min, above = a_.phi_max;
+    double top_flow = a_.phi_min, above = phi_top_;
     for (const auto& p : points_)
       if (p.region == Region::flow_and_jam && p.t_jam) fj.push_back(&p);
     const double lowest_fj = fj.empty() ? a_.phi_max : fj.front()->phi;
@@ -338,10 +353,10 @@ class TargetPlanner {
     double mid = 0;
     if (vanished.empty()) {
       // Delta L has not vanished: look higher (the inflection needs the crossover too).
-      if (top_cycle > 0 && new_phi_between(top_cycle, a_.phi_max, prec, mid))
+      if (top_cycle > 0 && new_phi_between(top_cycle, phi_top_, prec, mid))
         add_point(mid, "J3: Delta L has not vanished up to phi " + fmt(top_cycle), true);
-      else if (top_cycle > 0 && top_cycle < a_.phi_max && !phis_.count(a_.phi_max))
-        add_point(a_.phi_max, "J3: Delta L at the top of the range", true);
+      else if (top_cycle > 0 && top_cycle < phi_top_ && !phis_.count(phi_top_))
+        add_point(phi_top_, unpackable_ ? "J3: Delta L at the highest phi that packs" : "J3: Delta L at the top of the range", true);
     } else {
       // Bracket: the highest slipping phi below the lowest vanished one.
       const double v = *std::min_element(vanished.begin(), vanished.end());
@@ -391,6 +406,8 @@ class TargetPlanner {
   std::map<std::pair<double, std::string>, std::set<long>> seeds_;
   std::set<double> phis_;
   std::vector<Proposal> out_;
+  std::optional<double> unpackable_;  // the lowest phi whose packing could not be prepared
+  double phi_top_;                    // the highest phi runs may be proposed at
 };
 
 }  // namespace
@@ -402,6 +419,7 @@ RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vec
   RoundPlan plan;
   plan.round = next_round;
   std::vector<std::vector<Proposal>> per_target;
+  std::string unpackable;  // where the range is cut short, for the user
   for (const AdaptiveTarget& t : a.targets) {
     std::vector<RunRecord> mine;
     for (const auto& r : runs)
@@ -410,6 +428,9 @@ RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vec
     const auto status = planner.status();
     plan.lines.insert(plan.lines.end(), status.begin(), status.end());
     per_target.push_back(planner.plan());
+    if (auto u = planner.unpackable())
+      unpackable += "; at sigma " + fmt(t.sigma) + ", mu " + fmt(t.mu) + " nothing is proposed at phi >= " + fmt(*u) +
+                    " (a packing there could not be prepared)";
   }
   const bool lines_met = std::all_of(plan.lines.begin(), plan.lines.end(), [](const LineStatus& s) { return s.met(); });
   const bool moduli_wanted = std::any_of(per_target.begin(), per_target.end(), [](const auto& v) {
@@ -449,7 +470,7 @@ RoundPlan propose_round(const CampaignSpec& spec, int next_round, const std::vec
     std::string why = "no run left to propose (seeds at their maximum, phi at the grid's resolution); unmet:";
     for (const auto& s : plan.lines)
       if (!s.met()) why += std::string(" ") + line_name(s.line) + (s.ok ? " error " + fmt(s.error) : " (" + s.note + ")");
-    return stop(RoundPlan::Stop::stalled, why);
+    return stop(RoundPlan::Stop::stalled, why + unpackable);
   }
   return plan;
 }

@@ -24,11 +24,13 @@ struct Proposal {
   std::string reason;                // why it was added (stored with the task)
 };
 
-// A task already in the catalog (any status): where, which protocol, which seed.
+// A task already in the catalog (any status): where, which protocol, which
+// seed, and whether it failed because its packing cannot be prepared.
 struct PlacedTask {
   double phi = 0, sigma = 0, mu = 0;
   std::string protocol;
   long seed = 0;
+  bool unpackable = false;
 };
 
 // The current estimate of one targeted line.

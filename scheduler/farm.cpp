@@ -233,7 +233,7 @@ TaskEnd run_stored_task(const TaskRecord& t, Catalog& catalog, const FarmOptions
   try {
     catalog.start(t.id, o.host);
     if (auto it = packing_error.find(t.packing_hash); it != packing_error.end())
-      throw std::runtime_error("the packing cannot be prepared: " + it->second);
+      throw std::runtime_error(unpackable_failure(it->second));
     const auto packing = catalog.packing(t.packing_hash);
     if (!packing) throw std::runtime_error("its packing " + t.packing_hash + " is not in the catalog");
     const TaskInput input{t, *packing, catalog.checkpoint(t.id)};

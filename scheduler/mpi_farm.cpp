@@ -19,6 +19,7 @@
 
 #include "scheduler/progress.hpp"
 #include "scheduler/task_runner.hpp"
+#include "scheduler/tasks.hpp"
 
 namespace jamfarm::mpi {
 
@@ -246,7 +247,7 @@ class Coordinator {
       if (auto e = packing_error_.find(t.packing_hash); e != packing_error_.end()) {
         given_[k] = true;
         catalog_.start(t.id, o_.host);
-        catalog_.fail(t.id, "the packing cannot be prepared: " + e->second, 0);
+        catalog_.fail(t.id, unpackable_failure(e->second), 0);
         ++report_.failed;
         continue;
       }

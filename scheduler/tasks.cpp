@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string_view>
 
 #include "engine/random.hpp"
 
@@ -50,6 +51,14 @@ constexpr double kRandomPlateDensity = 1.25, kLatticePlateDensity = 0.56;
 // those first (a Gaussian weight about the paper's phi_J2, width 0.03).
 constexpr double kExpectedTransition = 0.625, kTransitionWidth = 0.03;
 }  // namespace
+
+namespace {
+constexpr std::string_view kUnpackable = "the packing cannot be prepared: ";
+}  // namespace
+
+std::string unpackable_failure(const std::string& why) { return std::string(kUnpackable) + why; }
+
+bool failed_unpackable(const TaskRecord& t) { return t.status == "failed" && t.error.starts_with(kUnpackable); }
 
 double task_cost(const CampaignSpec& s) {
   const double area_grains = s.geometry.lx * s.geometry.ly;

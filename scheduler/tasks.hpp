@@ -41,6 +41,11 @@ TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec
 PreparedPacking prepare_from_params(const nlohmann::json& packing_params, const EngineOptions& options,
                                     const std::atomic<bool>* stop = nullptr);
 
+// A task whose packing cannot be prepared (its phi does not pack in the
+// geometry) fails with this reason; the adaptive planner reads it back.
+std::string unpackable_failure(const std::string& why);
+bool failed_unpackable(const TaskRecord& t);
+
 // Rough cost of a task in particle-steps (the upper bound T_max / dt for a
 // creep run): the farm runs the expensive ones first, `plan` sums them.
 double task_cost(const CampaignSpec& one_point);

@@ -21,13 +21,16 @@ struct SyntheticLines {
   double slip_amplitude = 1e3;  // C: Delta L = C (phi_J3 - phi)^beta, D
   double noise = 0.03;          // relative scatter of eta, Delta L and G between seeds
   double modulus = 2e-3;        // G of the jammed packings, kn/D
+  double unpackable_from = 1.0; // packings at this phi and above cannot be prepared
 };
 
 class SyntheticExecutor : public TaskExecutor {
  public:
   explicit SyntheticExecutor(SyntheticLines lines = {}) : l_(lines) {}
 
-  PackingResult prepare(const nlohmann::json&, const EngineOptions&, const std::atomic<bool>*) override {
+  PackingResult prepare(const nlohmann::json& params, const EngineOptions&, const std::atomic<bool>*) override {
+    if (params.at("phi").get<double>() >= l_.unpackable_from)
+      throw std::invalid_argument("preparation: the grains do not fit (synthetic)");
     return {"{}", {{"grains", 100}, {"phi", 0.0}, {"phi_nominal", 0.0}, {"pressure", 0.0}, {"Z", 0.0}, {"steps", 0}}};
   }
 

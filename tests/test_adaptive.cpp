@@ -39,8 +39,8 @@ struct Outcome {
 };
 
 Outcome run_adaptive(const json& j, const std::string& db, int threads, const std::atomic<bool>* stop = nullptr,
-                 std::function<void(int)> after = {}) {
-  SyntheticExecutor exec;
+                 std::function<void(int)> after = {}, SyntheticLines truth = {}) {
+  SyntheticExecutor exec(truth);
   Catalog c(db, Catalog::Access::read_write);
   FarmOptions o;
   o.code_version = "test";
@@ -161,6 +161,42 @@ TEST(Adaptive, ALineAboveTheRangeGetsNoMoreRunsAtItsTop) {
   EXPECT_NE(r.report.adaptive_stop.find("stalled"), std::string::npos) << r.report.adaptive_stop;
   const LineStatus& j2 = line(r.report, Line::J2);
   EXPECT_GT(j2.phi_c, 0.60) << j2.note;
+}
+
+// Packings from phi 0.635 up cannot be prepared, below the synthetic
+// phi_J3 (0.64), where Delta L has not vanished: those tasks fail with their
+// reason, and once a phi has failed no later round proposes runs at or above
+// it (the J3 rule would look ever higher). phi_J1 and phi_J2 are still
+// located; the campaign stalls and says where the packings end.
+TEST(Adaptive, NoRunsAreProposedWherePackingsCannotBePrepared) {
+  SyntheticLines truth;
+  truth.unpackable_from = 0.635;
+  const Outcome r = run_adaptive(adaptive_spec(), testing::temp_db("adaptive_unpackable"), 2, nullptr, {}, truth);
+  std::map<std::int64_t, int> round_of;
+  for (const auto& t : r.rounds) round_of[t.task] = t.round;
+  int failed = 0, after_failure = 0;
+  double lowest = 1;  // the lowest phi that failed in the rounds so far
+  for (int round = 0; round <= r.report.rounds + 1; ++round) {
+    for (const auto& t : r.tasks) {
+      if (round_of.at(t.id) != round) continue;
+      after_failure += t.phi >= lowest;
+      if (t.status != "failed") continue;
+      ++failed;
+      EXPECT_GE(t.phi, truth.unpackable_from);
+      EXPECT_NE(t.error.find("the packing cannot be prepared: preparation: the grains do not fit"), std::string::npos)
+          << t.error;
+    }
+    for (const auto& t : r.tasks)
+      if (round_of.at(t.id) == round && t.status == "failed") lowest = std::min(lowest, t.phi);
+  }
+  EXPECT_GT(failed, 0) << "the initial grid reaches 0.68";
+  EXPECT_EQ(after_failure, 0) << "runs proposed at or above a phi that could not be packed";
+  EXPECT_NE(r.report.adaptive_stop.find("stalled"), std::string::npos) << r.report.adaptive_stop;
+  EXPECT_NE(r.report.adaptive_stop.find("a packing there could not be prepared"), std::string::npos)
+      << r.report.adaptive_stop;
+  EXPECT_TRUE(line(r.report, Line::J1).met());
+  EXPECT_TRUE(line(r.report, Line::J2).met());
+  EXPECT_FALSE(line(r.report, Line::J3).met());
 }
 
 TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
