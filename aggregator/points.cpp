@@ -49,6 +49,7 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
     }
     if (r.protocol == "modulus") {
       if (r.G) g.push_back(*r.G);
+      if (r.G_anisotropy) p.G_anisotropy = std::max(p.G_anisotropy.value_or(0.0), *r.G_anisotropy);
       continue;
     }
     ++p.creep_runs;

@@ -41,6 +41,9 @@ struct PointSummary {
   std::optional<Estimate> slip;    // Delta L over the stress cycles
   int cycle_runs = 0;
   std::optional<Estimate> Z_flowing, P_flowing, Z_jammed, P_jammed, G;
+  // G's isotropy: the largest |xi(theta)| of any direction of any modulus
+  // run (the paper: within ~4%).
+  std::optional<double> G_anisotropy;
   Region region = Region::none;
 };
 

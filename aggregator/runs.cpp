@@ -1,5 +1,7 @@
 #include "aggregator/runs.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "catalog/catalog.hpp"
@@ -26,6 +28,11 @@ std::vector<RunRecord> read_runs(Catalog& catalog) {
     r.t_jam = opt(o, "t_jam");
     r.slip = opt(o, "slip");
     r.G = opt(o, "G");
+    if (o.contains("xi") && o["xi"].is_array() && !o["xi"].empty()) {
+      double worst = 0;
+      for (const auto& xi : o["xi"]) worst = std::max(worst, std::abs(xi.get<double>()));
+      r.G_anisotropy = worst;
+    }
     r.censored = o.value("censored", false);
     r.t_end = o.value("t_end", 0.0);
     r.Z = o.value("Z", 0.0);

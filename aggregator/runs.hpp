@@ -16,6 +16,7 @@ struct RunRecord {
   long seed = 0;
   std::string regime;    // flow, flow_then_jam, slip_then_jam, jam, runaway, none
   std::optional<double> v_s, eta, t_jam, slip, G;
+  std::optional<double> G_anisotropy;  // modulus runs: max over directions of |xi(theta)|
   bool censored = false;
   double t_end = 0;      // tau: the censoring time of a run that did not jam
   double Z = 0, P = 0;   // over the final state (steady flow or jammed)

@@ -223,6 +223,45 @@ TEST(Lines, ADivergenceBeyondTheLastFlowIsHeldThereWithTheBracketAsError) {
   EXPECT_EQ(*l.j2.bound, 0.62);
 }
 
+// G's isotropy: the largest |xi(theta)| of a modulus run's sweep, read from
+// its stored outcome, and over a point the largest of its runs.
+TEST(Points, GAnisotropyIsTheLargestDeviationOfAnyDirectionOfAnyRun) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_xi_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Catalog c((dir / "c.db").string(), Catalog::Access::read_write);
+  std::vector<TaskRecord> tasks(2);
+  for (int k = 0; k < 2; ++k) {
+    tasks[k].hash = "modulus-" + std::to_string(k);
+    tasks[k].params = "{}";
+    tasks[k].protocol = "modulus";
+    tasks[k].packing_hash = "p" + std::to_string(k);
+    tasks[k].phi = 0.66;
+    tasks[k].sigma = 2e-3;
+    tasks[k].mu = 0.1;
+    tasks[k].seed = k + 1;
+    tasks[k].status = "pending";
+  }
+  ASSERT_EQ(c.add_tasks(tasks), 2);
+  const auto stored = c.tasks();
+  const std::vector<std::vector<double>> xi{{0.01, -0.03, 0.02, 0.0}, {-0.05, 0.04, 0.01, 0.0}};
+  for (int k = 0; k < 2; ++k) {
+    c.start(stored[k].id, "test");
+    c.finish(stored[k].id, {{"protocol", "modulus"}, {"regime", "slip_then_jam"}, {"G", 0.2}, {"xi", xi[k]}},
+             nlohmann::json::object(), 1.0);
+  }
+  const auto runs = read_runs(c);
+  ASSERT_EQ(runs.size(), 2u);
+  for (const auto& r : runs) ASSERT_TRUE(r.G_anisotropy);
+  EXPECT_DOUBLE_EQ(*runs[0].G_anisotropy + *runs[1].G_anisotropy, 0.03 + 0.05);
+  const auto points = summarize_points(runs);
+  ASSERT_EQ(points.size(), 1u);
+  ASSERT_TRUE(points[0].G_anisotropy);
+  EXPECT_DOUBLE_EQ(*points[0].G_anisotropy, 0.05);
+  ASSERT_TRUE(points[0].G);
+  EXPECT_DOUBLE_EQ(points[0].G->value, 0.2);
+}
+
 TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_export_" + std::to_string(getpid()));
   fs::remove_all(dir);
