@@ -99,16 +99,24 @@ std::vector<Grid> candidate_grids(const CampaignSpec& spec) {
   return grids;
 }
 
-// Every targeted line located with an error at most the adaptive one's (or its target).
-bool as_good_as(const Result& r, const Result& adaptive, const AdaptiveTarget& target) {
-  bool as_good = true;
+// The lines a grid does not locate as well as the adaptive campaign (to at
+// most its error, or its target when it did better), each with why; empty
+// when the grid is as good on every targeted line.
+std::string shortfall(const Result& r, const Result& adaptive, const AdaptiveTarget& target) {
+  std::string out;
   for (Line l : kLines) {
     if (!target.wants(l)) continue;
     const LineFit &fg = r.lines.fit(l), &fa = adaptive.lines.fit(l);
     const double wanted = fa.ok ? std::max(fa.phi_c_err, target.precision_of(l)) : target.precision_of(l);
-    as_good = as_good && fg.ok && fg.phi_c_err <= wanted;
+    if (fg.ok && fg.phi_c_err <= wanted) continue;
+    char b[96];
+    if (fg.ok)
+      std::snprintf(b, sizeof b, "%s %.4f +- %.3g > %.3g", line_name(l), fg.phi_c, fg.phi_c_err, wanted);
+    else
+      std::snprintf(b, sizeof b, "%s not located", line_name(l));
+    out += (out.empty() ? "" : ", ") + std::string(b);
   }
-  return as_good;
+  return out;
 }
 
 void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
@@ -194,9 +202,10 @@ int main(int argc, char** argv) {
     Catalog c(gdb, Catalog::Access::read_write);
     run_campaign(gs, c, o);
     const Result r = evaluate(c, [&](const RunRecord& x) { return phis.count(x.phi) && x.seed <= g.seeds; });
-    const bool as_good = as_good_as(r, adaptive, target);
+    const std::string short_of = shortfall(r, adaptive, target);
+    const bool as_good = short_of.empty();
     std::cerr << "grid step " << g.step << " x " << g.seeds << " seeds x T " << g.t_max << ": " << r.cost.runs << " runs, "
-              << r.cost.particle_steps << " particle-steps, " << (as_good ? "as good" : "not yet") << "\n";
+              << r.cost.particle_steps << " particle-steps, " << (as_good ? "as good" : "not yet: " + short_of) << "\n";
     if (as_good) {
       winner = g;
       grid = r;
