@@ -108,7 +108,9 @@ std::string shortfall(const Result& r, const Result& adaptive, const AdaptiveTar
     if (!target.wants(l)) continue;
     const LineFit &fg = r.lines.fit(l), &fa = adaptive.lines.fit(l);
     const double wanted = fa.ok ? std::max(fa.phi_c_err, target.precision_of(l)) : target.precision_of(l);
-    if (fg.ok && fg.phi_c_err <= wanted) continue;
+    // (Errors held at a bracket are half its width on the 1e-4 grid: equal
+    // up to round-off counts as equal.)
+    if (fg.ok && fg.phi_c_err <= wanted * (1 + 1e-9)) continue;
     char b[96];
     if (fg.ok)
       std::snprintf(b, sizeof b, "%s %.4f +- %.3g > %.3g", line_name(l), fg.phi_c, fg.phi_c_err, wanted);
