@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "aggregator/statistics.hpp"
@@ -156,6 +157,29 @@ void spread(const std::vector<double>& v, double& err) {
   if (v.size() >= 2) err = mean_std(v).std;
 }
 
+// t_jam's divergence lies below the Flow & Jam points, but a power law
+// extrapolated further below them than they span, and below every phi the
+// creep runs measured, has nothing under it (seen: 0.10 and 0.29 from points
+// at 0.57 - 0.62, whose t_jam fell too slowly to show a divergence): such a
+// fit is not a location. Applied to the fit of the data only; bootstrap
+// replicas that wander as far still widen the error, as they should.
+void reject_extrapolated_j1(LineFit& f, const std::vector<PointSummary>& pts) {
+  if (!f.ok || f.data.phi.empty()) return;
+  const auto [lo, hi] = std::minmax_element(f.data.phi.begin(), f.data.phi.end());
+  double measured = *lo;
+  for (const auto& q : pts)
+    if (q.creep_runs > 0) measured = std::min(measured, q.phi);
+  const double lowest_allowed = *lo - std::max(*lo - measured, *hi - *lo);
+  if (f.phi_c >= lowest_allowed) return;
+  f.ok = false;
+  char b[240];
+  std::snprintf(b, sizeof b,
+                "the fit puts phi_J1 at %.4f, below %.4f (the Flow & Jam points, from %.4f, extrapolated further "
+                "than they span and below every phi measured): t_jam shows no divergence within the data",
+                f.phi_c, lowest_allowed, *lo);
+  f.reason = b;
+}
+
 }  // namespace
 
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
@@ -167,6 +191,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   int creep = 0, cycles = 0;
   for (const auto& r : runs) (r.protocol == "cycle" ? cycles : creep) += r.protocol != "modulus";
   out.j1 = fit_one(Line::J1, pts, o, creep, J3Method::from_data);
+  reject_extrapolated_j1(out.j1, pts);
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);
   // Bootstrap over seeds: resample the runs of each (point, protocol) group.

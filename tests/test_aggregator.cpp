@@ -223,6 +223,33 @@ TEST(Lines, ADivergenceBeyondTheLastFlowIsHeldThereWithTheBracketAsError) {
   EXPECT_EQ(*l.j2.bound, 0.62);
 }
 
+// Jamming times that fall too slowly over the Flow & Jam points to show a
+// divergence (exponentially, by 20% per 0.01): a free power law puts phi_J1
+// further below them than they span and below every phi measured; that is
+// reported as not located, with the fitted value and why, not as a line.
+// (A divergence just below the data is a location: FittedLinesCover... .)
+TEST(Lines, APhiJ1BelowEveryMeasuredPhiIsNotALocation) {
+  std::vector<RunRecord> runs;
+  for (double phi : {0.60, 0.61, 0.62, 0.63, 0.64, 0.65})
+    for (long s = 1; s <= 6; ++s) {
+      RunRecord r = creep_run(phi, s);
+      if (s <= 4) {
+        r.regime = "flow_then_jam";
+        r.t_jam = 100 * std::exp(-(phi - 0.60) / 0.045) * (1 + 0.01 * s);
+      } else {
+        r.regime = "flow";
+        r.censored = true;
+        r.t_end = 100;
+      }
+      runs.push_back(r);
+    }
+  LineOptions o;
+  o.bootstrap = 40;
+  const PhaseLines l = fit_lines(runs, o);
+  EXPECT_FALSE(l.j1.ok) << "phi_J1 " << l.j1.phi_c << " +- " << l.j1.phi_c_err;
+  EXPECT_NE(l.j1.reason.find("below 0.5500 (the Flow & Jam points, from 0.6000"), std::string::npos) << l.j1.reason;
+}
+
 // G's isotropy: the largest |xi(theta)| of a modulus run's sweep, read from
 // its stored outcome, and over a point the largest of its runs.
 TEST(Points, GAnisotropyIsTheLargestDeviationOfAnyDirectionOfAnyRun) {
