@@ -323,7 +323,7 @@ void Engine::compute_forces(bool advance_history) {
     os << "overlap " << max_overlap_ << " D between grain " << p_.id[owner] << " and "
        << (other < p_.n ? "grain " + std::to_string(p_.id[other]) : "plate grain " + std::to_string(other - p_.n))
        << " exceeds " << options_.max_overlap
-       << " D (the stiffness cannot hold this stress: lower sigma or phi, or raise kn)";
+       << " D (the stiffness cannot hold this stress: lower sigma, or raise kn)";
     fail(EngineError::Kind::overlap, os.str());
   }
 }
