@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
+#include <tuple>
 
 #include "catalog/catalog.hpp"
 #include "catalog/snapshot.hpp"
@@ -24,19 +25,42 @@ void round_numbers(nlohmann::json& j) {
   }
 }
 
-std::int64_t round_series(sql::Db& db) {
+// Every k-th entry of a list and its last, k the smallest that leaves at most
+// `max_points` (0: all); true when it dropped any.
+bool decimate(nlohmann::json& list, int max_points) {
+  if (max_points <= 0 || !list.is_array()) return false;
+  max_points = std::max(max_points, 2);  // the first and the last
+  if (list.size() <= static_cast<std::size_t>(max_points)) return false;
+  const std::size_t n = list.size(), k = (n - 1 + static_cast<std::size_t>(max_points) - 2) /
+                                              static_cast<std::size_t>(max_points - 1);
+  nlohmann::json kept = nlohmann::json::array();
+  for (std::size_t i = 0; i + 1 < n; i += k) kept.push_back(list[i]);
+  kept.push_back(list[n - 1]);
+  list = std::move(kept);
+  return true;
+}
+
+// The kept series to 6 digits and, when longer, to at most `max_points`
+// rows (and cycle-curve points); returns how many were kept, and how many of
+// them were decimated.
+std::pair<std::int64_t, std::int64_t> round_series(sql::Db& db, int max_points) {
   std::vector<std::pair<std::int64_t, std::string>> rounded;
+  std::int64_t decimated = 0;
   {
     sql::Statement q(db, "SELECT task_id, data FROM series");
     while (q.step()) {
       auto data = nlohmann::json::parse(q.text(1));
+      bool fewer = decimate(data["rows"], max_points);
+      if (data.contains("cycle_curve")) fewer = decimate(data["cycle_curve"], max_points) || fewer;
+      decimated += fewer;
       round_numbers(data["rows"]);
+      if (data.contains("cycle_curve")) round_numbers(data["cycle_curve"]);
       rounded.emplace_back(q.integer(0), data.dump());
     }
   }
   sql::Statement u(db, "UPDATE series SET data = ? WHERE task_id = ?");
   for (const auto& [task, data] : rounded) u.bind(1, data).bind(2, task).run();
-  return static_cast<std::int64_t>(rounded.size());
+  return {static_cast<std::int64_t>(rounded.size()), decimated};
 }
 
 // The series `jamfarm export` draws (aggregator/export.cpp): the first seed's
@@ -55,7 +79,7 @@ SELECT id FROM (SELECT t.id, row_number() OVER (PARTITION BY t.sigma, t.mu, o.re
 
 }  // namespace
 
-SlimReport slim_copy(const std::string& source, const std::string& target, bool all_series) {
+SlimReport slim_copy(const std::string& source, const std::string& target, bool all_series, int series_points) {
   if (std::filesystem::exists(target))
     throw std::invalid_argument(target + ": exists already; slim writes a new file (remove it, or name another)");
   SlimReport r;
@@ -78,7 +102,7 @@ SlimReport slim_copy(const std::string& source, const std::string& target, bool 
       db.exec(std::string("DELETE FROM series WHERE task_id NOT IN (") + kDrawnSeries + ")");
       r.series_dropped = db.changes();
     }
-    r.series_rounded = round_series(db);
+    std::tie(r.series_rounded, r.series_decimated) = round_series(db, series_points);
     t.commit();
     db.exec("VACUUM");
   }

@@ -101,6 +101,38 @@ TEST(Farm, ASlimCopyOfAStoppedFarmPreparesItsPackingsAgainAndResumesAlike) {
   run_farm(tiny_spec(), ref, 1);
   EXPECT_EQ(outcome_table(slim), outcome_table(ref));
 }
+// A slim copy keeps each drawn series to at most --series-points samples:
+// every k-th and the last, the first and last as they were (to 6 digits);
+// the outcomes untouched.
+TEST(Farm, ASlimCopyCutsItsSeriesToTheirSamplesKeepingTheEnds) {
+  const std::string db = temp_db("slim_series"), slim = temp_db("slim_series_copy");
+  run_farm(tiny_spec(), db, 2);
+  const auto rows = [](const std::string& file) {
+    Catalog c(file, Catalog::Access::read_only);
+    sql::Statement q(CatalogSql::db(c), "SELECT task_id, data FROM series ORDER BY task_id");
+    std::map<std::int64_t, json> out;
+    while (q.step()) out[q.integer(0)] = json::parse(q.text(1))["rows"];
+    return out;
+  };
+  const auto full = rows(db);
+  ASSERT_FALSE(full.empty());
+  const SlimReport s = slim_copy(db, slim, /*all_series=*/true, /*series_points=*/10);
+  EXPECT_GT(s.series_decimated, 0);
+  const auto cut = rows(slim);
+  ASSERT_EQ(cut.size(), full.size());
+  for (const auto& [task, r] : cut) {
+    const json& f = full.at(task);
+    ASSERT_GT(f.size(), 10u) << task;
+    EXPECT_LE(r.size(), 10u) << task;
+    EXPECT_GE(r.size(), 6u) << task;
+    for (std::size_t c = 0; c < r.front().size(); ++c) {
+      EXPECT_NEAR(r.front()[c].get<double>(), f.front()[c].get<double>(), 1e-5 * (1 + std::abs(f.front()[c].get<double>())));
+      EXPECT_NEAR(r.back()[c].get<double>(), f.back()[c].get<double>(), 1e-5 * (1 + std::abs(f.back()[c].get<double>())));
+    }
+  }
+  EXPECT_EQ(outcome_table(slim), outcome_table(db));
+}
+
 TEST(Catalog, AnotherCampaignIsRefusedAndNothingIsLost) {
   const std::string db = temp_db("other");
   run_farm(tiny_spec(), db, 2);
