@@ -71,16 +71,14 @@ class TargetPlanner {
     // it is prepared, every mu) of its phi and seed.
     const bool by_mu = spec.preparation.variant == PreparationSpec::Variant::friction;
     for (const auto& p : placed) {
-      if (p.unpackable && (!by_mu || p.mu == t_.mu) && p.phi <= phi_top_) {
-        unpackable_ = std::min(unpackable_.value_or(p.phi), p.phi);
-        phi_top_ = on_phi_grid(*unpackable_ - AdaptiveSpec::kPhiGrid);
-      }
+      if (p.unpackable && (!by_mu || p.mu == t_.mu)) unpackable_ = std::min(unpackable_.value_or(p.phi), p.phi);
       if (p.sigma == t_.sigma && p.mu == t_.mu) {
         auto& seeds = seeds_[{p.phi, p.protocol}];
         seeds.insert(p.seed);
         phis_.insert(p.phi);
       }
     }
+    if (unpackable_) phi_top_ = std::min(phi_top_, on_phi_grid(*unpackable_ - AdaptiveSpec::kPhiGrid));
     points_ = summarize_points(runs_);
     LineOptions lo;
     lo.bootstrap = bootstrap;
