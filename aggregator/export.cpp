@@ -37,6 +37,10 @@ std::string num(double v) {
 std::string opt(const std::optional<Estimate>& e, bool error) {
   return e ? num(error ? e->error : e->value) : "";
 }
+// A mean over one run has no spread: drawn without an error bar (its stored
+// error, |value|, only weights it in the fits).
+double drawn_error(const Estimate& e) { return e.n > 1 ? e.error : 0.0; }
+constexpr const char* kOneRunNote = "no bar: one run";
 // "'file' <how>" for a gnuplot plot command (built in a stream: GCC 12 warns
 // falsely, -Wrestrict, on chains of std::string + const char*).
 std::string plot_item(const fs::path& file, const std::string& how) {
@@ -280,9 +284,9 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
       if (line == Line::J1 && p.t_jam) rows << p.phi << ' ' << p.t_jam->value << ' ' << p.t_jam->error << '\n';
       if (line == Line::J1 && !p.t_jam && p.creep_runs > 0 && p.t_jam_lower_bound > 0)
         bounds << p.phi << ' ' << p.t_jam_lower_bound << '\n';
-      if (line == Line::J2 && p.eta) rows << p.phi << ' ' << p.eta->value << ' ' << p.eta->error << '\n';
+      if (line == Line::J2 && p.eta) rows << p.phi << ' ' << p.eta->value << ' ' << drawn_error(*p.eta) << '\n';
       if (line == Line::J3 && slip_point(p))
-        rows << p.phi << ' ' << std::max(p.slip->value, 0.1 * slip_tolerance) << ' ' << p.slip->error << '\n';
+        rows << p.phi << ' ' << std::max(p.slip->value, 0.1 * slip_tolerance) << ' ' << drawn_error(*p.slip) << '\n';
     }
     if (rows.str().empty() && bounds.str().empty()) continue;
     const std::string name = std::string(q.quantity) + "_vs_phi_" + tag(l.sigma, l.mu);
@@ -296,7 +300,8 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     s << "'\nset logscale y\nset xlabel 'phi'\nset ylabel '" << q.label << "'\nset grid\nset key top left box opaque\n";
     if (fit->ok) s << "set arrow from " << fit->phi_c << ", graph 0 to " << fit->phi_c << ", graph 1 nohead dt 2\n";
     std::vector<std::string> items;
-    if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title 'points (mean, error)'"));
+    const std::string key = line == Line::J1 ? "points (mean, error)" : std::string("points (mean, error; ") + kOneRunNote + ")";
+    if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title '" + key + "'"));
     if (!bounds.str().empty())
       items.push_back(plot_item(lower, "using 1:2 with points pt 8 ps 1.5 title 'no jam yet: lower bound'"));
     if (fit->ok && fit->method != FitMethod::inflection) {
@@ -367,8 +372,9 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
       const auto& z = jammed ? p.Z_jammed : p.Z_flowing;
       const auto& pr = jammed ? p.P_jammed : p.P_flowing;
       if (!z || !pr) continue;
-      const double g = jammed ? (p.G ? p.G->value : NAN) : (any_g ? 0.0 : NAN), ge = jammed && p.G ? p.G->error : 0.0;
-      rows << p.phi << ' ' << z->value << ' ' << z->error << ' ' << pr->value << ' ' << pr->error << ' ' << g << ' '
+      const double g = jammed ? (p.G ? p.G->value : NAN) : (any_g ? 0.0 : NAN),
+                   ge = jammed && p.G ? drawn_error(*p.G) : 0.0;
+      rows << p.phi << ' ' << z->value << ' ' << drawn_error(*z) << ' ' << pr->value << ' ' << drawn_error(*pr) << ' ' << g << ' '
            << ge << '\n';
     }
     if (rows.str().empty()) continue;
@@ -381,7 +387,8 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
   auto& s = g.script();
   s << "set multiplot layout " << (any_g ? 3 : 2) << ",1 title \"Mechanical properties, sigma = " << l.sigma
     << ", mu = " << l.mu << (any_g ? "" : " (G not measured: no modulus runs)")
-    << "\\ncircles flowing, diamonds jammed; lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid\" font ',10'\n"
+    << "\\ncircles flowing, diamonds jammed (" << kOneRunNote
+    << "); lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid\" font ',10'\n"
     << "set grid\nunset key\nset xlabel 'phi'\n";
   // The points' phi with a margin (no point on the frame), and the located
   // lines as vertical marks, as in the paper's Fig. 2.

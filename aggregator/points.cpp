@@ -25,7 +25,7 @@ std::optional<Estimate> mean_error(const std::vector<double>& v) {
   const MeanStd m = mean_std(v);
   // One run: no spread to estimate; report it with an error as large as the value.
   const double err = v.size() > 1 ? m.std / std::sqrt(static_cast<double>(v.size())) : std::abs(m.mean);
-  return Estimate{m.mean, err};
+  return Estimate{m.mean, err, static_cast<int>(v.size())};
 }
 }  // namespace
 
@@ -84,7 +84,7 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
   p.t_jam_lower_bound = observed;
   if (d > 0) {
     const double tau = observed / d;
-    p.t_jam = Estimate{tau, tau / std::sqrt(static_cast<double>(d))};
+    p.t_jam = Estimate{tau, tau / std::sqrt(static_cast<double>(d)), d};
     p.naive_t_jam = jammed_time / d;
   }
   p.flowing_runs = static_cast<int>(vs.size());

@@ -22,6 +22,7 @@ struct AggregateOptions {
 
 struct Estimate {
   double value = 0, error = 0;
+  int n = 0;  // the runs it is made of (one run: error = |value|, a placeholder, not a spread)
 };
 
 struct PointSummary {

@@ -289,6 +289,28 @@ TEST(Points, GAnisotropyIsTheLargestDeviationOfAnyDirectionOfAnyRun) {
   EXPECT_DOUBLE_EQ(points[0].G->value, 0.2);
 }
 
+TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
+  // One jammed run: Z's error is |Z| (a weight for the fits, not a spread);
+  // three: the standard error of the mean.
+  RunRecord one = creep_run(0.64, 1);
+  one.regime = "slip_then_jam";
+  one.t_jam = 5.0;
+  one.Z = 6.0;
+  PointSummary p = summarize_point({one});
+  ASSERT_TRUE(p.Z_jammed);
+  EXPECT_EQ(p.Z_jammed->n, 1);
+  EXPECT_DOUBLE_EQ(p.Z_jammed->error, 6.0);
+  ASSERT_TRUE(p.t_jam);
+  EXPECT_EQ(p.t_jam->n, 1);
+  std::vector<RunRecord> three(3, one);
+  three[1].Z = 5.0;
+  three[2].Z = 7.0;
+  p = summarize_point(three);
+  EXPECT_EQ(p.Z_jammed->n, 3);
+  EXPECT_DOUBLE_EQ(p.Z_jammed->value, 6.0);
+  EXPECT_NEAR(p.Z_jammed->error, 1.0 / std::sqrt(3.0), 1e-12);
+}
+
 TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_export_" + std::to_string(getpid()));
   fs::remove_all(dir);
@@ -322,6 +344,20 @@ TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   char magic[8];
   png.read(magic, 8);
   EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  // Fig. 2's points: a mean over one run is drawn without a bar, never with
+  // its placeholder error |value|; every other bar is a spread, smaller than Z.
+  int rows = 0;
+  for (const char* state : {"_flowing.dat", "_jammed.dat"}) {
+    std::ifstream dat(dir / "out" / (std::string("structure_sigma0.002_mu0.1") + state));
+    double phi, z, z_err, pr, pr_err;
+    std::string g, g_err;
+    while (dat >> phi >> z >> z_err >> pr >> pr_err >> g >> g_err) {
+      ++rows;
+      EXPECT_LT(z_err, 0.5 * z) << state << " phi " << phi;
+      EXPECT_LT(pr_err, 0.5 * pr) << state << " phi " << phi;
+    }
+  }
+  EXPECT_GT(rows, 0);
   // Four points cannot locate phi_J1: the export says so instead of drawing it.
   EXPECT_FALSE(r.missing.empty());
   EXPECT_EQ(r.points.size(), 4u);
