@@ -72,8 +72,9 @@ std::string advice(const LineFit& f, double sigma, double mu) {
   std::ostringstream os;
   os << line_name(f.line) << " at sigma " << sigma << ", mu " << mu << ": " << f.reason << ". ";
   if (f.line == Line::J1)
-    os << "It needs at least 4 phi in the Flow & Jam region (some runs flow, some jam) with jamming times: add seeds "
-          "there, and run creep with watch_for_jam and a longer T_max so that the flows have time to jam";
+    os << "It needs at least 4 phi in the Flow & Jam region (some runs flow, some jam) where flows jammed (t_jam is "
+          "the time a flow lasts; runs that slip and jam without flowing do not give one): add seeds there, and run "
+          "creep with watch_for_jam and a longer T_max so that the flows have time to jam";
   else if (f.line == Line::J2)
     os << "It needs steady flows (v_s resolved) at 4 or more phi below the jamming point: add phi below it, or seeds";
   else
@@ -271,7 +272,7 @@ void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, Ex
 
 // Fig. 1b, 1c and S3 (right) against phi itself, drawn from the points
 // whether or not a fit stands (with the fit and phi_c overlaid when one does):
-// mean t_jam (open triangles: the lower bound where no run jammed), eta, and
+// mean t_jam (open triangles: the lower bound where no flow jammed), eta, and
 // Delta L where the packing does not flow.
 void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts, const PhaseLines& l,
                       double slip_tolerance, ExportReport& r) {
@@ -303,7 +304,7 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     const std::string key = line == Line::J1 ? "points (mean, error)" : std::string("points (mean, error; ") + kOneRunNote + ")";
     if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title '" + key + "'"));
     if (!bounds.str().empty())
-      items.push_back(plot_item(lower, "using 1:2 with points pt 8 ps 1.5 title 'no jam yet: lower bound'"));
+      items.push_back(plot_item(lower, "using 1:2 with points pt 8 ps 1.5 title 'no flow jammed yet: lower bound'"));
     if (fit->ok && fit->method != FitMethod::inflection) {
       const double p = q.vanishes ? fit->exponent : -fit->exponent;
       s << "f(x) = " << fit->amplitude << " * abs(x - " << fit->phi_c << ")**(" << p << ")\n";

@@ -62,8 +62,15 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
     if (r.regime == "slip_then_jam") ++p.slip_then_jam;
     if (r.regime == "jam") ++p.jam;
     const bool jammed = r.t_jam.has_value();
-    observed += jammed ? *r.t_jam : r.t_end;
-    if (jammed) jammed_time += *r.t_jam;
+    // t_jam is the time a flow lasts before it jams (the paper: "the average
+    // time the system flows before jamming", measured when the system flows,
+    // hence independent of the preparation). A run that slips and jams
+    // without ever flowing steadily is the packing's initial state holding,
+    // not a flow jamming: it is left out of t_jam's events and exposure.
+    if (r.regime == "flow" || r.regime == "flow_then_jam") {
+      observed += jammed ? *r.t_jam : r.t_end;
+      if (jammed) jammed_time += *r.t_jam;
+    }
     if (r.v_s && r.eta && (r.regime == "flow" || r.regime == "flow_then_jam")) {
       vs.push_back(*r.v_s);
       eta.push_back(*r.eta);
@@ -79,13 +86,13 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
     }
   }
   const int valid = p.creep_runs - p.runaway;
-  const int d = p.jammed();
+  const int d = p.jammed(), flow_jams = p.flow_then_jam;
   p.jam_fraction = valid > 0 ? static_cast<double>(d) / valid : 0.0;
   p.t_jam_lower_bound = observed;
-  if (d > 0) {
-    const double tau = observed / d;
-    p.t_jam = Estimate{tau, tau / std::sqrt(static_cast<double>(d)), d};
-    p.naive_t_jam = jammed_time / d;
+  if (flow_jams > 0) {
+    const double tau = observed / flow_jams;
+    p.t_jam = Estimate{tau, tau / std::sqrt(static_cast<double>(flow_jams)), flow_jams};
+    p.naive_t_jam = jammed_time / flow_jams;
   }
   p.flowing_runs = static_cast<int>(vs.size());
   p.v_s = mean_error(vs);

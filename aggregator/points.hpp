@@ -31,12 +31,18 @@ struct PointSummary {
   int ordered_left_out = 0;
   int jammed() const { return flow_then_jam + slip_then_jam + jam; }
   double jam_fraction = 0;         // of the creep runs, jammed within their run
-  // Mean jamming time, exponential maximum likelihood with right censoring:
-  // tau_hat = (sum of t_jam of the jammed + sum of T of the censored) / jammed,
-  // error tau_hat / sqrt(jammed). With no jammed run only a lower bound.
+  // of the runs that flowed (flow, flow_then_jam), jammed within their run
+  double flow_jam_fraction() const {
+    return flow + flow_then_jam > 0 ? static_cast<double>(flow_then_jam) / (flow + flow_then_jam) : 0.0;
+  }
+  // Mean jamming time of the flows, exponential maximum likelihood with right
+  // censoring over the runs that flowed: tau_hat = (sum of t_jam of the
+  // flow_then_jam runs + sum of T of the censored flows) / flow_then_jam,
+  // error tau_hat / sqrt(flow_then_jam). With no flow jammed only a lower
+  // bound. Slip-then-jam runs (never a steady flow) do not enter it.
   std::optional<Estimate> t_jam;
-  double t_jam_lower_bound = 0;    // sum of the observed times (tau)
-  double naive_t_jam = 0;          // mean of the jammed runs' t_jam alone (biased low)
+  double t_jam_lower_bound = 0;    // sum of the flows' observed times (tau)
+  double naive_t_jam = 0;          // mean of the flow_then_jam runs' t_jam alone (biased low)
   std::optional<Estimate> v_s, eta;  // over the runs with steady flow: mean and standard error
   int flowing_runs = 0;
   std::optional<Estimate> slip;    // Delta L over the stress cycles

@@ -305,7 +305,7 @@ class TargetPlanner {
         add(top_flow, "creep", a_.seeds_min, why + ": longer runs at the highest flow", longer(top_flow));
       // And the points there need jams enough for a fit (4 each, a 50% error).
       for (const PointSummary* p : fj)
-        if (p->jammed() < 4)
+        if (p->flow_then_jam < 4)
           add(p->phi, "creep", a_.seeds_min, why + ": jams at phi " + fmt(p->phi), longer(p->phi));
       return;
     }
@@ -318,12 +318,14 @@ class TargetPlanner {
     // (and a fit that fails needs at least a 50% error, 4 jams, everywhere).
     const double factor = f.ok ? std::pow(f.phi_c_err / prec, 2) : 2.0;
     for (const PointSummary* p : fj) {
-      const int jams = p->jammed();
+      const int jams = p->flow_then_jam;  // t_jam's events: flows that jammed
       int wanted = static_cast<int>(std::ceil(jams * std::max(factor, 1.25)));
       if (!f.ok) wanted = std::max(wanted, 4);
-      const double rate = std::max(p->jam_fraction, 0.1);  // jams per run
+      // flow jams per new run (a run that slips and jams adds none)
+      const int valid = p->creep_runs - p->runaway;
+      const double rate = std::max(valid > 0 ? static_cast<double>(jams) / valid : 0.0, 0.1);
       const int runs = static_cast<int>(std::ceil((wanted - jams) / rate));
-      const bool censored_mostly = p->jam_fraction < 1.0 / 3.0;
+      const bool censored_mostly = p->flow_jam_fraction() < 1.0 / 3.0;
       add(p->phi, "creep", std::min(runs, 2 * a_.seeds_min),
           "J1: t_jam at phi " + fmt(p->phi) + " from " + std::to_string(jams) + " jams toward " +
               std::to_string(wanted) + (censored_mostly ? ", longer runs" : ""),

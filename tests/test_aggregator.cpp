@@ -289,11 +289,40 @@ TEST(Points, GAnisotropyIsTheLargestDeviationOfAnyDirectionOfAnyRun) {
   EXPECT_DOUBLE_EQ(points[0].G->value, 0.2);
 }
 
+TEST(CensoredJammingTime, IsTheTimeAFlowLastsSoRunsThatNeverFlowedAreLeftOut) {
+  // Four runs at one phi: two flows watched for 100 tau, one that flowed 50
+  // tau and jammed, one that slipped and jammed at 3 tau without flowing.
+  std::vector<RunRecord> runs(4, creep_run(0.64, 1));
+  for (int k : {0, 1}) {
+    runs[k].regime = "flow";
+    runs[k].censored = true;
+    runs[k].t_end = 100;
+  }
+  runs[2].regime = "flow_then_jam";
+  runs[2].t_jam = 50;
+  runs[3].regime = "slip_then_jam";
+  runs[3].t_jam = 3;
+  PointSummary p = summarize_point(runs);
+  EXPECT_EQ(p.region, Region::flow_and_jam);
+  EXPECT_DOUBLE_EQ(p.jam_fraction, 0.5);  // every jam counts for the region and the fraction
+  ASSERT_TRUE(p.t_jam);
+  EXPECT_DOUBLE_EQ(p.t_jam->value, 250.0);  // (100 + 100 + 50) / 1: the slip-and-jam run adds neither
+  EXPECT_EQ(p.t_jam->n, 1);
+  EXPECT_DOUBLE_EQ(p.naive_t_jam, 50.0);
+  EXPECT_DOUBLE_EQ(p.flow_jam_fraction(), 1.0 / 3.0);
+  // Without the flow that jammed: a Flow & Jam point with only a lower bound.
+  runs.erase(runs.begin() + 2);
+  p = summarize_point(runs);
+  EXPECT_EQ(p.region, Region::flow_and_jam);
+  EXPECT_FALSE(p.t_jam);
+  EXPECT_DOUBLE_EQ(p.t_jam_lower_bound, 200.0);
+}
+
 TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
   // One jammed run: Z's error is |Z| (a weight for the fits, not a spread);
   // three: the standard error of the mean.
   RunRecord one = creep_run(0.64, 1);
-  one.regime = "slip_then_jam";
+  one.regime = "flow_then_jam";
   one.t_jam = 5.0;
   one.Z = 6.0;
   PointSummary p = summarize_point({one});
