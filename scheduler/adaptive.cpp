@@ -291,10 +291,12 @@ class TargetPlanner {
     for (const auto& p : points_)
       if (p.region == Region::flow_and_jam && p.t_jam) fj.push_back(&p);
     const double lowest_fj = fj.empty() ? a_.phi_max : fj.front()->phi;
-    for (const auto& p : points_) {
-      if (p.region == Region::flow && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
+    // The highest phi below them whose flows have not jammed (a Flow point,
+    // or one where only packings that never flowed jammed).
+    for (const auto& p : points_)
+      if (p.flow > 0 && !p.t_jam && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
+    for (const auto& p : points_)
       if (jammed_region(p.region) && p.phi > top_flow) above = std::min(above, p.phi);
-    }
     const double prec = t_.precision_of(Line::J1);
     const LineFit& f = lines_.j1;
     if (fj.size() < 4) {

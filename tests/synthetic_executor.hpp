@@ -22,6 +22,9 @@ struct SyntheticLines {
   double noise = 0.03;          // relative scatter of eta, Delta L and G between seeds
   double modulus = 2e-3;        // G of the jammed packings, kn/D
   double unpackable_from = 1.0; // packings at this phi and above cannot be prepared
+  // Below phi_J2, this fraction of the prepared packings hold: the run slips
+  // and jams within ~1 tau without flowing (the preparation, not a flow jamming).
+  double held_fraction = 0.0;
 };
 
 class SyntheticExecutor : public TaskExecutor {
@@ -61,7 +64,9 @@ class SyntheticExecutor : public TaskExecutor {
       return {false, o, nlohmann::json::object()};
     }
     const double t_max = s.protocol_specs.creep.stop.t_max;
-    if (phi < l_.j2) {
+    // (drawn only when asked for, so that every other outcome stays as it was)
+    const bool held = l_.held_fraction > 0 && phi < l_.j2 && rng.uniform() < l_.held_fraction;
+    if (phi < l_.j2 && !held) {
       const double eta = l_.eta_amplitude * std::pow(l_.j2 - phi, -l_.gamma) * (1 + l_.noise * gauss());
       double t_jam = 1e300;
       if (phi > l_.j1) t_jam = -l_.t_jam_at_1 * std::pow(phi - l_.j1, -l_.alpha) * std::log(1 - rng.uniform());

@@ -199,6 +199,25 @@ TEST(Adaptive, NoRunsAreProposedWherePackingsCannotBePrepared) {
   EXPECT_FALSE(line(r.report, Line::J3).met());
 }
 
+// A quarter of the packings below phi_J2 hold (slip and jam within ~1 tau
+// without flowing), also below phi_J1: t_jam counts the flows only, so the
+// lines are found as without them.
+TEST(Adaptive, PackingsThatHoldWithoutFlowingAreNotJamsOfTheFlows) {
+  SyntheticLines truth;
+  truth.held_fraction = 0.25;
+  const Outcome r = run_adaptive(adaptive_spec(), testing::temp_db("adaptive_held"), 2, nullptr, {}, truth);
+  int held_below_j1 = 0;
+  for (const auto& t : r.tasks) held_below_j1 += t.protocol == "creep" && t.phi < truth.j1;
+  ASSERT_GT(held_below_j1, 8);
+  EXPECT_NE(r.report.adaptive_stop.find("converged"), std::string::npos) << r.report.adaptive_stop;
+  for (auto [l, value] : {std::pair{Line::J1, truth.j1}, std::pair{Line::J2, truth.j2}, std::pair{Line::J3, truth.j3}}) {
+    const LineStatus& s = line(r.report, l);
+    ASSERT_TRUE(s.ok) << line_name(l) << ": " << s.note;
+    EXPECT_LE(s.error, 0.003) << line_name(l);
+    EXPECT_NEAR(s.phi_c, value, 3 * std::max(s.error, 1e-3)) << line_name(l) << " +- " << s.error;
+  }
+}
+
 TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
   json j = adaptive_spec();
   j["adaptive"]["budget"] = {{"tasks", 80}};
