@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unsupported/Eigen/LevenbergMarquardt>
 #include <unsupported/Eigen/NumericalDiff>
@@ -107,6 +108,17 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   }
   if (d.gap(x[2]) > 0.49) {
     out.reason = "the fit puts phi_c more than 0.5 away from the data: no divergence seen";
+    return out;
+  }
+  // The other way to see none: phi_c run onto the nearest point itself (a
+  // measured finite value cannot sit at the divergence; the "law" is that one
+  // point against a flat rest, its exponent near 0). The start scans gaps
+  // from 1e-4 up, so a gap below 1e-5 is the fit running to zero.
+  if (d.gap(x[2]) < 1e-5) {
+    char b[160];
+    std::snprintf(b, sizeof b, "the fit puts phi_c on the nearest point itself (exponent %.2g): no divergence seen",
+                  std::abs(x[1]));
+    out.reason = b;
     return out;
   }
   out.at_bound = d.gap(x[2]) > 0.98 * d.max_gap;

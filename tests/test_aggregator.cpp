@@ -115,6 +115,27 @@ TEST(PowerLawFit, RecoversAnExactLaw) {
   EXPECT_FALSE(fit_power_law(few, CriticalSide::above_data).ok);
 }
 
+TEST(PowerLawFit, AFitThatRunsOntoADataPointIsNoDivergence) {
+  // The demo's jamming times once: 82, 15, 28, 38 tau at 0.6 - 0.6075, no
+  // trend; the best "law" diverges at 0.6 itself with an exponent of 0.08.
+  FitData d;
+  d.phi = {0.6, 0.6025, 0.605, 0.6075};
+  d.y = {82.4725, 15.0875, 27.925, 38.19};
+  d.err = {41.2363, 7.54375, 19.746, 38.19};
+  const PowerLaw f = fit_power_law(d, CriticalSide::below_data);
+  EXPECT_FALSE(f.ok) << "phi_c " << f.phi_c << ", exponent " << f.exponent;
+  EXPECT_NE(f.reason.find("on the nearest point itself"), std::string::npos) << f.reason;
+  // A real divergence just below the data is still found.
+  FitData near = d;
+  for (std::size_t i = 0; i < near.phi.size(); ++i) {
+    near.y[i] = 0.05 * std::pow(near.phi[i] - 0.5995, -1.0);
+    near.err[i] = 0.05 * near.y[i];
+  }
+  const PowerLaw g = fit_power_law(near, CriticalSide::below_data);
+  ASSERT_TRUE(g.ok) << g.reason;
+  EXPECT_NEAR(g.phi_c, 0.5995, 1e-5);
+}
+
 // Synthetic catalogs from known laws, with noise between seeds: over many
 // draws the fitted values fall within their reported (bootstrap) errors about
 // as often as a standard error promises.
