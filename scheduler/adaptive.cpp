@@ -312,10 +312,16 @@ class TargetPlanner {
       return;
     }
     // Closer to the divergence from above: between the highest flow and the
-    // lowest Flow & Jam phi, with longer runs (t_jam grows there).
+    // lowest Flow & Jam phi, with longer runs (t_jam grows there). When the
+    // fit sees no divergence among the points, it lies below them: look
+    // there more finely, and watch the highest unjammed flows longer.
     double mid = 0;
-    if (new_phi_between(top_flow, lowest_fj, prec, mid))
+    const double step = f.ok ? prec : std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * prec);
+    if (new_phi_between(top_flow, lowest_fj, step, mid))
       add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
+    if (!f.ok && phis_.count(top_flow))
+      add(top_flow, "creep", a_.seeds_min, "J1: " + f.reason + ": longer runs at the highest unjammed flow",
+          longer(top_flow));
     // Enough jams at each point for the target: the error falls as 1/sqrt(jams)
     // (and a fit that fails needs at least a 50% error, 4 jams, everywhere).
     const double factor = f.ok ? std::pow(f.phi_c_err / prec, 2) : 2.0;
