@@ -62,18 +62,22 @@ const LineStatus& line(const FarmReport& r, Line l) {
   throw std::runtime_error("line not reported");
 }
 
-TEST(Adaptive, FindsKnownLinesToItsPrecision) {
-  const std::string db = testing::temp_db("adaptive_known");
-  const Outcome r = run_adaptive(adaptive_spec(), db, 2);
-  const SyntheticLines truth;
+// The campaign converged, every line to 0.003 and within three of its error
+// bars of the truth.
+void expect_lines_found(const Outcome& r, const SyntheticLines& truth) {
   EXPECT_NE(r.report.adaptive_stop.find("converged"), std::string::npos) << r.report.adaptive_stop;
   for (auto [l, value] : {std::pair{Line::J1, truth.j1}, std::pair{Line::J2, truth.j2}, std::pair{Line::J3, truth.j3}}) {
     const LineStatus& s = line(r.report, l);
     ASSERT_TRUE(s.ok) << line_name(l) << ": " << s.note;
     EXPECT_LE(s.error, 0.003) << line_name(l);
-    // The estimate sits within three of its error bars of the truth.
     EXPECT_NEAR(s.phi_c, value, 3 * std::max(s.error, 1e-3)) << line_name(l) << " +- " << s.error;
   }
+}
+
+TEST(Adaptive, FindsKnownLinesToItsPrecision) {
+  const std::string db = testing::temp_db("adaptive_known");
+  const Outcome r = run_adaptive(adaptive_spec(), db, 2);
+  expect_lines_found(r, SyntheticLines{});
   EXPECT_GE(r.report.rounds, 1);
   // Every task after the first round carries its round and reason.
   int later = 0;
@@ -206,16 +210,11 @@ TEST(Adaptive, PackingsThatHoldWithoutFlowingAreNotJamsOfTheFlows) {
   SyntheticLines truth;
   truth.held_fraction = 0.25;
   const Outcome r = run_adaptive(adaptive_spec(), testing::temp_db("adaptive_held"), 2, nullptr, {}, truth);
-  int held_below_j1 = 0;
-  for (const auto& t : r.tasks) held_below_j1 += t.protocol == "creep" && t.phi < truth.j1;
-  ASSERT_GT(held_below_j1, 8);
-  EXPECT_NE(r.report.adaptive_stop.find("converged"), std::string::npos) << r.report.adaptive_stop;
-  for (auto [l, value] : {std::pair{Line::J1, truth.j1}, std::pair{Line::J2, truth.j2}, std::pair{Line::J3, truth.j3}}) {
-    const LineStatus& s = line(r.report, l);
-    ASSERT_TRUE(s.ok) << line_name(l) << ": " << s.note;
-    EXPECT_LE(s.error, 0.003) << line_name(l);
-    EXPECT_NEAR(s.phi_c, value, 3 * std::max(s.error, 1e-3)) << line_name(l) << " +- " << s.error;
-  }
+  // (creep runs below phi_J1, where a held packing would pass for a jam)
+  int creep_below_j1 = 0;
+  for (const auto& t : r.tasks) creep_below_j1 += t.protocol == "creep" && t.phi < truth.j1;
+  ASSERT_GT(creep_below_j1, 8);
+  expect_lines_found(r, truth);
 }
 
 TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
