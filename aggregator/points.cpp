@@ -61,17 +61,17 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
     if (r.regime == "flow_then_jam") ++p.flow_then_jam;
     if (r.regime == "slip_then_jam") ++p.slip_then_jam;
     if (r.regime == "jam") ++p.jam;
-    const bool jammed = r.t_jam.has_value();
+    const bool jammed = r.t_jam.has_value(), flowed = r.regime == "flow" || r.regime == "flow_then_jam";
     // t_jam is the time a flow lasts before it jams (the paper: "the average
     // time the system flows before jamming", measured when the system flows,
     // hence independent of the preparation). A run that slips and jams
     // without ever flowing steadily is the packing's initial state holding,
     // not a flow jamming: it is left out of t_jam's events and exposure.
-    if (r.regime == "flow" || r.regime == "flow_then_jam") {
+    if (flowed) {
       observed += jammed ? *r.t_jam : r.t_end;
       if (jammed) jammed_time += *r.t_jam;
     }
-    if (r.v_s && r.eta && (r.regime == "flow" || r.regime == "flow_then_jam")) {
+    if (r.v_s && r.eta && flowed) {
       vs.push_back(*r.v_s);
       eta.push_back(*r.eta);
     }

@@ -192,9 +192,11 @@ class TargetPlanner {
   // gaps between the phi placed there (and the ends). A fit needs its points
   // more than it needs them a precision apart: gaps down to a quarter of the
   // precision are split.
+  // The finest phi step worth placing for a line of this precision.
+  static double finest_step(double precision) { return std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * precision); }
   void fill(double lo, double hi, int needed, double precision, const std::string& reason, bool with_cycle,
             std::optional<double> t_max = std::nullopt) {
-    const double resolution = std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * precision);
+    const double resolution = finest_step(precision);
     for (int k = 0; k < needed; ++k) {
       std::vector<double> at{lo, hi};
       for (double p : phis_)
@@ -316,7 +318,7 @@ class TargetPlanner {
     // fit sees no divergence among the points, it lies below them: look
     // there more finely, and watch the highest unjammed flows longer.
     double mid = 0;
-    const double step = f.ok ? prec : std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * prec);
+    const double step = f.ok ? prec : finest_step(prec);
     if (new_phi_between(top_flow, lowest_fj, step, mid))
       add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
     if (!f.ok && phis_.count(top_flow))
