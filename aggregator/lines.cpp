@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 
+#include "aggregator/pooled_spread.hpp"
 #include "aggregator/statistics.hpp"
 #include "engine/random.hpp"
 
@@ -22,15 +23,31 @@ FitData j1_data(const std::vector<PointSummary>& points) {
   return d;
 }
 
-FitData j2_data(const std::vector<PointSummary>& points) {
+namespace {
+// The points' means (in order of phi), with the errors the fits give them:
+// the spread between seeds pooled over neighbouring points (pooled_spread.hpp),
+// at least 0.1% of the value.
+FitData fit_data(const std::vector<double>& phi, const std::vector<Estimate>& means) {
   FitData d;
+  d.phi = phi;
+  const std::vector<double> err = pooled_errors(means);
+  for (std::size_t i = 0; i < means.size(); ++i) {
+    d.y.push_back(means[i].value);
+    d.err.push_back(std::max(err[i], 1e-3 * std::abs(means[i].value)));
+  }
+  return d;
+}
+}  // namespace
+
+FitData j2_data(const std::vector<PointSummary>& points) {
+  std::vector<double> phi;
+  std::vector<Estimate> eta;
   for (const auto& p : points)
     if (p.eta && p.eta->value > 0) {
-      d.phi.push_back(p.phi);
-      d.y.push_back(p.eta->value);
-      d.err.push_back(std::max(p.eta->error, 1e-3 * p.eta->value));
+      phi.push_back(p.phi);
+      eta.push_back(*p.eta);
     }
-  return d;
+  return fit_data(phi, eta);
 }
 
 // Delta L measures slip only where the packing does not flow under sigma: a
@@ -41,19 +58,19 @@ bool slip_point(const PointSummary& p) {
 }
 
 FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
-  FitData d;
+  std::vector<double> phi;
+  std::vector<Estimate> slip;
   vanished = false;
   for (const auto& p : points) {
     if (!slip_point(p)) continue;
     if (p.slip->value > tol) {
-      d.phi.push_back(p.phi);
-      d.y.push_back(p.slip->value);
-      d.err.push_back(std::max(p.slip->error, 1e-3 * p.slip->value));
+      phi.push_back(p.phi);
+      slip.push_back(*p.slip);
     } else {
       vanished = true;
     }
   }
-  return d;
+  return fit_data(phi, slip);
 }
 
 namespace {
@@ -71,10 +88,13 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   }
   double lo = pts.front()->phi, hi = pts.back()->phi;
   const double mid = 0.5 * (lo + hi), scale = 0.5 * (hi - lo);
+  std::vector<Estimate> slip;
+  for (const auto* p : pts) slip.push_back(*p->slip);
+  const std::vector<double> err = pooled_errors(slip);
   Eigen::MatrixXd A(pts.size(), 4);
   Eigen::VectorXd b(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    const double u = (pts[i]->phi - mid) / scale, w = 1.0 / std::max(pts[i]->slip->error, 1e-6);
+    const double u = (pts[i]->phi - mid) / scale, w = 1.0 / std::max(err[i], 1e-6);
     for (int k = 0; k < 4; ++k) A(static_cast<Eigen::Index>(i), k) = w * std::pow(u, k);
     b[static_cast<Eigen::Index>(i)] = w * pts[i]->slip->value;
   }

@@ -1,12 +1,14 @@
 // The aggregator on synthetic runs with known answers, and on a real catalog.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "aggregator/export.hpp"
 #include "aggregator/lines.hpp"
+#include "aggregator/pooled_spread.hpp"
 #include "catalog/catalog.hpp"
 #include "engine/random.hpp"
 #include "scheduler/farm.hpp"
@@ -359,6 +361,88 @@ TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
   EXPECT_EQ(p.Z_jammed->n, 3);
   EXPECT_DOUBLE_EQ(p.Z_jammed->value, 6.0);
   EXPECT_NEAR(p.Z_jammed->error, 1.0 / std::sqrt(3.0), 1e-12);
+}
+
+TEST(PooledSpread, APointsFewRunsGetTheSpreadBetweenSeedsOfItsNeighbours) {
+  // Relative spreads (std / mean between seeds) of 20% at the neighbours; the
+  // middle point's two runs agree (own error 0), the last point has one run.
+  auto mean = [](double value, double relative_std, int n) {
+    return Estimate{value, value * relative_std / std::sqrt(static_cast<double>(n)), n};
+  };
+  const std::vector<Estimate> m = {mean(1.0, 0.2, 4), mean(2.0, 0.2, 4), mean(3.0, 0.0, 2), mean(4.0, 0.2, 4),
+                                   Estimate{5.0, 5.0, 1}};
+  const std::vector<double> e = pooled_errors(m, 2);
+  // Pooled over 3 + 3 + 1 + 3 degrees of freedom: variance 0.04 * 9 / 10.
+  EXPECT_NEAR(e[2], 3.0 * std::sqrt(0.04 * 9 / 10) / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(e[4], 5.0 * std::sqrt(0.04 * 3 / 4), 1e-12);  // its window: points 2, 3, 4 (1 + 3 dof)
+  EXPECT_NEAR(e[0], 1.0 * std::sqrt(0.04 * 6 / 7) / 2.0, 1e-12);  // points 0, 1, 2 (3 + 3 + 1)
+  // No point of two runs in reach: the point keeps its own error.
+  const std::vector<Estimate> lone = {Estimate{5.0, 5.0, 1}};
+  EXPECT_EQ(pooled_errors(lone, 2)[0], 5.0);
+}
+
+// The spread of eta between seeds grows towards phi_J2 (5% far, 25% near, as
+// in the paper box), and the points nearest the line have two or three seeds.
+// Their own standard errors come from two or three values: two that happen to
+// agree make a point the fit leans on. With the spread pooled over
+// neighbouring points the fit is closer to the truth (measured here: rms
+// error of phi_J2 0.0020 against 0.0026 with the points' own errors, of gamma
+// 0.11 against 0.15), chi2/dof is ~1 (median 0.86; 1.64 with their own) and
+// two bootstrap errors still cover the truth.
+TEST(Lines, FewSeedsNearTheLineGiveAFitWithChi2NearOneAndHonestErrors) {
+  const double phi_J2 = 0.625, gamma = 0.75, B = 2e-4;
+  const std::vector<double> phis = {0.57, 0.58, 0.59, 0.60, 0.605, 0.61, 0.613, 0.616, 0.619, 0.622};
+  const int draws = 30;
+  std::vector<double> chi2;
+  int fits = 0, own_fits = 0, covered = 0, covered_g = 0;
+  double phi_se = 0, phi_se_own = 0, gamma_se = 0, gamma_se_own = 0;  // squared errors, over the draws both fit
+  LineOptions o;
+  o.bootstrap = 60;
+  for (int d = 0; d < draws; ++d) {
+    Random rng(mix_seed(23, static_cast<std::uint64_t>(d)));
+    std::vector<RunRecord> runs;
+    for (double phi : phis) {
+      const double spread = 0.05 + 0.20 * (phi - 0.57) / (0.622 - 0.57);
+      const long seeds = phi > 0.61 ? 2 + (d + static_cast<int>(phi * 1000)) % 2 : 4;
+      for (long s = 1; s <= seeds; ++s) {
+        RunRecord r = creep_run(phi, s);
+        r.regime = "flow";
+        r.eta = B * std::pow(phi_J2 - phi, -gamma) * std::exp(spread * gaussian(rng));
+        r.v_s = r.sigma * 8 / *r.eta;
+        r.t_end = 1e9;
+        r.censored = true;
+        runs.push_back(r);
+      }
+    }
+    const PhaseLines l = fit_lines(runs, o);
+    if (!l.j2.ok) continue;
+    ++fits;
+    chi2.push_back(l.j2.chi2_dof);
+    covered += std::abs(l.j2.phi_c - phi_J2) <= 2 * l.j2.phi_c_err;
+    covered_g += std::abs(l.j2.exponent - gamma) <= 2 * l.j2.exponent_err;
+    // The same points, each with its own standard error.
+    FitData own;
+    for (const PointSummary& p : summarize_points(runs)) {
+      own.phi.push_back(p.phi);
+      own.y.push_back(p.eta->value);
+      own.err.push_back(std::max(p.eta->error, 1e-3 * p.eta->value));
+    }
+    const PowerLaw f = fit_power_law(own, CriticalSide::above_data);
+    if (!f.ok) continue;
+    ++own_fits;
+    phi_se += std::pow(l.j2.phi_c - phi_J2, 2);
+    phi_se_own += std::pow(f.phi_c - phi_J2, 2);
+    gamma_se += std::pow(l.j2.exponent - gamma, 2);
+    gamma_se_own += std::pow(-f.exponent - gamma, 2);
+  }
+  ASSERT_GE(fits, draws - 2);
+  ASSERT_GE(own_fits, draws / 2);
+  EXPECT_LT(phi_se, 0.8 * phi_se_own);
+  EXPECT_LT(gamma_se, 0.8 * gamma_se_own);
+  std::sort(chi2.begin(), chi2.end());
+  EXPECT_LT(chi2[chi2.size() / 2], 1.3);
+  EXPECT_GE(covered, 0.8 * fits);
+  EXPECT_GE(covered_g, 0.8 * fits);
 }
 
 TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
