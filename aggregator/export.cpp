@@ -188,8 +188,17 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
   for (const auto& p : pts)
     if (p.mu == mu && p.region != Region::none) sigmas.insert(p.sigma);
   // Each point's region shaded over its share of its sigma row: from the
-  // midpoints to its neighbours in 1/phi, and a band around sigma.
+  // midpoints to its neighbours in 1/phi, and in sigma from the geometric
+  // midpoints to the rows beside it (so unevenly spaced rows do not overlap).
   const double band = sigmas.size() > 1 ? std::pow(*sigmas.rbegin() / *sigmas.begin(), 0.5 / (sigmas.size() - 1)) : 1.3;
+  std::map<double, std::pair<double, double>> row_band;  // sigma -> (bottom, top)
+  for (auto it = sigmas.begin(); it != sigmas.end(); ++it) {
+    const auto next = std::next(it);
+    const double below = it != sigmas.begin() ? std::sqrt(*it / *std::prev(it)) : 0;
+    const double above = next != sigmas.end() ? std::sqrt(*next / *it) : 0;
+    const double lo = below > 0 ? below : above > 0 ? above : band, hi = above > 0 ? above : lo;
+    row_band[*it] = {*it / lo, *it * hi};
+  }
   std::vector<std::string> shades, items;  // one plot item per non-empty series, each in its own file
   for (int k = 0; k < 4; ++k) {
     std::ostringstream rows, boxes;
@@ -203,8 +212,8 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
         const double left = i + 1 < row.size() ? 0.5 * (x + 1.0 / row[i + 1]->phi) : x - 0.5 * (1.0 / row[i - (i > 0)]->phi - x);
         const double right = i > 0 ? 0.5 * (x + 1.0 / row[i - 1]->phi) : x + 0.5 * (x - 1.0 / row[std::min(i + 1, row.size() - 1)]->phi);
         rows << x << ' ' << sg << '\n';
-        boxes << x << ' ' << sg << ' ' << std::min(left, right) << ' ' << std::max(left, right) << ' ' << sg / band << ' '
-              << sg * band << '\n';
+        boxes << x << ' ' << sg << ' ' << std::min(left, right) << ' ' << std::max(left, right) << ' '
+              << row_band[sg].first << ' ' << row_band[sg].second << '\n';
       }
     }
     if (rows.str().empty()) continue;
