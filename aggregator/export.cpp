@@ -64,7 +64,8 @@ json line_json(const LineFit& f) {
   return {{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
           {"exponent_err", f.exponent_err}, {"amplitude", f.amplitude}, {"amplitude_err", f.amplitude_err},
           {"chi2_dof", f.chi2_dof}, {"points", f.points}, {"runs", f.runs}, {"bootstrap_ok", f.bootstrap_ok},
-          {"phi_used", f.phi_used}};
+          {"phi_used", f.phi_used}, {"bound", f.bound ? json(*f.bound) : json(nullptr)},
+          {"beyond_data", beyond_data(f)}};
 }
 
 // What to do about a line that could not be located.

@@ -202,6 +202,12 @@ void reject_extrapolated_j1(LineFit& f, const std::vector<PointSummary>& pts) {
 
 }  // namespace
 
+double beyond_data(const LineFit& f) {
+  if (!f.ok || f.method == FitMethod::inflection || f.data.phi.empty()) return 0;
+  const auto [lo, hi] = std::minmax_element(f.data.phi.begin(), f.data.phi.end());
+  return info(f.line).above ? *lo - f.phi_c : f.phi_c - *hi;
+}
+
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   PhaseLines out;
   if (runs.empty()) return out;

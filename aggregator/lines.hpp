@@ -52,6 +52,11 @@ struct PhaseLines {
   const LineFit& fit(Line l) const { return l == Line::J1 ? j1 : l == Line::J2 ? j2 : j3; }
 };
 
+// How far the line lies beyond the nearest point it was fitted to (0 for
+// the inflection): with no bound above it (phi_J2 where no phi above the
+// flows was run that stops them), that distance is an extrapolation.
+double beyond_data(const LineFit& f);
+
 // All lines of the runs at one (sigma, mu).
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = {});
 

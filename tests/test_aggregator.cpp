@@ -183,6 +183,9 @@ TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
     const PhaseLines lj = fit_lines(jams, o);
     if (l.j2.ok) {
       ++fits2;
+      // Nothing above 0.62 was run: no bound, and the line lies that far beyond the last flow.
+      EXPECT_FALSE(l.j2.bound);
+      EXPECT_DOUBLE_EQ(beyond_data(l.j2), l.j2.phi_c - 0.62);
       covered2 += std::abs(l.j2.phi_c - phi_J2) <= 2 * l.j2.phi_c_err;
       covered_g += std::abs(l.j2.exponent - gamma) <= 2 * l.j2.exponent_err;
     }
