@@ -75,12 +75,25 @@ FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanis
 
 namespace {
 
-// The inflection of a weighted cubic fit of Delta L(phi): p'' = 0.
+// The 95% point of Fisher's F with 2 and d degrees of freedom (closed form:
+// P(F > x) = (1 + 2x/d)^(-d/2)).
+double f_critical_2(double d) { return 0.5 * d * (std::pow(0.05, -2.0 / d) - 1.0); }
+
+// The crossover of Delta L from slip to plasticity (SI, Fig. S4): Delta L
+// falls steeply while the packing slips, then levels off where plastic
+// deformation keeps it above zero. On the logarithmic axis the paper plots
+// it on, that is a bend down and then up: the inflection of log Delta L(phi).
+// (On a linear axis a falling power law with b > 1 plus a floor is convex
+// throughout: an inflection found there is the cubic's own shape.) A weighted
+// cubic of log Delta L (errors: the pooled spread between seeds) locates it,
+// and only where the cubic describes the data significantly better than a
+// straight line (F test, 95%): a Delta L that falls exponentially has no
+// crossover, and that is reported, not an inflection.
 PowerLaw inflection(const std::vector<PointSummary>& points) {
   PowerLaw out;
   std::vector<const PointSummary*> pts;
   for (const auto& p : points)
-    if (slip_point(p)) pts.push_back(&p);
+    if (slip_point(p) && p.slip->value > 0) pts.push_back(&p);
   out.points = static_cast<int>(pts.size());
   if (pts.size() < 5) {
     out.reason = "too few stress-cycle points for the inflection of Delta L: " + std::to_string(pts.size()) + " (need 5)";
@@ -91,26 +104,43 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   std::vector<Estimate> slip;
   for (const auto* p : pts) slip.push_back(*p->slip);
   const std::vector<double> err = pooled_errors(slip);
-  Eigen::MatrixXd A(pts.size(), 4);
-  Eigen::VectorXd b(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const double u = (pts[i]->phi - mid) / scale, w = 1.0 / std::max(err[i], 1e-6);
-    for (int k = 0; k < 4; ++k) A(static_cast<Eigen::Index>(i), k) = w * std::pow(u, k);
-    b[static_cast<Eigen::Index>(i)] = w * pts[i]->slip->value;
+  const auto n = static_cast<Eigen::Index>(pts.size());
+  Eigen::MatrixXd A(n, 4);
+  Eigen::VectorXd b(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double u = (pts[k]->phi - mid) / scale;
+    const double w = 1.0 / std::max(err[k] / pts[k]->slip->value, 1e-3);  // 1 / the error of log Delta L
+    for (int j = 0; j < 4; ++j) A(i, j) = w * std::pow(u, j);
+    b[i] = w * std::log(pts[k]->slip->value);
   }
   const Eigen::Vector4d c = A.colPivHouseholderQr().solve(b);
+  const Eigen::MatrixXd line = A.leftCols(2);
+  const Eigen::Vector2d l = line.colPivHouseholderQr().solve(b);
+  const double chi2_cubic = (A * c - b).squaredNorm(), chi2_line = (line * l - b).squaredNorm();
+  const double dof = static_cast<double>(n) - 4.0;
+  const double F = chi2_cubic > 0 ? 0.5 * (chi2_line - chi2_cubic) / (chi2_cubic / dof) : 1e300;
+  if (!(F > f_critical_2(dof))) {
+    char m[240];
+    std::snprintf(m, sizeof m,
+                  "Delta L falls exponentially over the %d cycle points (a straight line in log Delta L; the cubic "
+                  "improves on it by F = %.2g < %.3g, 95%%): no crossover from slip to plasticity, and no vanishing",
+                  static_cast<int>(n), F, f_critical_2(dof));
+    out.reason = m;
+    return out;
+  }
   if (std::abs(c[3]) < 1e-300) {
-    out.reason = "Delta L(phi) has no inflection (cubic term zero)";
+    out.reason = "log Delta L(phi) has no inflection (cubic term zero)";
     return out;
   }
   const double u = -c[2] / (3 * c[3]);  // p''(u) = 2 c2 + 6 c3 u
   if (!(std::abs(u) <= 1)) {
-    out.reason = "the inflection of Delta L(phi) falls outside the data";
+    out.reason = "the inflection of log Delta L(phi) falls outside the data";
     return out;
   }
   out.ok = true;
   out.phi_c = mid + scale * u;
-  out.chi2_dof = (A * c - b).squaredNorm() / std::max<double>(1.0, static_cast<double>(pts.size()) - 4.0);
+  out.chi2_dof = chi2_cubic / std::max(1.0, dof);
   return out;
 }
 

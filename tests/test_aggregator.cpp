@@ -448,6 +448,47 @@ TEST(Lines, FewSeedsNearTheLineGiveAFitWithChi2NearOneAndHonestErrors) {
   EXPECT_GE(covered_g, 0.8 * fits);
 }
 
+// Stress cycles only (no creep runs: every point counts for Delta L), four
+// seeds a point with 20% log-normal scatter between them.
+std::vector<RunRecord> cycles(const std::vector<double>& phis, double (*delta_l)(double), std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<RunRecord> runs;
+  for (double phi : phis)
+    for (long s = 1; s <= 4; ++s) {
+      RunRecord r = creep_run(phi, s);
+      r.protocol = "cycle";
+      r.slip = delta_l(phi) * std::exp(0.2 * gaussian(rng));
+      runs.push_back(r);
+    }
+  return runs;
+}
+
+// The SI's phi_J3 at high sigma: Delta L falls steeply while the packing
+// slips (here 1e3 (0.65 - phi)^1.6, gone at 0.65), then plastic deformation
+// keeps it above zero (a floor falling slowly): the crossover, the inflection
+// of log Delta L, is at 0.65. The cubic of log Delta L puts it 0.007 - 0.011
+// low for this sharp crossover (measured on the noiseless curve); a cubic of
+// Delta L itself would put it at 0.666. A Delta L that only falls
+// exponentially (the paper box's, 2026-12-17) has no crossover: not located.
+TEST(Lines, PhiJ3IsTheInflectionOfLogDeltaLWhereSlipGivesWayToPlasticity) {
+  std::vector<double> phis;
+  for (int k = 0; k <= 12; ++k) phis.push_back(0.62 + 0.005 * k);
+  LineOptions o;
+  o.bootstrap = 60;
+  const PhaseLines crossover = fit_lines(cycles(phis, [](double phi) {
+    return 1e3 * std::pow(std::max(0.65 - phi, 0.0), 1.6) + 0.05 * std::exp(-(phi - 0.60) / 0.1);
+  }, 5), o);
+  ASSERT_TRUE(crossover.j3.ok) << crossover.j3.reason;
+  EXPECT_EQ(crossover.j3.method, FitMethod::inflection);
+  EXPECT_NEAR(crossover.j3.phi_c, 0.65, 0.015);
+  EXPECT_GT(crossover.j3.phi_c_err, 0);
+
+  const PhaseLines exponential =
+      fit_lines(cycles(phis, [](double phi) { return 2.5 * std::exp(-(phi - 0.6425) / 0.0075); }, 6), o);
+  EXPECT_FALSE(exponential.j3.ok);
+  EXPECT_NE(exponential.j3.reason.find("falls exponentially"), std::string::npos) << exponential.j3.reason;
+}
+
 TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   const fs::path dir = fs::path(::testing::TempDir()) / ("jamfarm_export_" + std::to_string(getpid()));
   fs::remove_all(dir);
