@@ -49,6 +49,13 @@ std::string plot_item(const fs::path& file, const std::string& how) {
   return os.str();
 }
 
+// A ring around each line that is an extrapolation (no phi run beyond it
+// bounds it: lines.hpp), written to `file`.
+std::string extrapolation_item(const fs::path& file, const std::string& rows) {
+  std::ofstream(file) << rows;
+  return plot_item(file, "using 1:2 with points pt 6 ps 3 lw 2 lc rgb 'grey40' title 'extrapolated: no phi run beyond it stops'");
+}
+
 std::string tag(double sigma, double mu) { return "sigma" + num(sigma) + "_mu" + num(mu); }
 // A value for a title: d digits after the point (not the 8 significant of num).
 std::string fixed(double v, int d) {
@@ -229,18 +236,21 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
                                      "'"));
   }
   const char* lstyle[] = {"pt 5 ps 1.5 lc rgb 'red'", "pt 7 ps 1.5 lc rgb 'black'", "pt 13 ps 1.8 lc rgb 'blue'"};
+  std::ostringstream beyond;  // the lines that are extrapolations, ringed
   for (int k = 0; k < 3; ++k) {
     std::ostringstream rows;
     for (const auto& l : lines) {
       if (l.mu != mu) continue;
       const LineFit& f = l.fit(kLines[k]);
       if (f.ok) rows << 1.0 / f.phi_c << ' ' << l.sigma << ' ' << f.phi_c_err / (f.phi_c * f.phi_c) << '\n';
+      if (extrapolated(f)) beyond << 1.0 / f.phi_c << ' ' << l.sigma << '\n';
     }
     if (rows.str().empty()) continue;
     const fs::path f = dir / (name + "_line" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
   }
+  if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();
   s << "set title 'Jamming phase diagram, mu = " << mu << " (shading: the region of each point)'\n"
@@ -433,18 +443,21 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
   const char* style[] = {"pt 5 lc rgb 'red' title 'phi_J1'", "pt 7 lc rgb 'black' title 'phi_J2'",
                          "pt 13 lc rgb 'blue' title 'phi_J3'"};
   std::vector<std::string> items;
+  std::ostringstream beyond;  // the lines that are extrapolations, ringed
   for (int k = 0; k < 3; ++k) {
     std::ostringstream rows;
     for (const auto& l : lines) {
       if (l.sigma != sigma) continue;
-      const LineFit& f = k == 0 ? l.j1 : k == 1 ? l.j2 : l.j3;
+      const LineFit& f = l.fit(kLines[k]);
       if (f.ok) rows << l.mu << ' ' << f.phi_c << ' ' << f.phi_c_err << '\n';
+      if (extrapolated(f)) beyond << l.mu << ' ' << f.phi_c << '\n';
     }
     if (rows.str().empty()) continue;
     const fs::path f = dir / (name + "_J" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3 with yerrorlines ") + style[k]));
   }
+  if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();
   s << "set title 'phi_J1, phi_J2, phi_J3 against mu, sigma = " << sigma << "'\nset xlabel 'mu'\nset ylabel 'phi'\n"

@@ -238,6 +238,10 @@ double beyond_data(const LineFit& f) {
   return info(f.line).above ? *lo - f.phi_c : f.phi_c - *hi;
 }
 
+bool extrapolated(const LineFit& f) {
+  return f.ok && f.line != Line::J1 && f.method != FitMethod::inflection && !f.bound;
+}
+
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   PhaseLines out;
   if (runs.empty()) return out;

@@ -56,6 +56,9 @@ struct PhaseLines {
 // the inflection): with no bound above it (phi_J2 where no phi above the
 // flows was run that stops them), that distance is an extrapolation.
 double beyond_data(const LineFit& f);
+// A phi_J2 or phi_J3 power law with nothing above it that bounds it (no phi
+// run where the flows stop, or where Delta L has vanished): an extrapolation.
+bool extrapolated(const LineFit& f);
 
 // All lines of the runs at one (sigma, mu).
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = {});

@@ -31,7 +31,7 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
         std::cout << ", " << info(line).exponent << " " << f->exponent
                   << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points"
                   << (f->at_bound ? "; held at the bracket's end " + std::to_string(*f->bound) : std::string())
-                  << (line != Line::J1 && !f->bound
+                  << (extrapolated(*f)
                           ? "; extrapolated " + std::to_string(beyond_data(*f)) + " beyond the last point: no phi above it was run where it stops"
                           : std::string())
                   << ")";

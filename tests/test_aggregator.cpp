@@ -185,6 +185,7 @@ TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
       ++fits2;
       // Nothing above 0.62 was run: no bound, and the line lies that far beyond the last flow.
       EXPECT_FALSE(l.j2.bound);
+      EXPECT_TRUE(extrapolated(l.j2));
       EXPECT_DOUBLE_EQ(beyond_data(l.j2), l.j2.phi_c - 0.62);
       covered2 += std::abs(l.j2.phi_c - phi_J2) <= 2 * l.j2.phi_c_err;
       covered_g += std::abs(l.j2.exponent - gamma) <= 2 * l.j2.exponent_err;
@@ -243,6 +244,7 @@ TEST(Lines, ADivergenceBeyondTheLastFlowIsHeldThereWithTheBracketAsError) {
   const PhaseLines l = fit_lines(runs, o);
   ASSERT_TRUE(l.j2.ok) << l.j2.reason;
   EXPECT_TRUE(l.j2.at_bound);
+  EXPECT_FALSE(extrapolated(l.j2));
   EXPECT_NEAR(l.j2.phi_c, 0.62, 1e-3);
   EXPECT_GE(l.j2.phi_c_err, 0.01 - 1e-9);  // half the bracket 0.60 - 0.62
   ASSERT_TRUE(l.j2.bound);
