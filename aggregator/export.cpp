@@ -417,6 +417,7 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
   for (const auto& p : pts)
     if (p.sigma == l.sigma && p.mu == l.mu) lo = std::min(lo, p.phi), hi = std::max(hi, p.phi);
   if (hi > lo) s << "set xrange [" << lo - 0.01 << ":" << hi + 0.01 << "]\n";
+  s << "set offsets 0, 0, graph 0.1, graph 0.05\n";  // nor on the top or bottom frame
   int mark = 1;
   for (const auto& [f, dash] : std::vector<std::pair<const LineFit*, int>>{{&l.j1, 2}, {&l.j2, 3}, {&l.j3, 1}})
     if (f->ok)
