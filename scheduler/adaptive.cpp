@@ -375,13 +375,16 @@ class TargetPlanner {
         if (x < v) s = std::max(s, x);
       if (s > 0 && new_phi_between(s, v, prec, mid)) add_point(mid, "J3: bracket where Delta L vanishes", true);
     }
-    if (slipping.size() < 4 && !slipping.empty() && !(f.ok && f.method == FitMethod::inflection)) {
+    // The power law needs 4 slipping phi; where Delta L has not vanished, the
+    // inflection of log Delta L needs 5.
+    const std::size_t needed = vanished.empty() ? 5 : 4;
+    if (slipping.size() < needed && !slipping.empty() && !(f.ok && f.method == FitMethod::inflection)) {
       // Below the slipping phi, down to the lowest phi that does not flow.
       double from = slipping.front();
       for (const auto& p : points_)
         if (jammed_region(p.region) && p.phi < from) from = p.phi;
-      fill(from, slipping.back(), 4 - static_cast<int>(slipping.size()), prec,
-           "J3: Delta L needs 4 slipping phi, has " + std::to_string(slipping.size()), true);
+      fill(from, slipping.back(), static_cast<int>(needed - slipping.size()), prec,
+           "J3: Delta L needs " + std::to_string(needed) + " slipping phi, has " + std::to_string(slipping.size()), true);
     }
     if (f.ok && f.phi_c_err > prec) {
       // The error is the scatter of Delta L between seeds and the spacing

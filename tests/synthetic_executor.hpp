@@ -25,6 +25,10 @@ struct SyntheticLines {
   // Below phi_J2, this fraction of the prepared packings hold: the run slips
   // and jams within ~1 tau without flowing (the preparation, not a flow jamming).
   double held_fraction = 0.0;
+  // > 0: Delta L = 2 exp(-(phi - phi_J2) / slip_decay) D at every phi above
+  // phi_J2, never vanishing nor crossing over (plastic throughout, as the
+  // paper box's at sigma 2e-3; set phi_J3 above the range with it).
+  double slip_decay = 0.0;
 };
 
 class SyntheticExecutor : public TaskExecutor {
@@ -49,8 +53,9 @@ class SyntheticExecutor : public TaskExecutor {
     const double phi = t.phi, h = s.geometry.lz, dt = s.model.dt;
     nlohmann::json o{{"protocol", t.protocol}, {"sigma", t.sigma}, {"ordered", false}, {"censored", false}};
     if (t.protocol == "cycle") {
-      const double slip = phi < l_.j3 ? l_.slip_amplitude * std::pow(l_.j3 - phi, l_.beta) * (1 + l_.noise * gauss())
-                                      : 0.002 * rng.uniform();
+      const double slip = l_.slip_decay > 0 ? 2.0 * std::exp(-(phi - l_.j2) / l_.slip_decay) * (1 + l_.noise * gauss())
+                          : phi < l_.j3 ? l_.slip_amplitude * std::pow(l_.j3 - phi, l_.beta) * (1 + l_.noise * gauss())
+                                        : 0.002 * rng.uniform();
       o["regime"] = "none";
       o["slip"] = phi < l_.j2 ? 50.0 : slip;  // a cycle through a flow travels far
       o["steps"] = 1000;

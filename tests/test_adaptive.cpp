@@ -217,6 +217,27 @@ TEST(Adaptive, PackingsThatHoldWithoutFlowingAreNotJamsOfTheFlows) {
   expect_lines_found(r, truth);
 }
 
+// Delta L falls exponentially at every phi that packs (the paper box at
+// sigma 2e-3): no vanishing, no crossover. phi_J3 is reported not located,
+// with why, never as a line; phi_J2 is still found, and the campaign ends.
+TEST(Adaptive, ADeltaLThatOnlyFallsExponentiallyGivesNoPhiJ3) {
+  SyntheticLines truth;
+  truth.slip_decay = 0.012;      // Delta L 2 D at phi_J2, 0.013 D at 0.68 (above the 0.01 D tolerance)
+  truth.j3 = 1.0;                // every jam a slip and jam, none elastic
+  truth.unpackable_from = 0.681;
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J2", "J3"};
+  const Outcome r = run_adaptive(j, testing::temp_db("adaptive_exponential"), 2, nullptr, {}, truth);
+  const LineStatus& j3 = line(r.report, Line::J3);
+  EXPECT_FALSE(j3.ok) << j3.phi_c;
+  EXPECT_NE(j3.note.find("falls exponentially"), std::string::npos) << j3.note;
+  EXPECT_TRUE(line(r.report, Line::J2).met());
+  EXPECT_EQ(r.report.adaptive_stop.find("converged"), std::string::npos) << r.report.adaptive_stop;
+  int cycles = 0;
+  for (const auto& t : r.tasks) cycles += t.protocol == "cycle";
+  EXPECT_LT(cycles, 120) << "no endless cycles for a line the data cannot give";
+}
+
 TEST(Adaptive, ABudgetThatRunsOutIsReportedNotALine) {
   json j = adaptive_spec();
   j["adaptive"]["budget"] = {{"tasks", 80}};
