@@ -321,12 +321,13 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     s << "'\nset logscale y\nset xlabel 'phi'\nset ylabel '" << q.label << "'\nset grid\nset key top left box opaque\n";
     if (fit->ok) s << "set arrow from " << fit->phi_c << ", graph 0 to " << fit->phi_c << ", graph 1 nohead dt 2\n";
     std::vector<std::string> items;
-    if (line == Line::J3)  // the criterion for "vanished", and why a line is or is not located
+    if (line == Line::J3) {  // the criterion for "vanished", and whether phi_J3 is located
       items.push_back(num(slip_tolerance) + " with lines dt 3 lc rgb 'gray40' title 'Delta L = " + num(slip_tolerance) +
                       " D: vanished below'");
-    if (line == Line::J3) s << "set yrange [" << 0.05 * slip_tolerance << ":*]\nset offsets graph 0.02, graph 0.02, 0, 0\n";
-    if (line == Line::J3 && !fit->ok)
-      s << "set label 1 '" << line_name(line) << " not located (phase_diagram.json says why)' at graph 0.03, graph 0.06\n";
+      s << "set yrange [" << 0.05 * slip_tolerance << ":*]\nset offsets graph 0.02, graph 0.02, 0, 0\n";
+      if (!fit->ok)
+        s << "set label 1 '" << line_name(line) << " not located (phase_diagram.json says why)' at graph 0.03, graph 0.06\n";
+    }
     const std::string key = line == Line::J1 ? "points (mean, error)" : std::string("points (mean, error; ") + kOneRunNote + ")";
     if (!rows.str().empty()) items.push_back(plot_item(data, "using 1:2:3 with yerrorbars pt 7 title '" + key + "'"));
     if (!bounds.str().empty())
