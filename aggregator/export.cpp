@@ -136,7 +136,7 @@ double nice_step(double lo, double hi) {
 void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts) {
   std::ofstream f(file);
   f << "sigma,mu,phi,region,creep_runs,flow,flow_then_jam,slip_then_jam,jam,runaway,ordered_left_out,jam_fraction,"
-       "t_jam,t_jam_err,t_jam_lower_bound,naive_t_jam,flowing_runs,v_s,v_s_err,eta,eta_err,cycle_runs,slip,slip_err,"
+       "t_jam,t_jam_err,t_jam_lower_bound,naive_t_jam,flowing_runs,v_s,v_s_err,eta,eta_err,cycle_runs,cycles_not_at_rest,slip,slip_err,"
        "Z_flowing,Z_flowing_err,P_flowing,P_flowing_err,Z_jammed,Z_jammed_err,P_jammed,P_jammed_err,G,G_err,G_xi_max\n";
   for (const auto& p : pts) {
     f << num(p.sigma) << ',' << num(p.mu) << ',' << num(p.phi) << ",\"" << to_string(p.region) << "\"," << p.creep_runs << ','
@@ -144,7 +144,7 @@ void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts
       << p.ordered_left_out << ',' << num(p.jam_fraction) << ',' << opt(p.t_jam, false) << ',' << opt(p.t_jam, true)
       << ',' << num(p.t_jam_lower_bound) << ',' << (p.t_jam ? num(p.naive_t_jam) : "") << ',' << p.flowing_runs << ','
       << opt(p.v_s, false) << ',' << opt(p.v_s, true) << ',' << opt(p.eta, false) << ',' << opt(p.eta, true) << ','
-      << p.cycle_runs << ',' << opt(p.slip, false) << ',' << opt(p.slip, true);
+      << p.cycle_runs << ',' << p.cycles_not_at_rest << ',' << opt(p.slip, false) << ',' << opt(p.slip, true);
     for (const auto* e : {&p.Z_flowing, &p.P_flowing, &p.Z_jammed, &p.P_jammed, &p.G})
       f << ',' << opt(*e, false) << ',' << opt(*e, true);
     f << ',' << (p.G_anisotropy ? num(*p.G_anisotropy) : "") << '\n';

@@ -43,8 +43,9 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
       continue;
     }
     if (r.protocol == "cycle") {
-      if (r.slip) slip.push_back(*r.slip);
       ++p.cycle_runs;
+      if (!r.at_rest) ++p.cycles_not_at_rest;
+      else if (r.slip) slip.push_back(*r.slip);
       continue;
     }
     if (r.protocol == "modulus") {

@@ -45,8 +45,11 @@ struct PointSummary {
   double naive_t_jam = 0;          // mean of the flow_then_jam runs' t_jam alone (biased low)
   std::optional<Estimate> v_s, eta;  // over the runs with steady flow: mean and standard error
   int flowing_runs = 0;
-  std::optional<Estimate> slip;    // Delta L over the stress cycles
+  std::optional<Estimate> slip;    // Delta L over the stress cycles that came to rest
   int cycle_runs = 0;
+  // Cycles still moving at the end of their rest at sigma = 0 (relax_max):
+  // their final displacement is a drift, not a residual; not in slip.
+  int cycles_not_at_rest = 0;
   std::optional<Estimate> Z_flowing, P_flowing, Z_jammed, P_jammed, G;
   // G's isotropy: the largest |xi(theta)| of any direction of any modulus
   // run (the paper: within ~4%).

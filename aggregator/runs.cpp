@@ -42,6 +42,7 @@ std::vector<RunRecord> read_runs(Catalog& catalog) {
       r.P_flowing = o["flowing"].value("P", 0.0);
     }
     r.ordered = o.value("ordered", false);
+    r.at_rest = o.value("stop_reason", std::string()) != "relax_max";
     out.push_back(r);
   }
   return out;

@@ -22,6 +22,9 @@ struct RunRecord {
   double Z = 0, P = 0;   // over the final state (steady flow or jammed)
   std::optional<double> Z_flowing, P_flowing;  // before jamming, for flow_then_jam
   bool ordered = false;
+  // Stress cycles: the packing came to rest at sigma = 0 after the cycle
+  // (stop reason "cycle done"); one still moving at relax_max has no residual.
+  bool at_rest = true;
 };
 
 std::vector<RunRecord> read_runs(Catalog& catalog);

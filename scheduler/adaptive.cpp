@@ -353,7 +353,7 @@ class TargetPlanner {
       if (slip_point(p)) {
         (p.slip->value > tol ? slipping : vanished).push_back(p.phi);
         top_cycle = std::max(top_cycle, p.phi);
-      } else if (!p.slip && jammed_region(p.region)) {
+      } else if (p.cycle_runs == 0 && jammed_region(p.region)) {  // (cycles that never came to rest count: not again)
         stuck_without_cycle.push_back(p.phi);
       }
     }

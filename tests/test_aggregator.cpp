@@ -346,6 +346,26 @@ TEST(CensoredJammingTime, IsTheTimeAFlowLastsSoRunsThatNeverFlowedAreLeftOut) {
   EXPECT_DOUBLE_EQ(p.t_jam_lower_bound, 200.0);
 }
 
+// A stress cycle still moving at the end of its rest at sigma = 0 (the
+// demo box: the unloaded packing unjams and the plate drifts through it) has
+// no residual: counted, and left out of Delta L.
+TEST(Points, CyclesThatNeverCameToRestAreCountedButGiveNoDeltaL) {
+  std::vector<RunRecord> runs;
+  for (long s = 1; s <= 3; ++s) {
+    RunRecord r = creep_run(0.63, s);
+    r.protocol = "cycle";
+    r.slip = s == 3 ? -0.7 : 0.1 * s;  // the drift of the one not at rest
+    r.at_rest = s != 3;
+    runs.push_back(r);
+  }
+  const PointSummary p = summarize_point(runs);
+  EXPECT_EQ(p.cycle_runs, 3);
+  EXPECT_EQ(p.cycles_not_at_rest, 1);
+  ASSERT_TRUE(p.slip);
+  EXPECT_EQ(p.slip->n, 2);
+  EXPECT_NEAR(p.slip->value, 0.15, 1e-12);
+}
+
 TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
   // One jammed run: Z's error is |Z| (a weight for the fits, not a spread);
   // three: the standard error of the mean.
