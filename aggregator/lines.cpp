@@ -95,24 +95,28 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   for (const auto& p : points)
     if (slip_point(p) && p.slip->value > 0) pts.push_back(&p);
   out.points = static_cast<int>(pts.size());
-  if (pts.size() < 5) {
-    out.reason = "too few stress-cycle points for the inflection of Delta L: " + std::to_string(pts.size()) + " (need 5)";
+  if (pts.size() < kInflectionMinPoints) {
+    out.reason = "too few stress-cycle points for the inflection of Delta L: " + std::to_string(pts.size()) + " (need " +
+                 std::to_string(kInflectionMinPoints) + ")";
     return out;
   }
   double lo = pts.front()->phi, hi = pts.back()->phi;
   const double mid = 0.5 * (lo + hi), scale = 0.5 * (hi - lo);
+  std::vector<double> phi;
   std::vector<Estimate> slip;
-  for (const auto* p : pts) slip.push_back(*p->slip);
-  const std::vector<double> err = pooled_errors(slip);
+  for (const auto* p : pts) {
+    phi.push_back(p->phi);
+    slip.push_back(*p->slip);
+  }
+  const FitData d = fit_data(phi, slip);
   const auto n = static_cast<Eigen::Index>(pts.size());
   Eigen::MatrixXd A(n, 4);
   Eigen::VectorXd b(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    const double u = (pts[k]->phi - mid) / scale;
-    const double w = 1.0 / std::max(err[k] / pts[k]->slip->value, 1e-3);  // 1 / the error of log Delta L
+    const double u = (d.phi[k] - mid) / scale, w = d.y[k] / d.err[k];  // 1 / the error of log Delta L
     for (int j = 0; j < 4; ++j) A(i, j) = w * std::pow(u, j);
-    b[i] = w * std::log(pts[k]->slip->value);
+    b[i] = w * std::log(d.y[k]);
   }
   const Eigen::Vector4d c = A.colPivHouseholderQr().solve(b);
   const Eigen::MatrixXd line = A.leftCols(2);

@@ -60,6 +60,10 @@ double beyond_data(const LineFit& f);
 // run where the flows stop, or where Delta L has vanished): an extrapolation.
 bool extrapolated(const LineFit& f);
 
+// The stress-cycle points the inflection of log Delta L needs (a cubic and
+// its comparison with a straight line).
+inline constexpr int kInflectionMinPoints = 5;
+
 // All lines of the runs at one (sigma, mu).
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = {});
 

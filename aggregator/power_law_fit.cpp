@@ -59,8 +59,9 @@ double linear_fit(const Prepared& d, double pc, double& a, double& p) {
 PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   PowerLaw out;
   out.points = static_cast<int>(data.phi.size());
-  if (data.phi.size() < 4) {
-    out.reason = "too few points: " + std::to_string(data.phi.size()) + " (a fit of phi_c, exponent and amplitude needs 4)";
+  if (data.phi.size() < kPowerLawMinPoints) {
+    out.reason = "too few points: " + std::to_string(data.phi.size()) + " (a fit of phi_c, exponent and amplitude needs " +
+                 std::to_string(kPowerLawMinPoints) + ")";
     return out;
   }
   Prepared d;

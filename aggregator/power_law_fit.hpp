@@ -32,6 +32,9 @@ struct PowerLaw {
   bool at_bound = false;   // phi_c held at edge + max_gap: the data alone put it further
 };
 
+// The points a fit of phi_c, exponent and amplitude needs.
+inline constexpr int kPowerLawMinPoints = 4;
+
 PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap = 0.5);
 double evaluate(const PowerLaw& f, double phi);
 

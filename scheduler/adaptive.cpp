@@ -188,12 +188,12 @@ class TargetPlanner {
     if (has_protocol(Protocol::creep)) add(phi, "creep", a_.seeds_min, reason, t_max);
     if (cycles && !for_j3) add(phi, "cycle", a_.seeds_min, reason);
   }
+  // The finest phi step worth placing for a line of this precision.
+  static double finest_step(double precision) { return std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * precision); }
   // Fills [lo, hi] towards `needed` distinct phi: midpoints of the widest
   // gaps between the phi placed there (and the ends). A fit needs its points
   // more than it needs them a precision apart: gaps down to a quarter of the
   // precision are split.
-  // The finest phi step worth placing for a line of this precision.
-  static double finest_step(double precision) { return std::max(2 * AdaptiveSpec::kPhiGrid, 0.25 * precision); }
   void fill(double lo, double hi, int needed, double precision, const std::string& reason, bool with_cycle,
             std::optional<double> t_max = std::nullopt) {
     const double resolution = finest_step(precision);
@@ -262,9 +262,10 @@ class TargetPlanner {
       if (p.creep_runs > 0 && !p.eta && p.phi > top_flow) lowest_stuck = std::min(lowest_stuck, p.phi);
     const LineFit& f = lines_.j2;
     const double prec = t_.precision_of(Line::J2);
-    if (flowing.size() < 4) {
-      fill(a_.phi_min, lowest_stuck, 4 - static_cast<int>(flowing.size()), prec,
-           "J2: eta needs 4 flowing phi, has " + std::to_string(flowing.size()), false);
+    if (flowing.size() < kPowerLawMinPoints) {
+      fill(a_.phi_min, lowest_stuck, kPowerLawMinPoints - static_cast<int>(flowing.size()), prec,
+           "J2: eta needs " + std::to_string(kPowerLawMinPoints) + " flowing phi, has " + std::to_string(flowing.size()),
+           false);
       return;
     }
     // The top of the range (or of what packs) flows: phi_J2 lies above it,
@@ -301,9 +302,10 @@ class TargetPlanner {
       if (jammed_region(p.region) && p.phi > top_flow) above = std::min(above, p.phi);
     const double prec = t_.precision_of(Line::J1);
     const LineFit& f = lines_.j1;
-    if (fj.size() < 4) {
-      const std::string why = "J1: t_jam needs 4 Flow & Jam phi, has " + std::to_string(fj.size());
-      fill(top_flow, above, 4 - static_cast<int>(fj.size()), prec, why, false, longer(top_flow));
+    if (fj.size() < kPowerLawMinPoints) {
+      const std::string why = "J1: t_jam needs " + std::to_string(kPowerLawMinPoints) + " Flow & Jam phi, has " +
+                              std::to_string(fj.size());
+      fill(top_flow, above, kPowerLawMinPoints - static_cast<int>(fj.size()), prec, why, false, longer(top_flow));
       // Jams at the highest flow may take longer than its runs: watch it longer.
       if (phis_.count(top_flow))
         add(top_flow, "creep", a_.seeds_min, why + ": longer runs at the highest flow", longer(top_flow));
@@ -353,7 +355,9 @@ class TargetPlanner {
       if (slip_point(p)) {
         (p.slip->value > tol ? slipping : vanished).push_back(p.phi);
         top_cycle = std::max(top_cycle, p.phi);
-      } else if (p.cycle_runs == 0 && jammed_region(p.region)) {  // (cycles that never came to rest count: not again)
+      } else if (p.cycle_runs == 0 && jammed_region(p.region)) {
+        // (cycle_runs, not slip: a point whose cycles never came to rest has
+        // no Delta L, and cycling it again would not give one)
         stuck_without_cycle.push_back(p.phi);
       }
     }
@@ -375,9 +379,8 @@ class TargetPlanner {
         if (x < v) s = std::max(s, x);
       if (s > 0 && new_phi_between(s, v, prec, mid)) add_point(mid, "J3: bracket where Delta L vanishes", true);
     }
-    // The power law needs 4 slipping phi; where Delta L has not vanished, the
-    // inflection of log Delta L needs 5.
-    const std::size_t needed = vanished.empty() ? 5 : 4;
+    // Where Delta L has not vanished, phi_J3 is the inflection, which needs more points.
+    const std::size_t needed = vanished.empty() ? kInflectionMinPoints : kPowerLawMinPoints;
     if (slipping.size() < needed && !slipping.empty() && !(f.ok && f.method == FitMethod::inflection)) {
       // Below the slipping phi, down to the lowest phi that does not flow.
       double from = slipping.front();
