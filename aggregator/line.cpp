@@ -1,5 +1,7 @@
 #include "aggregator/line.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace jamfarm {
@@ -33,6 +35,14 @@ const char* to_string(FitMethod m) {
     case FitMethod::inflection: return "inflection";
   }
   return "?";
+}
+
+std::string estimate_text(double phi, double error) {
+  int decimals = 4;
+  while (decimals < 8 && std::abs(error) * std::pow(10.0, decimals) < 1.0 && error != 0) ++decimals;
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f +- %.*f", decimals, phi, decimals, error);
+  return b;
 }
 
 }  // namespace jamfarm

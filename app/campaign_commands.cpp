@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "jamfarm_commit.hpp"
+#include "aggregator/line.hpp"
 #include "app/commands.hpp"
 #include "catalog/catalog.hpp"
 #include "catalog/merge.hpp"
@@ -112,7 +113,7 @@ void farm(const CampaignSpec& spec, const FarmArgs& a, const Shard& shard) {
               << (r.adaptive_stop.empty() ? std::string("not finished") : r.adaptive_stop) << "\n";
     for (const auto& l : r.lines)
       std::cerr << "jamfarm:   sigma " << l.sigma << " mu " << l.mu << " " << line_name(l.line) << ": "
-                << (l.ok ? std::to_string(l.phi_c) + " +- " + std::to_string(l.error) +
+                << (l.ok ? estimate_text(l.phi_c, l.error) +
                                (l.met() ? " (target met)" : " (target " + std::to_string(l.precision) + " not met)")
                          : "not located (" + l.note + ")")
                 << "\n";

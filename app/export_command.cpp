@@ -26,7 +26,7 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
         std::cout << "not determined (" << f->reason << ")\n";
         continue;
       }
-      std::cout << f->phi_c << " +- " << f->phi_c_err;
+      std::cout << estimate_text(f->phi_c, f->phi_c_err);
       if (f->method != FitMethod::inflection)
         std::cout << ", " << info(line).exponent << " " << f->exponent
                   << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points"

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <map>
 
+#include "aggregator/line.hpp"
 #include "app/commands.hpp"
 #include "catalog/catalog.hpp"
 #include "catalog/writer_lock.hpp"
@@ -104,7 +105,7 @@ void print_adaptive(const json& a) {
     std::cout << "    sigma " << l["sigma"].get<double>() << " mu " << l["mu"].get<double>() << " "
               << l["line"].get<std::string>() << ": ";
     if (l["located"])
-      std::cout << l["phi_c"].get<double>() << " +- " << l["error"].get<double>() << (l["met"] ? " (met" : " (target")
+      std::cout << estimate_text(l["phi_c"].get<double>(), l["error"].get<double>()) << (l["met"] ? " (met" : " (target")
                 << " +-" << l["precision"].get<double>() << ")\n";
     else
       std::cout << "not located (" << l["note"].get<std::string>() << ")\n";

@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "aggregator/line.hpp"
 #include "aggregator/runs.hpp"
 #include "scheduler/farm.hpp"
 #include "scheduler/tasks.hpp"
@@ -22,7 +23,7 @@ void print_lines(const RoundPlan& plan) {
   for (const auto& s : plan.lines) {
     std::cerr << "jamfarm:   sigma " << s.sigma << " mu " << s.mu << " " << line_name(s.line) << ": ";
     if (s.ok)
-      std::cerr << std::setprecision(4) << s.phi_c << " +- " << s.error << (s.met() ? " (met, " : " (target ")
+      std::cerr << estimate_text(s.phi_c, s.error) << (s.met() ? " (met, " : " (target ")
                 << s.precision << ")";
     else
       std::cerr << "not located yet (" << s.note << ")";

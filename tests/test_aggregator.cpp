@@ -203,6 +203,13 @@ TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
   EXPECT_GE(covered1, 0.8 * fits1);
 }
 
+TEST(Lines, AnEstimateIsWrittenToFourDecimalsOrToItsErrorsFirstDigit) {
+  EXPECT_EQ(estimate_text(0.6354, 0.004463), "0.6354 +- 0.0045");
+  EXPECT_EQ(estimate_text(0.64252, 0.0006), "0.6425 +- 0.0006");
+  EXPECT_EQ(estimate_text(0.64252, 0.00004), "0.64252 +- 0.00004");  // not "+- 0.0000"
+  EXPECT_EQ(estimate_text(0.6, 0.0), "0.6000 +- 0.0000");
+}
+
 TEST(Lines, TooFewPointsAreReportedNotFitted) {
   std::vector<RunRecord> runs;
   for (double phi : {0.6, 0.61}) {
