@@ -440,11 +440,14 @@ Observables Engine::observables() const {
   const auto& state = neighbors_.state();
   const auto& u_t = neighbors_.tangential();
   std::size_t grain_grain = 0, grain_plate = 0, sliding = 0;
+  double normal_virial = 0;  // sum over contacts of delta |r_ij| (the normal force's virial / kn)
   for (std::size_t i = 0; i < p_.n; ++i)
     for (std::uint32_t k = neighbors_.begin(i); k < neighbors_.end(i); ++k) {
       if (!(state[k] & NeighborList::kTouching)) continue;
       const std::uint32_t j = neighbors_.partner(k);
-      const double delta = p_.radius[i] + p_.radius[j] - (p_.x[i] - p_.x[j] + shift[neighbors_.image(k)]).norm();
+      const double distance = (p_.x[i] - p_.x[j] + shift[neighbors_.image(k)]).norm();
+      const double delta = p_.radius[i] + p_.radius[j] - distance;
+      normal_virial += delta * distance;
       o.elastic_normal += 0.5 * model_.kn * delta * delta;
       o.elastic_tangential += 0.5 * model_.kt * u_t[k].squaredNorm();
       (j < p_.n ? grain_grain : grain_plate) += 1;
@@ -453,7 +456,12 @@ Observables Engine::observables() const {
   o.contacts = grain_grain + grain_plate;
   o.contact_number = p_.n ? static_cast<double>(2 * grain_grain + grain_plate) / static_cast<double>(p_.n) : 0.0;
   o.sliding_fraction = o.contacts ? static_cast<double>(sliding) / static_cast<double>(o.contacts) : 0.0;
-  o.pressure = p_.nt ? plates_.force.z() / (box_.area() * model_.kn) : 0.0;
+  if (p_.nt)
+    o.pressure = plates_.force.z() / (box_.area() * model_.kn);
+  else if (box_.periodic_z)
+    o.pressure = normal_virial / (3.0 * box_.volume());  // (1/3V) sum f_n |r| in kn/D; no tangential part
+  else
+    o.pressure = 0.0;
   o.max_overlap = max_overlap_;
   return o;
 }

@@ -24,6 +24,8 @@ struct Observables {
   double sliding_fraction = 0;     // contacts at the Coulomb cap / contacts (0 if none)
   // Normal pressure on the top plate: the z force the grains exert on it divided
   // by lx ly, in units of kn/D like sigma (positive pushes the plate outwards).
+  // In a box periodic in z (no plates): the normal contact forces' virial
+  // pressure (1/3V) sum kn delta |r_ij|, so a bulk packing can be told jammed.
   double pressure = 0;
   double max_overlap = 0;  // largest overlap at the last force evaluation, D
 };

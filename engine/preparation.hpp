@@ -49,7 +49,7 @@ struct PreparedPacking {
   Scene scene;              // at rest, friction set to model.mu, plates at zero displacement
   std::int64_t steps = 0;   // engine steps the preparation took
   double relax_time = 0;    // tau spent relaxing after inflation
-  double pressure = 0;      // on the top plate after relaxation, kn/D (0 when unjammed)
+  double pressure = 0;      // on the top plate (a bulk box: the virial pressure) after relaxation, kn/D (0 when unjammed)
   double max_overlap = 0;   // D
   double contact_number = 0;
 };

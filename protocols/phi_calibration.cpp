@@ -10,7 +10,8 @@ namespace jamfarm {
 namespace {
 
 // The preparation at sigma = 0 of N grains, seed by seed: jammed when the
-// relaxed packing presses on the plates (or the grains do not fit at all).
+// relaxed packing presses on the plates (in a box periodic in z: its virial
+// pressure), or the grains do not fit at all.
 struct Prober {
   const Box& box;
   const ModelParams& frictionless;

@@ -55,6 +55,27 @@ TEST(Preparation, FrictionDuringInflationJamsLooserPackings) {
   EXPECT_TRUE(without.scene.history.empty());
 }
 
+TEST(Preparation, ABulkBoxReportsTheVirialPressureOfItsContacts) {
+  // Without plates there is no plate force: the pressure of a box periodic in
+  // z is (1/3V) sum kn delta |r| (kn/D), so a bulk packing can be told jammed.
+  Scene s = testing::periodic_box(6.0, paper_model(0.0));
+  s.grains.add(Vec3(5.7, 3.0, 3.0));
+  s.grains.add(s.box.wrap(Vec3(5.7 + 0.99, 3.0, 3.0)));  // overlap 0.01 D across the boundary
+  Engine e(s);
+  e.run(1);
+  const Observables o = e.observables();
+  ASSERT_GT(o.max_overlap, 0.009);
+  EXPECT_NEAR(o.pressure, o.max_overlap * (1.0 - o.max_overlap) / (3.0 * s.box.volume()), 1e-12);
+
+  // The protocol in a bulk box: a loose packing relaxes to no pressure, a dense one keeps it.
+  const Box bulk{6, 6, 6, true};
+  const auto loose = prepare_packing(bulk, grains_for_phi(bulk, 0.55), paper_model(0.1), PreparationSpec{}, 3);
+  const auto dense = prepare_packing(bulk, grains_for_phi(bulk, 0.68), paper_model(0.1), PreparationSpec{}, 3);
+  EXPECT_LT(loose.pressure, 1e-9);
+  EXPECT_GT(dense.pressure, 1e-4);
+  EXPECT_GT(dense.contact_number, 5.5);  // frictionless, above isostatic 6 less the rattlers
+}
+
 TEST(Preparation, UnreachablePhiIsAClearError) {
   const Box box{6, 6, 4, false};
   try {
