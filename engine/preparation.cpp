@@ -143,7 +143,7 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
       std::ostringstream os;
       os << "preparation: could not place " << n << " grains at " << scale << " of their diameters in the "
          << box.lx << " x " << box.ly << " x " << box.lz << (bulk ? " box" : " gap") << " (placed " << s.grains.size() << ")";
-      throw std::invalid_argument(os.str());
+      throw PackingNotMade(os.str());
     }
     const double d = scale * diameter[s.grains.size()];
     const double zlo = bulk ? 0.0 : 0.5 * d + 1e-3, zhi = bulk ? box.lz : box.lz - 0.5 * d - 1e-3;
@@ -164,7 +164,7 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
     std::ostringstream os;
     os << "preparation: phi = " << phi << " (" << n << " grains in " << box.lx << " x " << box.ly << " x " << box.lz
        << ") is above the densest packing of spheres (" << kDensestPacking << ")";
-    throw std::invalid_argument(os.str());
+    throw PackingNotMade(os.str());
   }
   if (!(spec.initial_diameter > 0 && spec.initial_diameter < 1))
     throw std::invalid_argument("preparation: initial_diameter must be in (0, 1) (of the final diameter)");
@@ -195,7 +195,7 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
       std::ostringstream os;
       os << "preparation: the packing of " << n << " grains (phi " << phi << ") still moves after "
          << spec.max_relax_time << " tau of relaxation (K_t per grain " << e.kinetic_energy() / n << ")";
-      throw std::invalid_argument(os.str());
+      throw PackingNotMade(os.str());
     }
     e.run(check_every);
   }
@@ -205,7 +205,7 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
     os << "preparation: " << n << " grains do not fit in the " << box.lx << " x " << box.ly << " x " << box.lz
        << " gap (nominal phi " << phi << "): the relaxed packing is compressed to overlaps of " << o.max_overlap
        << " D (> " << spec.max_final_overlap << ")";
-    throw std::invalid_argument(os.str());
+    throw PackingNotMade(os.str());
   }
   e.set_mu(mu);
   e.set_viscous_damping(0);

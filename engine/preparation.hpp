@@ -6,6 +6,7 @@
 // inflation, at the same inflation rate. A box periodic in z (no plates)
 // gives a bulk packing (the source of the random plates).
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include "engine/engine.hpp"
@@ -41,9 +42,18 @@ double phi_of_grains(const Box& box, std::size_t n, double dV = 0.0, const Grain
 // N grains of the given sizes (mass following the volume), shrunk by the
 // factor `scale`, placed uniformly at random between the plates (or anywhere
 // in a box periodic in z, without plates) with no two particles touching.
-// Throws std::invalid_argument when they do not fit.
+// Throws PackingNotMade when they do not fit.
 Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates,
                    const GrainSizes& sizes, double scale, std::uint64_t seed);
+
+// N grains that this protocol cannot make into a packing at rest in the box:
+// they do not fit (above the densest packing, no room to place them, or
+// pressed to overlaps above max_final_overlap), or they still move after
+// max_relax_time. The calibration reads it as "jammed"; any other error (a
+// box the engine refuses) is not a property of N and is passed on.
+struct PackingNotMade : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 struct PreparedPacking {
   Scene scene;              // at rest, friction set to model.mu, plates at zero displacement
@@ -54,7 +64,8 @@ struct PreparedPacking {
   double contact_number = 0;
 };
 
-// Throws std::invalid_argument (phi cannot be reached) or EngineError.
+// Throws PackingNotMade (phi cannot be reached), std::invalid_argument (a bad
+// spec or box) or EngineError.
 // `stop`, when set, abandons the preparation (StopRequested).
 PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams& model, const PreparationSpec& spec,
                                 std::uint64_t seed, const EngineOptions& options = {},

@@ -1,6 +1,7 @@
 #include "protocols/phi_calibration.hpp"
 
 #include <algorithm>
+#include <exception>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -24,8 +25,8 @@ struct Prober {
     try {
       p.max_pressure = prepare_packing(box, n, frictionless, prep, seed, options).pressure;
       p.jammed = p.max_pressure > spec.pressure_threshold;
-    } catch (const std::invalid_argument&) {
-      p.jammed = true;  // the grains do not fit: far above jamming
+    } catch (const PackingNotMade&) {
+      p.jammed = true;  // the grains do not fit (far above jamming) or do not come to rest
       p.fits = false;
     }
     if (on_probe) {
@@ -35,6 +36,13 @@ struct Prober {
     return p;
   }
 };
+
+// The error of the first seed that failed (seed order: the same whatever the
+// thread count), once every seed's search has ended.
+void rethrow_first(const std::vector<std::exception_ptr>& failed) {
+  for (const auto& e : failed)
+    if (e) std::rethrow_exception(e);
+}
 
 // Nominal phi of the lower end of the bracket: the spec's, lowered in steps
 // while it is still jammed (plates that protrude far fill much of the gap).
@@ -91,8 +99,16 @@ Calibration calibrate_phi(const Box& box, const ModelParams& model, const Prepar
     auto jammed = [&](std::size_t n) {
       const auto ns = static_cast<std::ptrdiff_t>(spec.seeds.size());
       std::vector<CalibrationProbe> each(spec.seeds.size());
+      std::vector<std::exception_ptr> failed(spec.seeds.size());
 #pragma omp parallel for schedule(dynamic, 1) if (ns > 1)
-      for (std::ptrdiff_t k = 0; k < ns; ++k) each[k] = prober.probe(n, spec.seeds[k]);
+      for (std::ptrdiff_t k = 0; k < ns; ++k) {
+        try {
+          each[k] = prober.probe(n, spec.seeds[k]);
+        } catch (...) {
+          failed[k] = std::current_exception();  // an exception must not leave the parallel region
+        }
+      }
+      rethrow_first(failed);
       CalibrationProbe probe{0, n, false, 0.0};
       for (std::size_t k = 0; k < each.size() && !probe.jammed; ++k) {
         probe.max_pressure = std::max(probe.max_pressure, each[k].max_pressure);
@@ -112,16 +128,22 @@ Calibration calibrate_phi(const Box& box, const ModelParams& model, const Prepar
     std::vector<std::vector<CalibrationProbe>> probes(spec.seeds.size());
     std::vector<std::size_t> n_max(spec.seeds.size(), 0);
     std::vector<char> bracketed(spec.seeds.size(), 1);
+    std::vector<std::exception_ptr> failed(spec.seeds.size());
 #pragma omp parallel for schedule(dynamic, 1) if (ns > 1)
     for (std::ptrdiff_t k = 0; k < ns; ++k) {
       auto jammed = [&](std::size_t n) {
         probes[k].push_back(prober.probe(n, spec.seeds[k]));
         return probes[k].back().jammed;
       };
-      const Bisection b = largest_unjammed(box, sizes, spec.phi_low, hi0, jammed);
-      bracketed[k] = b.bracketed;
-      if (b.bracketed) n_max[k] = b.lo;
+      try {
+        const Bisection b = largest_unjammed(box, sizes, spec.phi_low, hi0, jammed);
+        bracketed[k] = b.bracketed;
+        if (b.bracketed) n_max[k] = b.lo;
+      } catch (...) {
+        failed[k] = std::current_exception();
+      }
     }
+    rethrow_first(failed);
     for (std::size_t k = 0; k < spec.seeds.size(); ++k) {
       if (!bracketed[k]) throw not_bracketed(grains_for_phi(box, kLowestPhi, 0, sizes), hi0);
       c.probes.insert(c.probes.end(), probes[k].begin(), probes[k].end());

@@ -189,6 +189,24 @@ TEST(PhiCalibration, TheMedianCriterionTakesTheMiddleSeedAndAllSeedsTheSmallest)
   EXPECT_GE(median.dV, all.dV);  // a larger N_max, a smaller volume open to the grains
 }
 
+TEST(PhiCalibration, ABoxTheEngineRefusesIsThatErrorNotAJammedPacking) {
+  // Only "these grains cannot be packed" reads as jammed; a box too thin for
+  // the neighbour cells says so, from whichever of the parallel seeds.
+  const Box thin{6, 6, 2.5, true};
+  for (auto criterion : {CalibrationSpec::Criterion::all_seeds, CalibrationSpec::Criterion::median}) {
+    CalibrationSpec spec;
+    spec.seeds = {1, 2};
+    spec.criterion = criterion;
+    omp_set_num_threads(2);
+    try {
+      calibrate_phi(thin, paper_model(0.1), PreparationSpec{}, spec);
+      FAIL() << "calibrated a box the engine cannot hold";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("neighbour cells"), std::string::npos) << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace jamfarm
 
