@@ -12,6 +12,8 @@ namespace jamfarm {
 
 namespace {
 
+constexpr int kMaxEvaluations = 2000;  // of the residuals, by Levenberg-Marquardt
+
 struct Prepared {
   std::vector<double> phi, logy, w;  // w = 1 / sigma_log
   double edge;                        // the data point nearest phi_c
@@ -98,13 +100,16 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   Residuals f(d);
   Eigen::NumericalDiff<Residuals> nd(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals>> lm(nd);
-  lm.setMaxfev(2000);
+  lm.setMaxfev(kMaxEvaluations);
   const auto status = lm.minimize(x);
   // Held at a bound the gap's parameter runs off to infinity: that is the answer, not a failure.
   const bool ran_to_bound = max_gap < 0.5 && x.allFinite() && d.gap(x[2]) > 0.98 * d.max_gap;
   if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||
       (status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation && !ran_to_bound) || !x.allFinite()) {
-    out.reason = "the fit did not converge (Levenberg-Marquardt status " + std::to_string(static_cast<int>(status)) + ")";
+    out.reason = status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation
+                     ? "the fit did not converge (" + std::to_string(kMaxEvaluations) +
+                           " evaluations without settling: these points do not pin phi_c, exponent and amplitude together)"
+                     : "the fit did not converge (Levenberg-Marquardt status " + std::to_string(static_cast<int>(status)) + ")";
     return out;
   }
   if (d.gap(x[2]) > 0.49) {
