@@ -37,12 +37,15 @@ const char* to_string(FitMethod m) {
   return "?";
 }
 
-std::string estimate_text(double phi, double error) {
-  int decimals = 4;
-  while (decimals < 8 && std::abs(error) * std::pow(10.0, decimals) < 1.0 && error != 0) ++decimals;
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f +- %.*f", decimals, phi, decimals, error);
+std::string fixed_text(double value, int decimals) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, value);
   return b;
+}
+
+std::string estimate_text(double value, double error, int decimals) {
+  while (decimals < 8 && std::abs(error) * std::pow(10.0, decimals) < 1.0 && error != 0) ++decimals;
+  return fixed_text(value, decimals) + " +- " + fixed_text(error, decimals);
 }
 
 }  // namespace jamfarm

@@ -30,8 +30,10 @@ const LineInfo& info(Line l);
 enum class FitMethod { power_law, power_law_at_bracket, inflection };
 const char* to_string(FitMethod m);  // "power law", "power law, held at the bracket", "inflection"
 
-// A line's location as every console message writes it: "0.6425 +- 0.0006",
-// both to 4 decimals, or more where the error would otherwise print as 0.
-std::string estimate_text(double phi, double error);
+// A value and its error as every console message writes them: "0.6425 +-
+// 0.0006", both to `decimals` (4 for a phi_J, 2 for an exponent), or more
+// where the error would otherwise print as 0.
+std::string estimate_text(double value, double error, int decimals = 4);
+std::string fixed_text(double value, int decimals);  // printf's %.*f
 
 }  // namespace jamfarm

@@ -114,7 +114,7 @@ void farm(const CampaignSpec& spec, const FarmArgs& a, const Shard& shard) {
     for (const auto& l : r.lines)
       std::cerr << "jamfarm:   sigma " << l.sigma << " mu " << l.mu << " " << line_name(l.line) << ": "
                 << (l.ok ? estimate_text(l.phi_c, l.error) +
-                               (l.met() ? " (target met)" : " (target " + std::to_string(l.precision) + " not met)")
+                               (l.met() ? " (target met)" : " (target " + fixed_text(l.precision, 4) + " not met)")
                          : "not located (" + l.note + ")")
                 << "\n";
   }

@@ -28,11 +28,11 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
       }
       std::cout << estimate_text(f->phi_c, f->phi_c_err);
       if (f->method != FitMethod::inflection)
-        std::cout << ", " << info(line).exponent << " " << f->exponent
-                  << " +- " << f->exponent_err << " (chi2/dof " << f->chi2_dof << ", " << f->points << " points"
-                  << (f->at_bound ? "; held at the bracket's end " + std::to_string(*f->bound) : std::string())
+        std::cout << ", " << info(line).exponent << " " << estimate_text(f->exponent, f->exponent_err, 2)
+                  << " (chi2/dof " << fixed_text(f->chi2_dof, 2) << ", " << f->points << " points"
+                  << (f->at_bound ? "; held at the bracket's end " + fixed_text(*f->bound, 4) : std::string())
                   << (extrapolated(*f)
-                          ? "; extrapolated " + std::to_string(beyond_data(*f)) + " beyond the last point: no phi above it was run where it stops"
+                          ? "; extrapolated " + fixed_text(beyond_data(*f), 4) + " beyond the last point: no phi above it was run where it stops"
                           : std::string())
                   << ")";
       else

@@ -208,6 +208,7 @@ TEST(Lines, AnEstimateIsWrittenToFourDecimalsOrToItsErrorsFirstDigit) {
   EXPECT_EQ(estimate_text(0.64252, 0.0006), "0.6425 +- 0.0006");
   EXPECT_EQ(estimate_text(0.64252, 0.00004), "0.64252 +- 0.00004");  // not "+- 0.0000"
   EXPECT_EQ(estimate_text(0.6, 0.0), "0.6000 +- 0.0000");
+  EXPECT_EQ(estimate_text(0.77026, 0.092882, 2), "0.77 +- 0.09");  // an exponent
 }
 
 TEST(Lines, TooFewPointsAreReportedNotFitted) {
