@@ -19,6 +19,11 @@ FitData j1_data(const std::vector<PointSummary>& points) {
       d.phi.push_back(p.phi);
       d.y.push_back(p.t_jam->value);
       d.err.push_back(p.t_jam->error);
+      d.events.push_back(p.t_jam->n);
+    } else if (!p.t_jam && p.t_jam_lower_bound > 0) {
+      // Flows that never jammed: their flow time bounds the jamming rate there.
+      d.none_phi.push_back(p.phi);
+      d.none_exposure.push_back(p.t_jam_lower_bound);
     }
   return d;
 }
@@ -271,8 +276,9 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     const std::vector<PointSummary> bp = summarize_points(sample, o.aggregate);
     for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
       if (!f->ok) continue;
-      const LineFit r =
+      LineFit r =
           fit_one(f->line, bp, o, 0, f->method == FitMethod::inflection ? J3Method::inflection : J3Method::power_law);
+      if (f->line == Line::J1) reject_extrapolated_j1(r, bp);  // not a location in the replica either
       if (!r.ok) continue;
       pc[f->line].push_back(r.phi_c);
       ex[f->line].push_back(r.exponent);

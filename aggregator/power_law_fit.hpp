@@ -9,6 +9,8 @@
 // (max_gap): where the definition of a line bounds it by the data (no steady
 // flow is ever seen above phi_J2), a divergence the fit would put further
 // away is held at the bound, and the result says so (at_bound).
+// A mean waiting time made of counted events (t_jam) is fitted by its
+// Poisson likelihood instead, with the phi where none came (FitData).
 #include <string>
 #include <vector>
 
@@ -16,6 +18,17 @@ namespace jamfarm {
 
 struct FitData {
   std::vector<double> phi, y, err;  // y > 0, err > 0
+  // y a mean waiting time (t_jam): phi where no event came in the exposure
+  // (flows that never jammed, their total flow time). Each adds the Poisson
+  // deviance of seeing none, 2 exposure / y(phi), where the law is defined
+  // (beyond phi_c on the data's side), so that the long flows that did not
+  // jam bound the divergence too, not only the points that have a jam.
+  std::vector<double> none_phi, none_exposure;
+  // With y a mean waiting time from counted events: each point's count (then
+  // y * count is its exposure, and its row is the Poisson deviance residual
+  // of that count, not the log-space residual: a point of one jam is a count
+  // of one, not a value known to within its size).
+  std::vector<double> events;
 };
 
 enum class CriticalSide {

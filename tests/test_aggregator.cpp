@@ -138,6 +138,38 @@ TEST(PowerLawFit, AFitThatRunsOntoADataPointIsNoDivergence) {
   EXPECT_NEAR(g.phi_c, 0.5995, 1e-5);
 }
 
+TEST(PowerLawFit, FlowsThatNeverJammedBoundTheDivergenceWhereTheJamsAloneCannot) {
+  // The paper box's flows after round 8 (results/paper-sigma2e-3-mu0.1):
+  // t_jam at the four phi where flows jammed (one or two jams each) has no
+  // trend a power law can pin; the flows that never jammed (0.6375: none in
+  // 5000 tau of flow) say where the jamming rate vanishes.
+  FitData d;
+  d.phi = {0.6387, 0.6406, 0.6413, 0.6419};
+  d.y = {239.57, 183.795, 205.64, 43.32};
+  d.err = {239.57, 129.963, 205.64, 43.32};
+  EXPECT_FALSE(fit_power_law(d, CriticalSide::below_data).ok);
+  d.none_phi = {0.60, 0.61, 0.62, 0.625, 0.63, 0.635, 0.6375, 0.6381, 0.6394, 0.64};
+  d.none_exposure = {400, 400, 400, 800, 400, 400, 5000, 2400, 800, 300};
+  const PowerLaw f = fit_power_law(d, CriticalSide::below_data);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_GT(f.phi_c, 0.6370);  // not below the long flows that never jammed
+  EXPECT_LT(f.phi_c, 0.6387);
+  EXPECT_LT(f.exponent, -1.0);  // a divergence (alpha ~ 2), not a flat rest
+  // Flows without a jam on the far side of phi_c (the Flow region) change nothing.
+  FitData exact;
+  for (double phi : {0.63, 0.64, 0.65, 0.66}) {
+    exact.phi.push_back(phi);
+    exact.y.push_back(0.01 * std::pow(phi - 0.62, -2.0));
+    exact.err.push_back(0.3 * exact.y.back());
+  }
+  exact.none_phi = {0.60, 0.61};
+  exact.none_exposure = {1e4, 1e4};
+  const PowerLaw g = fit_power_law(exact, CriticalSide::below_data);
+  ASSERT_TRUE(g.ok) << g.reason;
+  EXPECT_NEAR(g.phi_c, 0.62, 1e-6);
+  EXPECT_NEAR(g.exponent, -2.0, 1e-4);
+}
+
 // Synthetic catalogs from known laws, with noise between seeds: over many
 // draws the fitted values fall within their reported (bootstrap) errors about
 // as often as a standard error promises.
@@ -201,6 +233,46 @@ TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
   EXPECT_GE(covered2, 0.8 * fits2);
   EXPECT_GE(covered_g, 0.8 * fits2);
   EXPECT_GE(covered1, 0.8 * fits1);
+}
+
+// Flow & Jam points of few seeds (8 a point, runs of 200 tau; the paper box
+// has 2 - 18): phi_J1 from the counts of jams and the flow time, including
+// the phi where no flow jammed, within an error that says how far it is.
+TEST(Lines, FewJamsAPointGivePhiJ1WithinItsError) {
+  const double phi_J1 = 0.60, alpha = 1.75, A = 0.05;
+  double s2 = 0;
+  int fits = 0, covered = 0;
+  const int draws = 30;
+  LineOptions o;
+  o.bootstrap = 60;
+  for (int d = 0; d < draws; ++d) {
+    Random rng(mix_seed(77, static_cast<std::uint64_t>(d)));
+    std::vector<RunRecord> jams;
+    for (double phi : {0.59, 0.595, 0.60, 0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
+      for (long s = 1; s <= 8; ++s) {
+        RunRecord r = creep_run(phi, 100 + s);
+        r.sigma = 3e-3;
+        const double T = 200, tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
+        const double t = -tau * std::log(1.0 - rng.uniform());
+        if (t < T) {
+          r.regime = "flow_then_jam";
+          r.t_jam = t;
+        } else {
+          r.regime = "flow";
+          r.censored = true;
+          r.t_end = T;
+        }
+        jams.push_back(r);
+      }
+    const PhaseLines l = fit_lines(jams, o);
+    if (!l.j1.ok) continue;
+    ++fits;
+    s2 += (l.j1.phi_c - phi_J1) * (l.j1.phi_c - phi_J1);
+    covered += std::abs(l.j1.phi_c - phi_J1) <= 2 * l.j1.phi_c_err;
+  }
+  EXPECT_GE(fits, draws - 4);
+  EXPECT_LT(std::sqrt(s2 / fits), 0.004);  // the log-space fit of t_jam alone: 0.0057, its errors 0.028
+  EXPECT_GE(covered, 0.75 * fits);
 }
 
 TEST(Lines, AnEstimateIsWrittenToFourDecimalsOrToItsErrorsFirstDigit) {
