@@ -34,6 +34,23 @@ RunRecord creep_run(double phi, long seed) {
   return r;
 }
 
+// A flow (at sigma 3e-3: a (sigma, mu) of its own) that jams after an
+// exponential time of mean tau, or is still flowing when cut at T.
+RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng) {
+  RunRecord r = creep_run(phi, seed);
+  r.sigma = 3e-3;
+  const double t = -tau * std::log(1.0 - rng.uniform());
+  if (t < T) {
+    r.regime = "flow_then_jam";
+    r.t_jam = t;
+  } else {
+    r.regime = "flow";
+    r.censored = true;
+    r.t_end = T;
+  }
+  return r;
+}
+
 TEST(CensoredJammingTime, MaximumLikelihoodIsUnbiasedWhereTheNaiveMeanIsNot) {
   // Exponential jamming times of mean 10, runs cut at T = 10: most runs are
   // censored, and the jammed ones are the short ones.
@@ -197,19 +214,8 @@ TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
     // t_jam: exponential, mean A (phi - phi_J1)^-alpha, above phi_J1, censored at T.
     for (double phi : {0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
       for (long s = 1; s <= 30; ++s) {
-        RunRecord r = creep_run(phi, 100 + s);
-        r.sigma = 3e-3;  // its own (sigma, mu): the flows above run forever
         const double tau = A * std::pow(phi - phi_J1, -alpha);
-        const double t = -tau * std::log(1.0 - rng.uniform()), T = 3 * tau;
-        if (t < T) {
-          r.regime = "flow_then_jam";
-          r.t_jam = t;
-        } else {
-          r.regime = "flow";
-          r.censored = true;
-          r.t_end = T;
-        }
-        jams.push_back(r);
+        jams.push_back(flow_watched_for_jam(phi, 100 + s, tau, 3 * tau, rng));
       }
     const PhaseLines l = fit_lines(runs, o);
     const PhaseLines lj = fit_lines(jams, o);
@@ -250,19 +256,8 @@ TEST(Lines, FewJamsAPointGivePhiJ1WithinItsError) {
     std::vector<RunRecord> jams;
     for (double phi : {0.59, 0.595, 0.60, 0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
       for (long s = 1; s <= 8; ++s) {
-        RunRecord r = creep_run(phi, 100 + s);
-        r.sigma = 3e-3;
-        const double T = 200, tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
-        const double t = -tau * std::log(1.0 - rng.uniform());
-        if (t < T) {
-          r.regime = "flow_then_jam";
-          r.t_jam = t;
-        } else {
-          r.regime = "flow";
-          r.censored = true;
-          r.t_end = T;
-        }
-        jams.push_back(r);
+        const double tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
+        jams.push_back(flow_watched_for_jam(phi, 100 + s, tau, 200, rng));
       }
     const PhaseLines l = fit_lines(jams, o);
     if (!l.j1.ok) continue;
