@@ -11,7 +11,6 @@
 // virial) in a bulk box of the gap's volume and in the gap itself.
 //   build/bench/jamfarm_protocol_rcp LX LY LZ T_INFLATE [T_INFLATE ...]
 // (BOXES=bulk or BOXES=gap runs only one of the two.)
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -24,28 +23,15 @@ using namespace jamfarm;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[(v.size() - 1) / 2];  // the lower middle one, as the calibration's criterion
-}
-
-struct Found {
-  std::vector<double> phi;  // each seed's N_max v0 / V0 (nominal)
-  std::vector<std::size_t> n;
-};
-
-Found largest_unjammed(const Box& box, const PreparationSpec& prep, const std::vector<std::uint64_t>& seeds) {
+// Each seed's largest unjammed N and their median, by the calibration itself.
+Calibration largest_unjammed(const Box& box, const PreparationSpec& prep, const std::vector<std::uint64_t>& seeds) {
   CalibrationSpec spec;
   spec.seeds = seeds;
   spec.phi_low = 0.56;
-  const Calibration c = calibrate_phi(box, paper_model(0.0), prep, spec, {}, [](const CalibrationProbe& p) {
+  return calibrate_phi(box, paper_model(0.0), prep, spec, {}, [](const CalibrationProbe& p) {
     std::fprintf(stderr, "  seed %llu N %zu: %s (P %.3g)\n", static_cast<unsigned long long>(p.seed), p.n,
                  p.jammed ? "jammed" : "unjammed", p.max_pressure);
   });
-  Found f;
-  f.n = c.seed_n_max;
-  for (std::size_t n : f.n) f.phi.push_back(phi_of_grains(box, n));
-  return f;
 }
 
 }  // namespace
@@ -68,11 +54,10 @@ int main(int argc, char** argv) {
       if ((only == "bulk" && !bulk) || (only == "gap" && bulk)) continue;
       const Box box{lx, ly, lz, bulk};
       std::fprintf(stderr, "inflation %g tau, %s\n", prep.inflation_time, bulk ? "bulk" : "gap");
-      const Found f = largest_unjammed(box, prep, seeds);
+      const Calibration c = largest_unjammed(box, prep, seeds);
       std::printf("| %g | %g x %g x %g %s |", prep.inflation_time, lx, ly, lz, bulk ? "periodic (bulk)" : "gap, random plates");
-      for (std::size_t k = 0; k < f.n.size(); ++k) std::printf("%s%zu", k ? ", " : " ", f.n[k]);
-      std::vector<double> nd(f.n.begin(), f.n.end());
-      std::printf(" | %.0f | %.4f |\n", median(nd), median(f.phi));
+      for (std::size_t k = 0; k < c.seed_n_max.size(); ++k) std::printf("%s%zu", k ? ", " : " ", c.seed_n_max[k]);
+      std::printf(" | %zu | %.4f |\n", c.n_max, c.phi_nominal_max);
       std::fflush(stdout);
     }
   }
