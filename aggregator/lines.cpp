@@ -12,20 +12,14 @@
 
 namespace jamfarm {
 
+// Every phi where flows were watched: the flows that jammed in the flows'
+// total time (t_jam = that time / the jams; a point with a jam is in Flow &
+// Jam), and where none jammed, the time that bounds the jamming rate there.
 FitData j1_data(const std::vector<PointSummary>& points) {
-  FitData d;
+  std::vector<Count> counts;
   for (const auto& p : points)
-    if (p.region == Region::flow_and_jam && p.t_jam) {
-      d.phi.push_back(p.phi);
-      d.y.push_back(p.t_jam->value);
-      d.err.push_back(p.t_jam->error);
-      d.events.push_back(p.t_jam->n);
-    } else if (!p.t_jam && p.t_jam_lower_bound > 0) {
-      // Flows that never jammed: their flow time bounds the jamming rate there.
-      d.none_phi.push_back(p.phi);
-      d.none_exposure.push_back(p.t_jam_lower_bound);
-    }
-  return d;
+    if (p.t_jam_lower_bound > 0) counts.push_back({p.phi, p.t_jam ? p.t_jam->n : 0, p.t_jam_lower_bound});
+  return counted_data(std::move(counts));
 }
 
 namespace {

@@ -16,8 +16,7 @@ constexpr int kMaxEvaluations = 2000;  // of the residuals, by Levenberg-Marquar
 
 struct Prepared {
   std::vector<double> phi, logy, w;  // w = 1 / sigma_log
-  std::vector<double> none_phi, none_exposure;  // FitData's: no event in the exposure
-  std::vector<double> events, exposure;         // FitData's counts, and y * count (empty: not counts)
+  std::vector<Count> counts;          // FitData's, those watched at all (empty: not counts)
   double edge;                        // the data point nearest phi_c
   double sign;                        // +1: phi_c below the data, -1: above
   double max_gap;                     // the gap stays below it: gap = max_gap / (1 + max_gap / exp(q))
@@ -28,40 +27,39 @@ struct Prepared {
 };
 
 // Residuals, x = (a, p, q), y(phi) = exp(a) |phi - phi_c|^p:
-// r_i = w_i (log y_i - a - p log|phi_i - phi_c|), or, for counted events,
-// the Poisson deviance residual of k_i events where exposure_i / y(phi_i)
-// are expected; then one per phi without an event: sqrt(2 exposure / y)
-// beyond phi_c (the deviance of none at rate 1 / y), 0 on the other side.
+// r_i = w_i (log y_i - a - p log|phi_i - phi_c|), or, for counts, the
+// Poisson deviance residual of k_i events where mu_i = exposure_i / y(phi_i)
+// are expected, mu_i = 0 where the law is not defined (beyond phi_c on the
+// wrong side: only a count of none can be there, and it costs nothing).
 struct Residuals : Eigen::DenseFunctor<double> {
   const Prepared& d;
   explicit Residuals(const Prepared& data)
-      : Eigen::DenseFunctor<double>(3, static_cast<int>(data.phi.size() + data.none_phi.size())), d(data) {}
+      : Eigen::DenseFunctor<double>(3, static_cast<int>(data.counts.empty() ? data.phi.size() : data.counts.size())),
+        d(data) {}
   int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& r) const {
     const double pc = d.phi_c(x[2]);
-    for (std::size_t i = 0; i < d.phi.size(); ++i) {
-      const double g = std::abs(d.phi[i] - pc);
-      if (d.events.empty()) {
-        r[static_cast<Eigen::Index>(i)] = d.w[i] * (d.logy[i] - x[0] - x[1] * std::log(g));
-        continue;
-      }
-      // Poisson deviance residual of k events where mu = exposure / y(phi) are expected.
-      const double k = d.events[i], mu = d.exposure[i] * std::exp(-x[0] - x[1] * std::log(g));
-      const double dev = std::max(0.0, 2.0 * (mu - k + k * std::log(k / mu)));
-      r[static_cast<Eigen::Index>(i)] = (mu > k ? 1.0 : -1.0) * std::sqrt(dev);
+    if (d.counts.empty()) {
+      for (std::size_t i = 0; i < d.phi.size(); ++i)
+        r[static_cast<Eigen::Index>(i)] = d.w[i] * (d.logy[i] - x[0] - x[1] * std::log(std::abs(d.phi[i] - pc)));
+      return 0;
     }
-    for (std::size_t k = 0; k < d.none_phi.size(); ++k) {
-      const double signed_gap = (d.none_phi[k] - pc) * d.sign;  // > 0 where the law is defined
-      const double rate = signed_gap > 0 ? std::exp(-x[0] - x[1] * std::log(signed_gap)) : 0.0;
-      r[static_cast<Eigen::Index>(d.phi.size() + k)] = std::sqrt(2.0 * d.none_exposure[k] * rate);
+    for (std::size_t i = 0; i < d.counts.size(); ++i) {
+      const Count& c = d.counts[i];
+      const double signed_gap = (c.phi - pc) * d.sign;  // > 0 where the law is defined
+      const double k = c.events;
+      const double mu = signed_gap > 0 ? c.exposure * std::exp(-x[0] - x[1] * std::log(signed_gap)) : 0.0;
+      const double dev = k > 0 ? std::max(0.0, 2.0 * (mu - k + k * std::log(k / mu))) : 2.0 * mu;
+      r[static_cast<Eigen::Index>(i)] = (mu > k ? 1.0 : -1.0) * std::sqrt(dev);
     }
     return 0;
   }
-  // Rows that count as data for the fit's degrees of freedom: the events, and
-  // the phi without one where the law is defined.
+  // Rows that count as data for the fit's degrees of freedom: all of them,
+  // or of counts those where the law is defined.
   int counted(const Eigen::VectorXd& x) const {
+    if (d.counts.empty()) return static_cast<int>(d.phi.size());
     const double pc = d.phi_c(x[2]);
-    int n = static_cast<int>(d.phi.size());
-    for (double p : d.none_phi) n += (p - pc) * d.sign > 0;
+    int n = 0;
+    for (const Count& c : d.counts) n += (c.phi - pc) * d.sign > 0;
     return n;
   }
 };
@@ -83,6 +81,18 @@ double linear_fit(const Prepared& d, double pc, double& a, double& p) {
 }
 
 }  // namespace
+
+FitData counted_data(std::vector<Count> counts) {
+  FitData d;
+  for (const Count& c : counts)
+    if (c.events > 0 && c.exposure > 0) {
+      d.phi.push_back(c.phi);
+      d.y.push_back(c.exposure / c.events);
+      d.err.push_back(d.y.back() / std::sqrt(static_cast<double>(c.events)));
+    }
+  d.counts = std::move(counts);
+  return d;
+}
 
 PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   PowerLaw out;
@@ -106,16 +116,8 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
     d.logy.push_back(std::log(data.y[i]));
     d.w.push_back(1.0 / std::max(data.err[i] / data.y[i], 1e-3));
   }
-  if (data.events.size() == data.phi.size())
-    for (std::size_t i = 0; i < data.phi.size(); ++i) {
-      d.events.push_back(data.events[i]);
-      d.exposure.push_back(data.y[i] * data.events[i]);
-    }
-  for (std::size_t k = 0; k < data.none_phi.size(); ++k)
-    if (data.none_exposure[k] > 0) {
-      d.none_phi.push_back(data.none_phi[k]);
-      d.none_exposure.push_back(data.none_exposure[k]);
-    }
+  for (const Count& c : data.counts)
+    if (c.exposure > 0) d.counts.push_back(c);
   // Start: the best linear fit over a grid of gaps from 1e-4 to 0.3 (or the bound).
   double best = std::numeric_limits<double>::infinity(), q0 = 0, a0 = 0, p0 = 0;
   const double top = std::min(0.3, 0.999 * d.max_gap);

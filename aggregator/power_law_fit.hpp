@@ -9,27 +9,35 @@
 // (max_gap): where the definition of a line bounds it by the data (no steady
 // flow is ever seen above phi_J2), a divergence the fit would put further
 // away is held at the bound, and the result says so (at_bound).
-// A mean waiting time made of counted events (t_jam) is fitted by its
-// Poisson likelihood instead, with the phi where none came (FitData).
+// A mean waiting time measured by counting events (t_jam: flows that jammed)
+// is fitted by the Poisson likelihood of its counts instead (FitData::counts).
 #include <string>
 #include <vector>
 
 namespace jamfarm {
 
+// What was seen at one phi while watching for an event: how many came in how
+// much time (t_jam: the flows that jammed, in the flows' total time).
+struct Count {
+  double phi = 0;
+  int events = 0;  // 0: none came, and the time watched still bounds the rate
+  double exposure = 0;
+};
+
 struct FitData {
   std::vector<double> phi, y, err;  // y > 0, err > 0
-  // y a mean waiting time (t_jam): phi where no event came in the exposure
-  // (flows that never jammed, their total flow time). Each adds the Poisson
-  // deviance of seeing none, 2 exposure / y(phi), where the law is defined
-  // (beyond phi_c on the data's side), so that the long flows that did not
-  // jam bound the divergence too, not only the points that have a jam.
-  std::vector<double> none_phi, none_exposure;
-  // With y a mean waiting time from counted events: each point's count (then
-  // y * count is its exposure, and its row is the Poisson deviance residual
-  // of that count, not the log-space residual: a point of one jam is a count
-  // of one, not a value known to within its size).
-  std::vector<double> events;
+  // Non-empty: y is a mean waiting time and the fit is to these counts, one
+  // per phi watched, each by its Poisson deviance with exposure / y(phi)
+  // expected (none expected where the law is not defined): a point of one
+  // event is a count of one, not a value known to within its size, and the
+  // long watches that saw none bound the divergence too. phi, y, err are then
+  // the counts with an event (counted_data), for the start and the plots.
+  std::vector<Count> counts;
 };
+
+// The fit data of counts: y = exposure / events and err = y / sqrt(events)
+// at each phi with an event.
+FitData counted_data(std::vector<Count> counts);
 
 enum class CriticalSide {
   below_data,  // phi_c < every phi (t_jam ~ (phi - phi_J1)^-alpha)

@@ -160,28 +160,30 @@ TEST(PowerLawFit, FlowsThatNeverJammedBoundTheDivergenceWhereTheJamsAloneCannot)
   // t_jam at the four phi where flows jammed (one or two jams each) has no
   // trend a power law can pin; the flows that never jammed (0.6375: none in
   // 5000 tau of flow) say where the jamming rate vanishes.
-  FitData d;
-  d.phi = {0.6387, 0.6406, 0.6413, 0.6419};
-  d.y = {239.57, 183.795, 205.64, 43.32};
-  d.err = {239.57, 129.963, 205.64, 43.32};
-  EXPECT_FALSE(fit_power_law(d, CriticalSide::below_data).ok);
-  d.none_phi = {0.60, 0.61, 0.62, 0.625, 0.63, 0.635, 0.6375, 0.6381, 0.6394, 0.64};
-  d.none_exposure = {400, 400, 400, 800, 400, 400, 5000, 2400, 800, 300};
+  const std::vector<Count> jammed{{0.6387, 1, 239.57}, {0.6406, 2, 367.59}, {0.6413, 1, 205.64}, {0.6419, 1, 43.32}};
+  FitData logs = counted_data(jammed);
+  logs.counts.clear();  // the same t_jam fitted as values in log space
+  EXPECT_FALSE(fit_power_law(logs, CriticalSide::below_data).ok);
+  std::vector<Count> watched = jammed;
+  const std::vector<double> none_phi{0.60, 0.61, 0.62, 0.625, 0.63, 0.635, 0.6375, 0.6381, 0.6394, 0.64};
+  const std::vector<double> none_time{400, 400, 400, 800, 400, 400, 5000, 2400, 800, 300};
+  for (std::size_t i = 0; i < none_phi.size(); ++i) watched.push_back({none_phi[i], 0, none_time[i]});
+  const FitData d = counted_data(watched);
+  ASSERT_EQ(d.phi.size(), 4u);
+  EXPECT_DOUBLE_EQ(d.y[1], 183.795);  // t_jam = the flow time / the jams
   const PowerLaw f = fit_power_law(d, CriticalSide::below_data);
   ASSERT_TRUE(f.ok) << f.reason;
-  EXPECT_GT(f.phi_c, 0.6370);  // not below the long flows that never jammed
-  EXPECT_LT(f.phi_c, 0.6387);
-  EXPECT_LT(f.exponent, -1.0);  // a divergence (alpha ~ 2), not a flat rest
+  // The deviance profiled over phi_c is nearly flat from 0.630 to 0.6375
+  // (7.6, 7.36 at 0.636, 7.45: these counts do not pin phi_J1, the
+  // bootstrap says so) and rises steeply above: the fit lands in that
+  // valley, with a steep divergence, not on the nearest jam.
+  EXPECT_GT(f.phi_c, 0.6300);
+  EXPECT_LT(f.phi_c, 0.6380);
+  EXPECT_LT(f.exponent, -1.0);
   // Flows without a jam on the far side of phi_c (the Flow region) change nothing.
-  FitData exact;
-  for (double phi : {0.63, 0.64, 0.65, 0.66}) {
-    exact.phi.push_back(phi);
-    exact.y.push_back(0.01 * std::pow(phi - 0.62, -2.0));
-    exact.err.push_back(0.3 * exact.y.back());
-  }
-  exact.none_phi = {0.60, 0.61};
-  exact.none_exposure = {1e4, 1e4};
-  const PowerLaw g = fit_power_law(exact, CriticalSide::below_data);
+  std::vector<Count> exact{{0.60, 0, 1e4}, {0.61, 0, 1e4}};
+  for (double phi : {0.63, 0.64, 0.65, 0.66}) exact.push_back({phi, 10, 10 * 0.01 * std::pow(phi - 0.62, -2.0)});
+  const PowerLaw g = fit_power_law(counted_data(exact), CriticalSide::below_data);
   ASSERT_TRUE(g.ok) << g.reason;
   EXPECT_NEAR(g.phi_c, 0.62, 1e-6);
   EXPECT_NEAR(g.exponent, -2.0, 1e-4);
