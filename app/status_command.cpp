@@ -135,7 +135,7 @@ void print_status(const json& s) {
             << t["failed"] << " failed\n";
   for (const auto& c : s["calibrations"]) {
     // dV exactly as stored: give it to "fixed" mode (or run-one --dv) to reuse it.
-    std::cout << "  phi calibration: N_max " << c["n_max"] << " (nominal phi " << c["phi_nominal_max"] << "), dV "
+    std::cout << "  phi calibration: N_max " << c["n_max"] << " (nominal phi " << fixed_text(c["phi_nominal_max"].get<double>(), 4) << "), dV "
               << c["dV"].dump() << " D^3, criterion " << c["criterion"].get<std::string>();
     if (c.contains("seed_n_max")) std::cout << ", each seed's N_max " << c["seed_n_max"].dump();
     std::cout << "\n";
