@@ -5,8 +5,10 @@
 // particle-steps and core-hours of both and their phi_J +- error
 // (bench/README.md). The grids share one catalog: a denser grid adds only
 // its new runs, and each grid's lines are fitted on its own runs alone.
-//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic] [--threads N] [--max-ratio R]
-// --synthetic: the stand-in engine with known lines of the tests (seconds).
+//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K]] [--threads N] [--max-ratio R]
+// --synthetic: the stand-in engine with known lines of the tests (seconds);
+// --universes K: K realizations of its noise (OUTDIR/universe-k each), and
+// the median, least and largest ratio over them: one draw is one draw.
 // --max-ratio: give up once a grid costs R times the adaptive campaign and is
 // still not as good (the ratio is then a lower bound; default 8).
 #include <omp.h>
@@ -18,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <string>
 
@@ -145,53 +148,29 @@ void print_table(const AdaptiveTarget& target, const Result& adaptive, const Res
               winner ? "" : " (a lower bound: no grid tried was as good)");
 }
 
-}  // namespace
+// One comparison: the adaptive campaign, then the grids (candidate_grids),
+// cheapest first, until one is as good or costs max_ratio x as much.
+struct Comparison {
+  Result adaptive, grid;
+  std::optional<Grid> winner;
+  double ratio() const { return grid.cost.particle_steps / adaptive.cost.particle_steps; }
+};
 
-int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic] [--threads N]\n";
-    return 2;
-  }
-  const std::string spec_file = argv[1], out = argv[2];
-  bool synthetic = false;
-  int threads = 0;
-  double max_ratio = 8;
-  for (int k = 3; k < argc; ++k) {
-    if (!std::strcmp(argv[k], "--synthetic")) synthetic = true;
-    if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
-    if (!std::strcmp(argv[k], "--max-ratio") && k + 1 < argc) max_ratio = std::atof(argv[++k]);
-  }
+Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const std::string& out, const FarmOptions& o,
+                   double max_ratio) {
   std::filesystem::create_directories(out);
-  const CampaignSpec spec = read_campaign(spec_file);
-  if (!spec.adaptive || spec.adaptive->targets.size() != 1) {
-    std::cerr << "the spec must be adaptive, at one (sigma, mu)\n";
-    return 2;
-  }
   const AdaptiveSpec& a = *spec.adaptive;
   const AdaptiveTarget& target = a.targets.front();
-  jamfarm::testing::SyntheticExecutor fake;
-  FarmOptions o;
-  o.code_version = "bench";
-  o.threads = threads;
-  o.progress = !synthetic;
-  if (synthetic) o.executor = &fake;
-
+  Comparison c;
   // (a) The adaptive campaign.
-  const std::string adb = out + "/adaptive.db";
-  Result adaptive;
   {
-    Catalog c(adb, Catalog::Access::read_write);
-    const FarmReport r = run_campaign(spec, c, o);
+    Catalog db(out + "/adaptive.db", Catalog::Access::read_write);
+    const FarmReport r = run_campaign(spec, db, o);
     std::cerr << "adaptive: " << r.rounds << " rounds, " << r.adaptive_stop << "\n";
-    adaptive = evaluate(c, [](const RunRecord&) { return true; });
+    c.adaptive = evaluate(db, [](const RunRecord&) { return true; });
   }
-
-  // (b) Uniform grids, cheapest first (candidate_grids): the first as good
-  // as the adaptive campaign wins.
-  const std::vector<Grid> grids = candidate_grids(spec);
-  std::optional<Grid> winner;
-  Result grid;
-  for (const Grid& g : grids) {
+  // (b) Uniform grids: the first as good as the adaptive campaign wins.
+  for (const Grid& g : candidate_grids(spec)) {
     // One catalog per run length (a task's T_max is part of its identity).
     const std::string gdb = out + "/grid-T" + std::to_string(static_cast<int>(g.t_max)) + ".db";
     json j = spec.canonical;
@@ -201,22 +180,96 @@ int main(int argc, char** argv) {
     j["protocols"]["creep"]["T_max"] = g.t_max;
     const CampaignSpec gs = parse_campaign(j, spec_file + " (grid)", SpecOrigin::stored);
     const std::set<double> phis(gs.phi.begin(), gs.phi.end());
-    Catalog c(gdb, Catalog::Access::read_write);
-    run_campaign(gs, c, o);
-    const Result r = evaluate(c, [&](const RunRecord& x) { return phis.count(x.phi) && x.seed <= g.seeds; });
-    const std::string short_of = shortfall(r, adaptive, target);
+    Catalog db(gdb, Catalog::Access::read_write);
+    run_campaign(gs, db, o);
+    const Result r = evaluate(db, [&](const RunRecord& x) { return phis.count(x.phi) && x.seed <= g.seeds; });
+    const std::string short_of = shortfall(r, c.adaptive, target);
     const bool as_good = short_of.empty();
     std::cerr << "grid step " << g.step << " x " << g.seeds << " seeds x T " << g.t_max << ": " << r.cost.runs << " runs, "
               << r.cost.particle_steps << " particle-steps, " << (as_good ? "as good" : "not yet: " + short_of) << "\n";
+    c.grid = r;
     if (as_good) {
-      winner = g;
-      grid = r;
+      c.winner = g;
       break;
     }
-    grid = r;
-    if (r.cost.particle_steps > max_ratio * adaptive.cost.particle_steps) break;  // a lower bound is enough
+    if (r.cost.particle_steps > max_ratio * c.adaptive.cost.particle_steps) break;  // a lower bound is enough
   }
+  return c;
+}
 
-  print_table(target, adaptive, grid, winner);
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K]] [--threads N] [--max-ratio R]\n";
+    return 2;
+  }
+  const std::string spec_file = argv[1], out = argv[2];
+  bool synthetic = false;
+  int threads = 0, universes = 1;
+  double max_ratio = 8;
+  for (int k = 3; k < argc; ++k) {
+    if (!std::strcmp(argv[k], "--synthetic")) synthetic = true;
+    if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
+    if (!std::strcmp(argv[k], "--max-ratio") && k + 1 < argc) max_ratio = std::atof(argv[++k]);
+    if (!std::strcmp(argv[k], "--universes") && k + 1 < argc) universes = std::max(1, std::atoi(argv[++k]));
+  }
+  if (universes > 1 && !synthetic) {
+    std::cerr << "--universes draws other realizations of the synthetic engine's laws: it needs --synthetic\n";
+    return 2;
+  }
+  const CampaignSpec spec = read_campaign(spec_file);
+  if (!spec.adaptive || spec.adaptive->targets.size() != 1) {
+    std::cerr << "the spec must be adaptive, at one (sigma, mu)\n";
+    return 2;
+  }
+  const AdaptiveTarget& target = spec.adaptive->targets.front();
+  std::vector<double> ratios;
+  int lower_bounds = 0;
+  // How far each campaign's lines fall from the synthetic truth, in errors.
+  std::map<std::string, std::vector<double>> pulls;
+  for (int u = 0; u < universes; ++u) {
+    jamfarm::testing::SyntheticLines lines;
+    lines.universe = static_cast<std::uint64_t>(u);
+    jamfarm::testing::SyntheticExecutor fake(lines);
+    FarmOptions o;
+    o.code_version = "bench";
+    o.threads = threads;
+    o.progress = !synthetic;
+    if (synthetic) o.executor = &fake;
+    const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(u) : out;
+    if (universes > 1) std::printf("### universe %d\n\n", u);
+    const Comparison c = compare(spec, spec_file, dir, o, max_ratio);
+    print_table(target, c.adaptive, c.grid, c.winner);
+    ratios.push_back(c.ratio());
+    lower_bounds += !c.winner;
+    for (Line l : kLines) {
+      if (!target.wants(l)) continue;
+      const double truth = l == Line::J1 ? lines.j1 : l == Line::J2 ? lines.j2 : lines.j3;
+      for (const auto& [name, r] : {std::pair<std::string, const Result*>{"adaptive", &c.adaptive}, {"grid", &c.grid}}) {
+        const LineFit& f = r->lines.fit(l);
+        if (f.ok && f.phi_c_err > 0) pulls[name + " " + line_name(l)].push_back((f.phi_c - truth) / f.phi_c_err);
+      }
+    }
+    if (universes > 1) std::printf("\n");
+  }
+  if (universes > 1) {
+    std::sort(ratios.begin(), ratios.end());
+    std::printf("particle-steps, grid / adaptive, over %d universes: median %.2f, min %.2f, max %.2f (%d of them lower "
+                "bounds: no grid tried was as good)\n",
+                universes, ratios[ratios.size() / 2], ratios.front(), ratios.back(), lower_bounds);
+    if (synthetic) {
+      std::printf("\n| lines | located | mean (phi_c - truth) / error | within 2 errors |\n| --- | --- | --- | --- |\n");
+      for (const auto& [name, v] : pulls) {
+        double mean = 0;
+        int within = 0;
+        for (double z : v) {
+          mean += z / static_cast<double>(v.size());
+          within += std::abs(z) <= 2;
+        }
+        std::printf("| %s | %zu | %+.2f | %d |\n", name.c_str(), v.size(), mean, within);
+      }
+    }
+  }
   return 0;
 }

@@ -4,6 +4,7 @@
 // with noise, seeded by the run's identity, so a farm with it is as
 // deterministic as the real one and takes microseconds per run.
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "engine/random.hpp"
@@ -29,6 +30,10 @@ struct SyntheticLines {
   // phi_J2, never vanishing nor crossing over (plastic throughout, as the
   // paper box's at sigma 2e-3; set phi_J3 above the range with it).
   double slip_decay = 0.0;
+  // Another realization of the same laws: 0 draws each run's outcome from
+  // its identity alone; any other value mixes it in (a benchmark judged on
+  // one draw of the noise is judged on that draw).
+  std::uint64_t universe = 0;
 };
 
 class SyntheticExecutor : public TaskExecutor {
@@ -44,7 +49,7 @@ class SyntheticExecutor : public TaskExecutor {
   TaskResult run(const TaskInput& in, const CheckpointSink&, const std::atomic<bool>*) override {
     const TaskRecord& t = in.task;
     const CampaignSpec s = parse_campaign(nlohmann::json::parse(t.params), "task", SpecOrigin::stored);
-    Random rng(content_hash64(t.hash));
+    Random rng(l_.universe ? mix_seed(content_hash64(t.hash), l_.universe) : content_hash64(t.hash));
     auto gauss = [&] {
       double g = 0;
       for (int k = 0; k < 12; ++k) g += rng.uniform();
