@@ -294,6 +294,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     }
     if (f->bootstrap_ok < o.bootstrap / 2) {
       f->ok = false;
+      f->unstable = true;
       f->reason = "unstable: only " + std::to_string(f->bootstrap_ok) + " of " + std::to_string(o.bootstrap) +
                   " bootstrap replicas converge; more seeds needed";
     }

@@ -42,6 +42,9 @@ struct LineFit {
   bool at_bound = false;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
+  // The data's fit converged but fewer than half its bootstrap replicas did:
+  // not located, and more seeds at its points are what it needs.
+  bool unstable = false;
   std::vector<double> phi_used;
   FitData data;           // what was fitted (for the plots)
 };

@@ -372,9 +372,12 @@ class TargetPlanner {
       else if (top_cycle > 0 && top_cycle < phi_top_ && !phis_.count(phi_top_))
         add_point(phi_top_, unpackable_ ? "J3: Delta L at the highest phi that packs" : "J3: Delta L at the top of the range", true);
     } else {
-      // Bracket: the highest slipping phi below the lowest vanished one.
-      const double v = *std::min_element(vanished.begin(), vanished.end());
-      double s = 0;
+      // Bracket: the highest slipping phi below the lowest vanished one
+      // above a slipping phi (one cycle at rest with no slip below every
+      // slipping phi is the seeds' scatter, not the line: seen in the demo).
+      double v = 0, s = 0;
+      for (double x : vanished)
+        if (!slipping.empty() && x > slipping.front() && (v == 0 || x < v)) v = x;
       for (double x : slipping)
         if (x < v) s = std::max(s, x);
       if (s > 0 && new_phi_between(s, v, prec, mid)) add_point(mid, "J3: bracket where Delta L vanishes", true);
@@ -389,11 +392,13 @@ class TargetPlanner {
       fill(from, slipping.back(), static_cast<int>(needed - slipping.size()), prec,
            "J3: Delta L needs " + std::to_string(needed) + " slipping phi, has " + std::to_string(slipping.size()), true);
     }
-    if (f.ok && f.phi_c_err > prec) {
+    // A fit with too large an error, or one unstable over the seeds (the
+    // bootstrap's replicas do not converge), wants the same.
+    if ((f.ok && f.phi_c_err > prec) || f.unstable) {
       // The error is the scatter of Delta L between seeds and the spacing
       // of the points: more cycles at every slipping phi, the highest first,
       // and phi between them where they are more than a quarter precision apart.
-      const std::string why = "J3: error " + fmt(f.phi_c_err) + " > " + fmt(prec);
+      const std::string why = f.ok ? "J3: error " + fmt(f.phi_c_err) + " > " + fmt(prec) : "J3: " + f.reason;
       for (auto it = slipping.rbegin(); it != slipping.rend(); ++it) add(*it, "cycle", a_.seeds_min, why + ": more cycles");
       if (slipping.size() >= 2)
         fill(slipping.front(), slipping.back(), 2, prec, why + ": phi between the slipping ones", true);
