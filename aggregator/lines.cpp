@@ -233,6 +233,46 @@ void reject_extrapolated_j1(LineFit& f, const std::vector<PointSummary>& pts) {
   f.reason = b;
 }
 
+// A replica of phi_J1's counts drawn from the fit itself: at each phi
+// watched, a Poisson count of mean exposure / t_jam(phi) (none below the
+// fitted phi_J1), the exposure kept; then fitted as the data were. Such
+// replicas show the fit's own bias (correct_j1_bias); a resampling of the
+// runs does not (it can only lose the jams of a point, never show one where
+// none came; measured: its replicas' mean sits at the fit's).
+LineFit j1_replica(const LineFit& fit, const std::vector<PointSummary>& pts, Random& rng) {
+  std::vector<Count> counts = fit.data.counts;
+  const PowerLaw law{true, "", fit.phi_c, -fit.exponent, fit.amplitude};
+  for (Count& c : counts)
+    c.events = c.phi > fit.phi_c ? rng.poisson(c.exposure / evaluate(law, c.phi)) : 0;
+  LineFit r = fit;
+  r.data = counted_data(std::move(counts));
+  const PowerLaw p = fit_power_law(r.data, CriticalSide::below_data);
+  r.ok = p.ok;
+  r.reason = p.reason;
+  r.phi_c = p.phi_c;
+  r.exponent = -p.exponent;
+  r.amplitude = p.amplitude;
+  reject_extrapolated_j1(r, pts);  // not a location in the replica either
+  return r;
+}
+
+// The fit of few counts puts phi_J1 too high (toward the lowest jam: 0.001 -
+// 0.003, about one error, on synthetic designs; bench/README.md "How honest
+// phi_J1's error is"), and replicas drawn from the fit show the same bias:
+// the bootstrap's bias-corrected estimate, 2 phi_J1 - the replicas' mean,
+// removes it, unless it would cross the lowest phi where a flow jammed.
+// Only where nearly all replicas located it (kJ1BiasReplicas): those that
+// see no divergence are mostly the ones that went low, and the mean of the
+// rest would overcorrect (seen: 0.5919 for a truth of 0.600 with 35 of 60).
+constexpr double kJ1BiasReplicas = 0.8;
+
+void correct_j1_bias(LineFit& f, const std::vector<double>& replicas, int drawn) {
+  if (replicas.size() < 2 || f.data.phi.empty() || static_cast<double>(replicas.size()) < kJ1BiasReplicas * drawn)
+    return;
+  const double corrected = 2 * f.phi_c - mean_std(replicas).mean;
+  if (corrected < *std::min_element(f.data.phi.begin(), f.data.phi.end())) f.phi_c = corrected;
+}
+
 }  // namespace
 
 double beyond_data(const LineFit& f) {
@@ -257,11 +297,15 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   reject_extrapolated_j1(out.j1, pts);
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);
-  // Bootstrap over seeds: resample the runs of each (point, protocol) group.
+  // Bootstrap over seeds: resample the runs of each (point, protocol) group
+  // (phi_J1: counts drawn from its fit, j1_replica).
   std::map<std::pair<double, std::string>, std::vector<RunRecord>> groups;
   for (const auto& r : runs) groups[{r.phi, r.protocol}].push_back(r);
   Random rng(mix_seed(o.seed, static_cast<std::uint64_t>(out.sigma * 1e12), static_cast<std::uint64_t>(out.mu * 1e9)));
   std::map<Line, std::vector<double>> pc, ex, am;
+  // phi_J1's replicas are drawn from its fit (j1_replica), from a stream of
+  // their own: the other lines' replicas stay as they were.
+  Random j1_rng(mix_seed(o.seed, static_cast<std::uint64_t>(out.sigma * 1e12), static_cast<std::uint64_t>(out.mu * 1e9) + 1));
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<RunRecord> sample;
     for (const auto& [k, g] : groups)
@@ -270,6 +314,14 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     const std::vector<PointSummary> bp = summarize_points(sample, o.aggregate);
     for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
       if (!f->ok) continue;
+      if (f->line == Line::J1) {
+        const LineFit r = j1_replica(*f, pts, j1_rng);
+        if (!r.ok) continue;
+        pc[f->line].push_back(r.phi_c);
+        ex[f->line].push_back(r.exponent);
+        am[f->line].push_back(r.amplitude);
+        continue;
+      }
       LineFit r =
           fit_one(f->line, bp, o, 0, f->method == FitMethod::inflection ? J3Method::inflection : J3Method::power_law);
       if (f->line == Line::J1) reject_extrapolated_j1(r, bp);  // not a location in the replica either
@@ -283,6 +335,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     if (!f->ok) continue;
     f->bootstrap_ok = static_cast<int>(pc[f->line].size());
     spread(pc[f->line], f->phi_c_err);
+    if (f->line == Line::J1) correct_j1_bias(*f, pc[f->line], o.bootstrap);
     spread(ex[f->line], f->exponent_err);
     spread(am[f->line], f->amplitude_err);
     // Held at the bracket's end: the data alone place it beyond, the

@@ -2,6 +2,8 @@
 // A deterministic random stream: the same seed gives the same numbers on every
 // platform and standard library (std::mt19937_64's output is fixed by the
 // standard; the distributions of <random> are not, so the conversions are ours).
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <random>
@@ -14,6 +16,24 @@ class Random {
   // Uniform in [0, 1), 53 random bits.
   double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // A Poisson count of the given mean >= 0: by inversion below 40, else
+  // the normal approximation (Box-Muller), rounded, at least 0.
+  int poisson(double mean) {
+    if (mean <= 0) return 0;
+    if (mean < 40) {
+      double p = std::exp(-mean), cdf = p;
+      const double u = uniform();
+      int k = 0;
+      while (u > cdf && k < 1000) {
+        ++k;
+        p *= mean / k;
+        cdf += p;
+      }
+      return k;
+    }
+    const double g = std::sqrt(-2.0 * std::log(1.0 - uniform())) * std::cos(6.283185307179586 * uniform());
+    return static_cast<int>(std::max(0.0, std::round(mean + std::sqrt(mean) * g)));
+  }
   // 64 random bits (a seed for a sub-stream).
   std::uint64_t bits() { return gen_(); }
   // An integer uniform in [0, n), n > 0 (53 bits: no bias to speak of for any n used here).
