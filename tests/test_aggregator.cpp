@@ -272,6 +272,51 @@ TEST(Lines, FewJamsAPointGivePhiJ1WithinItsError) {
   EXPECT_GE(covered, 0.75 * fits);
 }
 
+// The fit of few counts leans toward the lowest jam (bench/README.md "How
+// honest phi_J1's error is": +0.0017 in this design before the bootstrap's
+// bias correction, -0.0004 after, 200 draws).
+TEST(Lines, PhiJ1IsNotPulledTowardTheLowestJam) {
+  const double phi_J1 = 0.60, alpha = 1.75, A = 0.05;
+  double bias = 0;
+  int fits = 0;
+  LineOptions o;
+  o.bootstrap = 60;
+  for (int d = 0; d < 80; ++d) {
+    Random rng(mix_seed(78, static_cast<std::uint64_t>(d)));
+    std::vector<RunRecord> jams;
+    for (double phi : {0.59, 0.595, 0.60, 0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
+      for (long s = 1; s <= 8; ++s) {
+        const double tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
+        jams.push_back(flow_watched_for_jam(phi, 100 + s, tau, 60, rng));
+      }
+    const PhaseLines l = fit_lines(jams, o);
+    if (!l.j1.ok) continue;
+    ++fits;
+    bias += l.j1.phi_c - phi_J1;
+  }
+  ASSERT_GE(fits, 60);
+  EXPECT_LT(std::abs(bias / fits), 0.001);
+}
+
+TEST(Random, PoissonCountsHaveTheirMeanAndVariance) {
+  for (double mean : {0.3, 5.0, 100.0}) {
+    Random rng(5);
+    double sum = 0, sum2 = 0;
+    const int n = 20000;
+    for (int k = 0; k < n; ++k) {
+      const double x = rng.poisson(mean);
+      sum += x;
+      sum2 += x * x;
+    }
+    const double m = sum / n, var = sum2 / n - m * m;
+    EXPECT_NEAR(m, mean, 4 * std::sqrt(mean / n)) << mean;
+    EXPECT_NEAR(var, mean, 0.05 * mean + 0.01) << mean;
+  }
+  Random a(9), b(9);
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(a.poisson(3.0), b.poisson(3.0));
+  EXPECT_EQ(a.poisson(0.0), 0);
+}
+
 TEST(Lines, AnEstimateIsWrittenToFourDecimalsOrToItsErrorsFirstDigit) {
   EXPECT_EQ(estimate_text(0.6354, 0.004463), "0.6354 +- 0.0045");
   EXPECT_EQ(estimate_text(0.64252, 0.0006), "0.6425 +- 0.0006");
