@@ -15,6 +15,7 @@
 
 #include "aggregator/lines.hpp"
 #include "engine/random.hpp"
+#include "tests/synthetic_flows.hpp"
 
 using namespace jamfarm;
 
@@ -23,25 +24,6 @@ namespace {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
-}
-
-RunRecord flow(double phi, long seed, double tau, double T, Random& rng) {
-  RunRecord r;
-  r.protocol = "creep";
-  r.phi = phi;
-  r.sigma = 2e-3;
-  r.mu = 0.1;
-  r.seed = seed;
-  const double t = -tau * std::log(1.0 - rng.uniform());
-  if (t < T) {
-    r.regime = "flow_then_jam";
-    r.t_jam = t;
-  } else {
-    r.regime = "flow";
-    r.censored = true;
-    r.t_end = T;
-  }
-  return r;
 }
 
 }  // namespace
@@ -61,14 +43,7 @@ int main(int argc, char** argv) {
         int fits = 0, covered = 0;
         for (int d = 0; d < draws; ++d) {
           Random rng(mix_seed(77, static_cast<std::uint64_t>(d)));
-          std::vector<RunRecord> runs;
-          for (double phi0 : {0.59, 0.595, 0.60, 0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
-            for (long s = 1; s <= 8; ++s) {
-              const double phi = phi0 + shift;
-              const double tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
-              runs.push_back(flow(phi, 100 + s, tau, T, rng));
-            }
-          const PhaseLines l = fit_lines(runs, o);
+          const PhaseLines l = fit_lines(testing::flows_near_j1(rng, A, T, shift, 2e-3, phi_J1, alpha), o);
           if (!l.j1.ok) continue;
           ++fits;
           const double e = l.j1.phi_c - phi_J1;

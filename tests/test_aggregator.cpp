@@ -12,6 +12,7 @@
 #include "catalog/catalog.hpp"
 #include "engine/random.hpp"
 #include "scheduler/farm.hpp"
+#include "tests/synthetic_flows.hpp"
 
 namespace jamfarm {
 namespace {
@@ -34,22 +35,10 @@ RunRecord creep_run(double phi, long seed) {
   return r;
 }
 
-// A flow (at sigma 3e-3: a (sigma, mu) of its own) that jams after an
-// exponential time of mean tau, or is still flowing when cut at T.
-RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng) {
-  RunRecord r = creep_run(phi, seed);
-  r.sigma = 3e-3;
-  const double t = -tau * std::log(1.0 - rng.uniform());
-  if (t < T) {
-    r.regime = "flow_then_jam";
-    r.t_jam = t;
-  } else {
-    r.regime = "flow";
-    r.censored = true;
-    r.t_end = T;
-  }
-  return r;
-}
+// (The flows watched for a jam, tests/synthetic_flows.hpp, are at sigma
+// 3e-3: a (sigma, mu) of their own.)
+using testing::flow_watched_for_jam;
+using testing::flows_near_j1;
 
 TEST(CensoredJammingTime, MaximumLikelihoodIsUnbiasedWhereTheNaiveMeanIsNot) {
   // Exponential jamming times of mean 10, runs cut at T = 10: most runs are
@@ -247,7 +236,7 @@ TEST(Lines, FittedLinesCoverTheTruthWithinTheirErrors) {
 // has 2 - 18): phi_J1 from the counts of jams and the flow time, including
 // the phi where no flow jammed, within an error that says how far it is.
 TEST(Lines, FewJamsAPointGivePhiJ1WithinItsError) {
-  const double phi_J1 = 0.60, alpha = 1.75, A = 0.05;
+  const double phi_J1 = 0.60;
   double s2 = 0;
   int fits = 0, covered = 0;
   const int draws = 30;
@@ -255,13 +244,7 @@ TEST(Lines, FewJamsAPointGivePhiJ1WithinItsError) {
   o.bootstrap = 60;
   for (int d = 0; d < draws; ++d) {
     Random rng(mix_seed(77, static_cast<std::uint64_t>(d)));
-    std::vector<RunRecord> jams;
-    for (double phi : {0.59, 0.595, 0.60, 0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
-      for (long s = 1; s <= 8; ++s) {
-        const double tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
-        jams.push_back(flow_watched_for_jam(phi, 100 + s, tau, 200, rng));
-      }
-    const PhaseLines l = fit_lines(jams, o);
+    const PhaseLines l = fit_lines(flows_near_j1(rng, 0.05, 200), o);
     if (!l.j1.ok) continue;
     ++fits;
     s2 += (l.j1.phi_c - phi_J1) * (l.j1.phi_c - phi_J1);
@@ -276,20 +259,14 @@ TEST(Lines, FewJamsAPointGivePhiJ1WithinItsError) {
 // honest phi_J1's error is": +0.0017 in this design before the bootstrap's
 // bias correction, -0.0004 after, 200 draws).
 TEST(Lines, PhiJ1IsNotPulledTowardTheLowestJam) {
-  const double phi_J1 = 0.60, alpha = 1.75, A = 0.05;
+  const double phi_J1 = 0.60;
   double bias = 0;
   int fits = 0;
   LineOptions o;
   o.bootstrap = 60;
   for (int d = 0; d < 80; ++d) {
     Random rng(mix_seed(78, static_cast<std::uint64_t>(d)));
-    std::vector<RunRecord> jams;
-    for (double phi : {0.59, 0.595, 0.60, 0.605, 0.61, 0.615, 0.62, 0.63, 0.64})
-      for (long s = 1; s <= 8; ++s) {
-        const double tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
-        jams.push_back(flow_watched_for_jam(phi, 100 + s, tau, 60, rng));
-      }
-    const PhaseLines l = fit_lines(jams, o);
+    const PhaseLines l = fit_lines(flows_near_j1(rng, 0.05, 60), o);
     if (!l.j1.ok) continue;
     ++fits;
     bias += l.j1.phi_c - phi_J1;

@@ -1,0 +1,48 @@
+#pragma once
+// Synthetic creep runs watched for a jam, for the tests and benchmarks of
+// phi_J1's fit: each flow jams after an exponential time of mean tau, or is
+// still flowing when cut at T.
+#include <cmath>
+#include <vector>
+
+#include "aggregator/runs.hpp"
+#include "engine/random.hpp"
+
+namespace jamfarm::testing {
+
+// One flow at (phi, sigma, mu 0.1), of the given seed.
+inline RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng, double sigma = 3e-3) {
+  RunRecord r;
+  r.protocol = "creep";
+  r.phi = phi;
+  r.sigma = sigma;
+  r.mu = 0.1;
+  r.seed = seed;
+  const double t = -tau * std::log(1.0 - rng.uniform());
+  if (t < T) {
+    r.regime = "flow_then_jam";
+    r.t_jam = t;
+  } else {
+    r.regime = "flow";
+    r.censored = true;
+    r.t_end = T;
+  }
+  return r;
+}
+
+// Flows of 8 seeds at phi_J1 + {-0.01, -0.005, 0, 0.005, 0.01, 0.015, 0.02,
+// 0.03, 0.04} + shift, with t_jam = A (phi - phi_J1)^-alpha above phi_J1
+// (none below), runs cut at T.
+inline std::vector<RunRecord> flows_near_j1(Random& rng, double A, double T, double shift = 0, double sigma = 3e-3,
+                                            double phi_J1 = 0.60, double alpha = 1.75) {
+  std::vector<RunRecord> runs;
+  for (double offset : {-0.01, -0.005, 0.0, 0.005, 0.01, 0.015, 0.02, 0.03, 0.04})
+    for (long s = 1; s <= 8; ++s) {
+      const double phi = phi_J1 + offset + shift;
+      const double tau = phi > phi_J1 ? A * std::pow(phi - phi_J1, -alpha) : 1e300;
+      runs.push_back(flow_watched_for_jam(phi, 100 + s, tau, T, rng, sigma));
+    }
+  return runs;
+}
+
+}  // namespace jamfarm::testing
