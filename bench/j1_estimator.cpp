@@ -6,7 +6,7 @@
 // per (grid shift, A, T) the draws located, the mean and rms of
 // phi_J1 - truth, the median pull (phi_J1 - truth) / error, and how many fall
 // within two errors (a standard error: ~95%).
-//   build/bench/jamfarm_j1_estimator [DRAWS]      (40 draws: ~1 minute)
+//   build/bench/jamfarm_j1_estimator [DRAWS]      (default 40; 200 draws: ~15 s)
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
