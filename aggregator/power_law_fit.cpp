@@ -156,9 +156,11 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   }
   // The other way to see none: phi_c run onto the nearest point itself (a
   // measured finite value cannot sit at the divergence; the "law" is that one
-  // point against a flat rest, its exponent near 0). The start scans gaps
-  // from 1e-4 up, so a gap below 1e-5 is the fit running to zero.
-  if (d.gap(x[2]) < 1e-5) {
+  // point against a flat rest, its exponent near 0). phi is placed on a
+  // 1e-4 grid, and the start scans gaps from 1e-4 up: a gap below 1e-4 is
+  // the fit running onto the point (seen: the demo's phi_J1 2.3e-5 below
+  // its lowest jam, alpha 0.31 +- 0.81).
+  if (d.gap(x[2]) < 1e-4) {
     char b[160];
     std::snprintf(b, sizeof b, "the fit puts phi_c on the nearest point itself (exponent %.2g): no divergence seen",
                   std::abs(x[1]));
