@@ -348,8 +348,10 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     if (f->bootstrap_ok < o.bootstrap / 2) {
       f->ok = false;
       f->unstable = true;
-      f->reason = "unstable: only " + std::to_string(f->bootstrap_ok) + " of " + std::to_string(o.bootstrap) +
-                  " bootstrap replicas converge; more seeds needed";
+      // (the data's own fit said, as a hint of where to look, not a location)
+      f->reason = "unstable: the fit of the data gives " + fixed_text(f->phi_c, 4) + " (exponent " +
+                  fixed_text(f->exponent, 2) + "), but only " + std::to_string(f->bootstrap_ok) + " of " +
+                  std::to_string(o.bootstrap) + " bootstrap replicas converge; more seeds needed";
     }
   }
   return out;
