@@ -79,7 +79,14 @@ json line_json(const LineFit& f) {
 std::string advice(const LineFit& f, double sigma, double mu) {
   std::ostringstream os;
   os << line_name(f.line) << " at sigma " << sigma << ", mu " << mu << ": " << f.reason << ". ";
-  if (f.line == Line::J1)
+  if (f.unstable && f.line == Line::J1)
+    os << "Its points are there but too few jams carry them (a replica that loses a point's jam has too few points): "
+          "add seeds at the Flow & Jam points, with longer runs where few flows jam, and at the highest phi whose "
+          "flows have not jammed";
+  else if (f.unstable)
+    os << "Its points are there but scatter too much between seeds for the fit to hold in every replica: add seeds "
+          "at them";
+  else if (f.line == Line::J1)
     os << "It needs at least 4 phi in the Flow & Jam region (some runs flow, some jam) where flows jammed (t_jam is "
           "the time a flow lasts; runs that slip and jam without flowing do not give one): add seeds there, and run "
           "creep with watch_for_jam and a longer T_max so that the flows have time to jam";
