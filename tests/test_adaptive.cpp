@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "aggregator/lines.hpp"
 #include "aggregator/runs.hpp"
 #include "farm_fixtures.hpp"
 #include "scheduler/adaptive.hpp"
@@ -289,6 +290,72 @@ TEST(Adaptive, InputErrorsNameTheField) {
   EXPECT_EQ(s.phi.front(), 0.56);
   EXPECT_EQ(s.phi.back(), 0.68);
   EXPECT_EQ(s.seeds.size(), 4u);
+}
+
+// Stress cycles (a cycle-only campaign: every point counts for Delta L),
+// four seeds a phi with the given mean Delta L and 10% scatter.
+std::vector<RunRecord> cycles_with_slip(const std::vector<std::pair<double, double>>& phi_slip) {
+  std::vector<RunRecord> runs;
+  for (const auto& [phi, slip] : phi_slip)
+    for (long seed = 1; seed <= 4; ++seed) {
+      RunRecord r;
+      r.protocol = "cycle";
+      r.phi = phi;
+      r.sigma = 2e-3;
+      r.mu = 0.1;
+      r.seed = seed;
+      r.regime = "none";
+      r.slip = slip * (1 + 0.1 * (static_cast<double>(seed) - 2.5));
+      runs.push_back(r);
+    }
+  return runs;
+}
+
+std::vector<PlacedTask> placed_of(const std::vector<RunRecord>& runs) {
+  std::vector<PlacedTask> placed;
+  for (const auto& r : runs) placed.push_back({r.phi, r.sigma, r.mu, r.protocol, r.seed, false});
+  return placed;
+}
+
+// One cycle's Delta L near zero below every slipping phi (the demo's 0.61) is
+// the seeds' scatter, not the line: the bracket is where it vanishes above them.
+TEST(Adaptive, PhiJ3IsBracketedAboveTheSlippingPhiNotBelowThem) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  const auto runs = cycles_with_slip(
+      {{0.61, 0.001}, {0.62, 1.0}, {0.625, 0.7}, {0.63, 0.3}, {0.635, 0.2}, {0.645, 0.004}, {0.66, 0.002}});
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  bool bracketed = false;
+  for (const Proposal& p : plan.proposals)
+    if (p.reason.find("bracket where Delta L vanishes") != std::string::npos) {
+      bracketed = true;
+      EXPECT_GT(p.phi, 0.635);
+      EXPECT_LT(p.phi, 0.645);
+    }
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.protocol + ": " + p.reason;
+  EXPECT_TRUE(bracketed) << "no bracket above the highest slipping phi; proposed:" << proposed << "\n" << plan.stop_text;
+}
+
+// A phi_J3 fit that stands on its points but not over the seeds (fewer than
+// half its replicas converge) gets more cycles at them, not nothing.
+TEST(Adaptive, AnUnstablePhiJ3GetsMoreCyclesAtItsSlippingPhi) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  // A crossover in log Delta L (the inflection's case: it never vanishes)
+  // that the seeds' scatter, a factor of 2 either way, hides in most replicas.
+  std::vector<RunRecord> runs =
+      cycles_with_slip({{0.62, 3.0}, {0.625, 1.0}, {0.63, 0.3}, {0.635, 0.12}, {0.64, 0.1}, {0.645, 0.095}});
+  for (auto& r : runs) *r.slip *= r.seed % 2 ? 2.0 : 0.5;
+  const PhaseLines lines = fit_lines(runs);
+  ASSERT_TRUE(lines.j3.unstable) << lines.j3.reason;
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 200);
+  int more_cycles = 0;
+  for (const Proposal& p : plan.proposals)
+    more_cycles += p.protocol == "cycle" && p.reason.find("unstable") != std::string::npos;
+  EXPECT_GE(more_cycles, 4) << plan.stop_text;
 }
 
 }  // namespace
