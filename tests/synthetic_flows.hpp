@@ -1,8 +1,9 @@
 #pragma once
-// Synthetic creep runs watched for a jam, for the tests and benchmarks of
-// phi_J1's fit: each flow jams after an exponential time of mean tau, or is
-// still flowing when cut at T.
+// Synthetic finished runs for the tests and benchmarks of the fits: creep
+// runs watched for a jam (each flow jams after an exponential time of mean
+// tau, or is still flowing when cut at T), and bare runs to fill in.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "aggregator/runs.hpp"
@@ -10,14 +11,21 @@
 
 namespace jamfarm::testing {
 
-// One flow at (phi, sigma, mu 0.1), of the given seed.
-inline RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng, double sigma = 3e-3) {
+// A finished run of a protocol at (phi, sigma, mu 0.1), of the given seed,
+// its outcome for the caller to fill in.
+inline RunRecord synthetic_run(const std::string& protocol, double phi, long seed, double sigma = 2e-3) {
   RunRecord r;
-  r.protocol = "creep";
+  r.protocol = protocol;
   r.phi = phi;
   r.sigma = sigma;
   r.mu = 0.1;
   r.seed = seed;
+  return r;
+}
+
+// One flow at (phi, sigma, mu 0.1), of the given seed.
+inline RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng, double sigma = 3e-3) {
+  RunRecord r = synthetic_run("creep", phi, seed, sigma);
   const double t = -tau * std::log(1.0 - rng.uniform());
   if (t < T) {
     r.regime = "flow_then_jam";

@@ -14,6 +14,7 @@
 #include "scheduler/adaptive.hpp"
 #include "scheduler/farm.hpp"
 #include "synthetic_executor.hpp"
+#include "synthetic_flows.hpp"
 
 namespace jamfarm {
 namespace {
@@ -298,12 +299,7 @@ std::vector<RunRecord> cycles_with_slip(const std::vector<std::pair<double, doub
   std::vector<RunRecord> runs;
   for (const auto& [phi, slip] : phi_slip)
     for (long seed = 1; seed <= 4; ++seed) {
-      RunRecord r;
-      r.protocol = "cycle";
-      r.phi = phi;
-      r.sigma = 2e-3;
-      r.mu = 0.1;
-      r.seed = seed;
+      RunRecord r = testing::synthetic_run("cycle", phi, seed);
       r.regime = "none";
       r.slip = slip * (1 + 0.1 * (static_cast<double>(seed) - 2.5));
       runs.push_back(r);

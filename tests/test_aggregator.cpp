@@ -25,15 +25,7 @@ double gaussian(Random& r) {
   return g - 6.0;
 }
 
-RunRecord creep_run(double phi, long seed) {
-  RunRecord r;
-  r.protocol = "creep";
-  r.phi = phi;
-  r.sigma = 2e-3;
-  r.mu = 0.1;
-  r.seed = seed;
-  return r;
-}
+RunRecord creep_run(double phi, long seed) { return testing::synthetic_run("creep", phi, seed); }
 
 // (The flows watched for a jam, tests/synthetic_flows.hpp, are at sigma
 // 3e-3: a (sigma, mu) of their own.)
