@@ -1,6 +1,5 @@
 #include "scheduler/adaptive.hpp"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -327,15 +326,13 @@ class TargetPlanner {
     if (!f.ok && phis_.count(top_flow))
       add(top_flow, "creep", a_.seeds_min, "J1: " + f.reason + ": longer runs at the highest unjammed flow",
           longer(top_flow));
-    if (f.ok) {
-      plan_j1_by_information(f, prec);
-      return;
-    }
-    // A fit that fails needs jams everywhere: twice as many at each point, at
-    // least 4 (a 50% error).
+    // Enough jams at each point for the target: the error falls as 1/sqrt(jams)
+    // (and a fit that fails needs at least a 50% error, 4 jams, everywhere).
+    const double factor = f.ok ? std::pow(f.phi_c_err / prec, 2) : 2.0;
     for (const PointSummary* p : fj) {
       const int jams = p->flow_then_jam;  // t_jam's events: flows that jammed
-      const int wanted = std::max(2 * jams, 4);
+      int wanted = static_cast<int>(std::ceil(jams * std::max(factor, 1.25)));
+      if (!f.ok) wanted = std::max(wanted, 4);
       // flow jams per new run (a run that slips and jams adds none)
       const int valid = p->creep_runs - p->runaway;
       const double rate = std::max(valid > 0 ? static_cast<double>(jams) / valid : 0.0, 0.1);
@@ -346,66 +343,6 @@ class TargetPlanner {
               std::to_string(wanted) + (censored_mostly ? ", longer runs" : ""),
           censored_mostly ? std::optional<double>(longer(p->phi)) : std::nullopt);
     }
-  }
-
-  // phi_J1 located, its error above the target: runs where each most shrinks
-  // the variance of phi_J1 per tau of run, from the Fisher information of the
-  // flows' Poisson counts under the current fit (t = A g^-alpha, g = phi -
-  // phi_J1: a count of mean E / t(phi) informs log A, alpha and phi_J1 by
-  // E / t v v^T, v = (-1, log g, -alpha / g)). A run at phi of length T
-  // watches t (1 - e^{-T / t}) of flow, times the share of its packings that
-  // flow; it costs that time, plus ~2 tau for each packing that holds and for
-  // its ramp. Greedy, one run at a time, until the predicted error is 0.7 of
-  // the target or each point's share of the round (2 x seeds.min) is placed.
-  // (On 10 synthetic universes: median grid / adaptive 1.16, 0.55 - 1.80,
-  // against 1.09, 0.18 - 3.00 for the jams-per-point rule it replaced;
-  // bench/README.md.)
-  void plan_j1_by_information(const LineFit& f, double prec) {
-    const double pc = f.phi_c, alpha = f.exponent, A = f.amplitude;
-    auto t_of = [&](double phi) { return A * std::pow(phi - pc, -alpha); };
-    auto v_of = [&](double phi) { return Eigen::Vector3d(-1.0, std::log(phi - pc), -alpha / (phi - pc)); };
-    constexpr double kSetUp = 2.0;  // tau: the ramp, or a held packing's slip and jam
-    struct Candidate {
-      double phi, t_max;
-      Eigen::Matrix3d info;  // of one run there
-      double cost;           // tau
-      int runs = 0;
-    };
-    Eigen::Matrix3d info = 1e-12 * Eigen::Matrix3d::Identity();
-    std::vector<Candidate> candidates;
-    for (const auto& p : points_) {
-      if (p.phi <= pc || p.t_jam_lower_bound <= 0) continue;
-      const double t = t_of(p.phi);
-      const Eigen::Vector3d v = v_of(p.phi);
-      info += p.t_jam_lower_bound / t * v * v.transpose();
-      const int flowed = p.flow + p.flow_then_jam, valid = p.creep_runs - p.runaway;
-      if (flowed == 0 || valid == 0) continue;
-      const double t_max = longer(p.phi), share = static_cast<double>(flowed) / valid;
-      const double watched = share * t * (1 - std::exp(-t_max / t));
-      candidates.push_back({p.phi, t_max, watched / t * v * v.transpose(), watched + (1 - share) * kSetUp + kSetUp});
-    }
-    const int most = 2 * a_.seeds_min * static_cast<int>(candidates.size());
-    for (int k = 0; k < most; ++k) {
-      const double var = info.inverse()(2, 2);
-      if (std::sqrt(var) < 0.7 * prec) break;
-      double best = 0;
-      Candidate* pick = nullptr;
-      for (Candidate& c : candidates) {
-        const double gain = (var - (info + c.info).inverse()(2, 2)) / c.cost;
-        if (gain > best) {
-          best = gain;
-          pick = &c;
-        }
-      }
-      if (!pick) break;
-      info += pick->info;
-      ++pick->runs;
-    }
-    for (const Candidate& c : candidates)
-      if (c.runs > 0)
-        add(c.phi, "creep", c.runs,
-            "J1: where a flow's jams shrink phi_J1's error most (error " + fmt(f.phi_c_err) + " > " + fmt(prec) + ")",
-            c.t_max);
   }
 
   // phi_J3: Delta L of the stress cycles where the packing does not flow,
