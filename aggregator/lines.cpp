@@ -324,7 +324,6 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
       }
       LineFit r =
           fit_one(f->line, bp, o, 0, f->method == FitMethod::inflection ? J3Method::inflection : J3Method::power_law);
-      if (f->line == Line::J1) reject_extrapolated_j1(r, bp);  // not a location in the replica either
       if (!r.ok) continue;
       pc[f->line].push_back(r.phi_c);
       ex[f->line].push_back(r.exponent);
