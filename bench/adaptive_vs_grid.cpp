@@ -26,6 +26,7 @@
 
 #include "aggregator/lines.hpp"
 #include "aggregator/runs.hpp"
+#include "aggregator/statistics.hpp"
 #include "scheduler/farm.hpp"
 #include "tests/synthetic_executor.hpp"
 
@@ -261,13 +262,8 @@ int main(int argc, char** argv) {
     if (synthetic) {
       std::printf("\n| lines | located | mean (phi_c - truth) / error | within 2 errors |\n| --- | --- | --- | --- |\n");
       for (const auto& [name, v] : pulls) {
-        double mean = 0;
-        int within = 0;
-        for (double z : v) {
-          mean += z / static_cast<double>(v.size());
-          within += std::abs(z) <= 2;
-        }
-        std::printf("| %s | %zu | %+.2f | %d |\n", name.c_str(), v.size(), mean, within);
+        const auto within = std::count_if(v.begin(), v.end(), [](double z) { return std::abs(z) <= 2; });
+        std::printf("| %s | %zu | %+.2f | %ld |\n", name.c_str(), v.size(), mean_std(v).mean, static_cast<long>(within));
       }
     }
   }
