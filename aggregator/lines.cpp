@@ -306,11 +306,13 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   // phi_J1's replicas are drawn from its fit (j1_replica), from a stream of
   // their own: the other lines' replicas stay as they were.
   Random j1_rng(mix_seed(o.seed, static_cast<std::uint64_t>(out.sigma * 1e12), static_cast<std::uint64_t>(out.mu * 1e9) + 1));
+  const bool resampled = out.j2.ok || out.j3.ok;  // phi_J1 alone needs no resampling of the runs
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<RunRecord> sample;
-    for (const auto& [k, g] : groups)
-      for (std::size_t n = 0; n < g.size(); ++n)
-        sample.push_back(g[std::min(g.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(g.size())))]);
+    if (resampled)
+      for (const auto& [k, g] : groups)
+        for (std::size_t n = 0; n < g.size(); ++n)
+          sample.push_back(g[std::min(g.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(g.size())))]);
     const std::vector<PointSummary> bp = summarize_points(sample, o.aggregate);
     for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
       if (!f->ok) continue;
