@@ -80,6 +80,19 @@ double linear_fit(const Prepared& d, double pc, double& a, double& p) {
   return (A * s - b).squaredNorm();
 }
 
+// Whether the fit's exponent lies more than two standard errors from zero,
+// the errors from the Jacobian at the fit (Gauss-Newton covariance, scaled
+// by chi2/dof when the scatter exceeds the errors).
+bool exponent_resolved(Eigen::NumericalDiff<Residuals>& nd, const Eigen::VectorXd& x, double chi2_dof) {
+  Eigen::MatrixXd jac(nd.values(), 3);
+  nd.df(x, jac);
+  const Eigen::Matrix3d info = jac.transpose() * jac;
+  Eigen::FullPivLU<Eigen::Matrix3d> lu(info);
+  if (!lu.isInvertible()) return false;
+  const double var = lu.inverse()(1, 1) * std::max(1.0, chi2_dof);
+  return var > 0 && std::abs(x[1]) > 2 * std::sqrt(var);
+}
+
 }  // namespace
 
 FitData counted_data(std::vector<Count> counts) {
@@ -154,13 +167,17 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
     out.reason = "the fit puts phi_c more than 0.5 away from the data: no divergence seen";
     return out;
   }
-  // The other way to see none: phi_c run onto the nearest point itself (a
-  // measured finite value cannot sit at the divergence; the "law" is that one
-  // point against a flat rest, its exponent near 0). phi is placed on a
-  // 1e-4 grid, and the start scans gaps from 1e-4 up: a gap below 1e-4 is
-  // the fit running onto the point (seen: the demo's phi_J1 2.3e-5 below
-  // its lowest jam, alpha 0.31 +- 0.81).
-  if (d.gap(x[2]) < 1e-4) {
+  Eigen::VectorXd r(f.values());
+  f(x, r);
+  const double chi2_dof = r.squaredNorm() / std::max<double>(1.0, static_cast<double>(f.counted(x)) - 3.0);
+  // The other way to see none: phi_c run onto the nearest point itself, the
+  // "law" being that one point against a flat rest (seen: the demo's phi_J1
+  // 2.3e-5 below its lowest jam, alpha 0.31 +- 0.81). phi is placed on a
+  // 1e-4 grid: within 1e-4, a divergence is seen only if its exponent is,
+  // i.e. lies two standard errors from zero; a flow measured just below a
+  // real phi_J2 sits that close (the synthetic grids of bench/README.md,
+  // gamma 0.75, whose fits this rule had refused).
+  if (d.gap(x[2]) < 1e-4 && !exponent_resolved(nd, x, chi2_dof)) {
     char b[160];
     std::snprintf(b, sizeof b, "the fit puts phi_c on the nearest point itself (exponent %.2g): no divergence seen",
                   std::abs(x[1]));
@@ -168,13 +185,11 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
     return out;
   }
   out.at_bound = d.gap(x[2]) > 0.98 * d.max_gap;
-  Eigen::VectorXd r(f.values());
-  f(x, r);
   out.ok = true;
   out.amplitude = std::exp(x[0]);
   out.exponent = x[1];
   out.phi_c = d.phi_c(x[2]);
-  out.chi2_dof = r.squaredNorm() / std::max<double>(1.0, static_cast<double>(f.counted(x)) - 3.0);
+  out.chi2_dof = chi2_dof;
   return out;
 }
 

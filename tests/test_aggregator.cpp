@@ -134,6 +134,20 @@ TEST(PowerLawFit, AFitThatRunsOntoADataPointIsNoDivergence) {
   const PowerLaw g = fit_power_law(near, CriticalSide::below_data);
   ASSERT_TRUE(g.ok) << g.reason;
   EXPECT_NEAR(g.phi_c, 0.5995, 1e-5);
+  // So is one closer than the 1e-4 phi grid to the nearest point, when the
+  // other points show its exponent: eta of flows up to 5e-5 below phi_J2
+  // (a fine grid of the synthetic lines, 3% scatter).
+  FitData close;
+  int k = 0;
+  for (double phi : {0.6, 0.605, 0.61, 0.6135, 0.615, 0.6165, 0.618, 0.6195}) {
+    close.phi.push_back(phi);
+    close.y.push_back(1e-4 * std::pow(0.61955 - phi, -0.75) * (k++ % 2 ? 1.03 : 0.97));
+    close.err.push_back(0.03 * close.y.back());
+  }
+  const PowerLaw h = fit_power_law(close, CriticalSide::above_data);
+  ASSERT_TRUE(h.ok) << h.reason;
+  EXPECT_NEAR(h.phi_c, 0.61955, 5e-5);
+  EXPECT_NEAR(h.exponent, -0.75, 0.1);
 }
 
 TEST(PowerLawFit, FlowsThatNeverJammedBoundTheDivergenceWhereTheJamsAloneCannot) {
