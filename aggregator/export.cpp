@@ -22,7 +22,10 @@ namespace {
 // The index of a named column of a stored series ({"columns": [...], "rows":
 // [...]}, protocols/time_series.hpp), so that no reader depends on the order.
 std::size_t series_column(const nlohmann::json& series, const std::string& name) {
-  const auto& columns = series.at("columns");
+  if (!series.is_object() || !series.contains("columns") || !series.contains("rows"))
+    throw std::runtime_error("a stored time series has no \"columns\" and \"rows\" (not written by jamfarm's protocols: "
+                             "a synthetic or damaged catalog?); `jamfarm export --no-plots` writes the tables alone");
+  const auto& columns = series["columns"];
   for (std::size_t k = 0; k < columns.size(); ++k)
     if (columns[k] == name) return k;
   throw std::runtime_error("a stored time series has no column \"" + name + "\"");

@@ -12,6 +12,8 @@
 #include "catalog/catalog.hpp"
 #include "engine/random.hpp"
 #include "scheduler/farm.hpp"
+#include "tests/farm_fixtures.hpp"
+#include "tests/synthetic_executor.hpp"
 #include "tests/synthetic_flows.hpp"
 
 namespace jamfarm {
@@ -681,6 +683,31 @@ TEST(Export, EmptyCatalogSaysWhatIsMissing) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no finished runs"), std::string::npos) << e.what();
   }
+}
+
+TEST(Export, SeriesWithoutColumnsGiveAClearErrorAndTheTablesStillExport) {
+  // The synthetic engine stores no time series: the figures that draw them
+  // cannot be made, and the export says why and how to get the tables.
+  const std::string db = testing::temp_db("export_no_series");
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    testing::SyntheticExecutor synthetic;
+    FarmOptions o;
+    o.executor = &synthetic;
+    o.threads = 1;
+    run_campaign(parse_campaign(testing::tiny_spec(), "tiny.json"), c, o);
+  }
+  Catalog c(db, Catalog::Access::read_only);
+  const std::string out = testing::temp_path("export_no_series", "");
+  try {
+    export_phase_diagram(c, out);
+    FAIL() << "series without columns were drawn";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--no-plots"), std::string::npos) << e.what();
+  }
+  ExportOptions tables_only;
+  tables_only.plots = false;
+  EXPECT_FALSE(export_phase_diagram(c, out, tables_only).points.empty());
 }
 
 }  // namespace
