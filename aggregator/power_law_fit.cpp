@@ -13,6 +13,7 @@ namespace jamfarm {
 namespace {
 
 constexpr int kMaxEvaluations = 2000;  // of the residuals, by Levenberg-Marquardt
+constexpr double kDevianceCap = 1e200;  // one count's deviance at most (finite, summable)
 
 struct Prepared {
   std::vector<double> phi, logy, w;  // w = 1 / sigma_log
@@ -47,9 +48,15 @@ struct Residuals : Eigen::DenseFunctor<double> {
       const Count& c = d.counts[i];
       const double signed_gap = (c.phi - pc) * d.sign;  // > 0 where the law is defined
       const double k = c.events;
-      const double mu = signed_gap > 0 ? c.exposure * std::exp(-x[0] - x[1] * std::log(signed_gap)) : 0.0;
-      const double dev = k > 0 ? std::max(0.0, 2.0 * (mu - k + k * std::log(k / mu))) : 2.0 * mu;
-      r[static_cast<Eigen::Index>(i)] = (mu > k ? 1.0 : -1.0) * std::sqrt(dev);
+      // In logs, and capped: an expected count that overflows (or vanishes
+      // against events) costs the cap, never the NaN that once read as a
+      // perfect fit (an exponent of 270 with phi_c 2e-8 below the lowest jam).
+      const double log_mu = signed_gap > 0 ? std::log(c.exposure) - x[0] - x[1] * std::log(signed_gap)
+                                           : -std::numeric_limits<double>::infinity();
+      const double mu = std::exp(log_mu);
+      const double dev = k > 0 ? 2.0 * (mu - k + k * (std::log(k) - log_mu)) : 2.0 * mu;
+      const double capped = dev < kDevianceCap ? std::max(0.0, dev) : kDevianceCap;
+      r[static_cast<Eigen::Index>(i)] = (mu > k ? 1.0 : -1.0) * std::sqrt(capped);
     }
     return 0;
   }
@@ -152,7 +159,48 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   Eigen::NumericalDiff<Residuals> nd(f);
   Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals>> lm(nd);
   lm.setMaxfev(kMaxEvaluations);
-  const auto status = lm.minimize(x);
+  auto status = lm.minimize(x);
+  // Counts: the linear start sees only the phi with events, not the flows
+  // that never jammed, and may lead Levenberg-Marquardt onto the edge, where
+  // the gap's parameter has no gradient. Where the fit ends there (or does
+  // not settle), a second start is sought on the deviance itself, over the
+  // same gaps and a grid of exponents (the amplitude making the expected
+  // events total the observed ones), and the fit that ends with the smaller
+  // deviance is kept. (Only then: it costs ~10x a fit, in every bootstrap
+  // replica.)
+  const bool on_edge = !x.allFinite() || d.gap(x[2]) < 1e-4 ||
+                       status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation;
+  if (!d.counts.empty() && on_edge) {
+    auto deviance = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd r(f.values());
+      f(v, r);
+      return r.allFinite() ? r.squaredNorm() : std::numeric_limits<double>::infinity();
+    };
+    double events = 0;
+    for (const Count& c : d.counts) events += c.events;
+    Eigen::VectorXd start(3), trial(3);
+    double best_start = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= 80 && events > 0; ++k) {
+      const double q = d.q_of(std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / 80.0));
+      const double pc = d.phi_c(q);
+      for (double p = -6.0; p <= 1.0 + 1e-9; p += 0.25) {
+        double exposure = 0;  // sum of T_i gap_i^-p where the law is defined
+        for (const Count& c : d.counts)
+          if ((c.phi - pc) * d.sign > 0) exposure += c.exposure * std::exp(-p * std::log((c.phi - pc) * d.sign));
+        if (!(exposure > 0)) continue;
+        trial << std::log(exposure / events), p, q;
+        const double dev = deviance(trial);
+        if (dev < best_start) best_start = dev, start = trial;
+      }
+    }
+    if (best_start < std::numeric_limits<double>::infinity()) {
+      Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals>> second(nd);
+      second.setMaxfev(kMaxEvaluations);
+      const auto second_status = second.minimize(start);
+      const bool usable = second_status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters && start.allFinite();
+      if (usable && (!x.allFinite() || deviance(start) < deviance(x))) x = start, status = second_status;
+    }
+  }
   // Held at a bound the gap's parameter runs off to infinity: that is the answer, not a failure.
   const bool ran_to_bound = max_gap < 0.5 && x.allFinite() && d.gap(x[2]) > 0.98 * d.max_gap;
   if (status == Eigen::LevenbergMarquardtSpace::ImproperInputParameters ||

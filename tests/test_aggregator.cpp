@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include "aggregator/export.hpp"
 #include "aggregator/lines.hpp"
@@ -184,6 +185,25 @@ TEST(PowerLawFit, FlowsThatNeverJammedBoundTheDivergenceWhereTheJamsAloneCannot)
   ASSERT_TRUE(g.ok) << g.reason;
   EXPECT_NEAR(g.phi_c, 0.62, 1e-6);
   EXPECT_NEAR(g.exponent, -2.0, 1e-4);
+}
+
+TEST(PowerLawFit, ACountFitDoesNotFallIntoTheOverflowOfItsExpectedCounts) {
+  // A synthetic grid (bench/README.md, true error: step 0.0015, 16 seeds,
+  // 120 tau, phi_J1 drawn near 0.600): its deviance profiled over phi_c is
+  // least at 0.599 (alpha ~1.45), but the fit once came out "on the nearest
+  // point" with an exponent of 270, where every expected count overflowed
+  // and each jam's deviance read NaN -> 0: a perfect fit of nothing.
+  std::vector<Count> counts;
+  for (int i = 0; i <= 26; ++i) counts.push_back({0.56 + 0.0015 * i, 0, 1920.0});
+  const std::vector<std::tuple<double, int, double>> jams{
+      {0.6005, 1, 1879.2}, {0.6020, 8, 1466.4}, {0.6035, 12, 1296.6}, {0.6050, 14, 853.3}, {0.6065, 10, 1161.9},
+      {0.6080, 15, 689.8}, {0.6095, 13, 814.5},  {0.6110, 15, 709.1},  {0.6125, 16, 436.3}, {0.6140, 14, 524.4},
+      {0.6155, 16, 243.1}, {0.6170, 16, 359.1},  {0.6185, 16, 114.8}};
+  for (const auto& [phi, k, t] : jams) counts.push_back({phi, k, t});
+  const PowerLaw f = fit_power_law(counted_data(counts), CriticalSide::below_data);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.phi_c, 0.599, 0.0005);
+  EXPECT_NEAR(f.exponent, -1.46, 0.2);
 }
 
 // Synthetic catalogs from known laws, with noise between seeds: over many
