@@ -5,10 +5,14 @@
 // particle-steps and core-hours of both and their phi_J +- error
 // (bench/README.md). The grids share one catalog: a denser grid adds only
 // its new runs, and each grid's lines are fitted on its own runs alone.
-//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K]] [--threads N] [--max-ratio R]
+//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K] [--true-error]] [--threads N] [--max-ratio R]
 // --synthetic: the stand-in engine with known lines of the tests (seconds);
 // --universes K: K realizations of its noise (OUTDIR/universe-k each), and
 // the median, least and largest ratio over them: one draw is one draw.
+// --true-error: the lines drawn off the phi grids in each universe, every
+// grid up to --max-ratio run in each, and designs judged by how far their
+// lines fall from the truth over the universes (rms), not by their own
+// error bars: the cheapest grid as precise as the adaptive campaign.
 // --max-ratio: give up once a grid costs R times the adaptive campaign and is
 // still not as good (the ratio is then a lower bound; default 8).
 #include <omp.h>
@@ -23,6 +27,9 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include "aggregator/lines.hpp"
 #include "aggregator/runs.hpp"
@@ -151,14 +158,18 @@ void print_table(const AdaptiveTarget& target, const Result& adaptive, const Res
 
 // One comparison: the adaptive campaign, then the grids (candidate_grids),
 // cheapest first, until one is as good or costs max_ratio x as much.
+// every_grid: go on past the first grid as good, up to max_ratio x the
+// adaptive campaign's cost, keeping each grid's result (the true-error
+// comparison judges designs over universes, not one draw's error bars).
 struct Comparison {
   Result adaptive, grid;
   std::optional<Grid> winner;
+  std::vector<std::pair<Grid, Result>> grids;
   double ratio() const { return grid.cost.particle_steps / adaptive.cost.particle_steps; }
 };
 
 Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const std::string& out, const FarmOptions& o,
-                   double max_ratio) {
+                   double max_ratio, bool every_grid) {
   std::filesystem::create_directories(out);
   const AdaptiveSpec& a = *spec.adaptive;
   const AdaptiveTarget& target = a.targets.front();
@@ -188,25 +199,106 @@ Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const
     const bool as_good = short_of.empty();
     std::cerr << "grid step " << g.step << " x " << g.seeds << " seeds x T " << g.t_max << ": " << r.cost.runs << " runs, "
               << r.cost.particle_steps << " particle-steps, " << (as_good ? "as good" : "not yet: " + short_of) << "\n";
-    c.grid = r;
-    if (as_good) {
-      c.winner = g;
-      break;
+    if (every_grid) c.grids.emplace_back(g, r);
+    if (!c.winner) {
+      c.grid = r;
+      if (as_good) c.winner = g;
     }
+    if (c.winner && !every_grid) break;
     if (r.cost.particle_steps > max_ratio * c.adaptive.cost.particle_steps) break;  // a lower bound is enough
   }
   return c;
+}
+
+// How close a campaign design's lines come to the truth over the universes:
+// per line, in how many it is located and the rms and mean of (phi_c -
+// truth) over those; and its mean cost.
+struct TrueError {
+  std::map<Line, int> located;
+  std::map<Line, double> rms, bias;
+  double particle_steps = 0;
+};
+
+TrueError true_error(const std::vector<Result>& per_universe, const std::vector<jamfarm::testing::SyntheticLines>& truth) {
+  TrueError e;
+  for (Line l : kLines) {
+    double sum = 0, sum_signed = 0;
+    int n = 0;
+    for (std::size_t u = 0; u < per_universe.size(); ++u) {
+      const LineFit& f = per_universe[u].lines.fit(l);
+      if (!f.ok) continue;
+      const double t = l == Line::J1 ? truth[u].j1 : l == Line::J2 ? truth[u].j2 : truth[u].j3;
+      sum += (f.phi_c - t) * (f.phi_c - t);
+      sum_signed += f.phi_c - t;
+      ++n;
+    }
+    e.located[l] = n;
+    e.rms[l] = n ? std::sqrt(sum / n) : 0;
+    e.bias[l] = n ? sum_signed / n : 0;
+  }
+  for (const Result& r : per_universe) e.particle_steps += r.cost.particle_steps / per_universe.size();
+  return e;
+}
+
+// At least as precise as the adaptive campaign on every targeted line:
+// located in at least `share` of the universes where it located it (1: as
+// often; the adaptive campaign runs until its lines are located, a grid is
+// fixed in advance), and an rms error no larger (below the 1e-4 phi grid,
+// errors are equal).
+bool as_precise(const TrueError& grid, const TrueError& adaptive, const AdaptiveTarget& target, double share) {
+  for (Line l : kLines) {
+    if (!target.wants(l)) continue;
+    if (grid.located.at(l) < std::ceil(share * adaptive.located.at(l) - 1e-9)) return false;
+    if (std::max(grid.rms.at(l), 1e-4) > std::max(adaptive.rms.at(l), 1e-4) * (1 + 1e-9)) return false;
+  }
+  return true;
+}
+
+void print_true_errors(const AdaptiveTarget& target, const TrueError& adaptive,
+                       const std::vector<std::pair<Grid, TrueError>>& designs, int universes) {
+  std::printf("\n### By the lines' true error over %d universes (the lines drawn off the phi grids)\n\n", universes);
+  std::printf("| campaign | mean particle-steps | / adaptive |");
+  for (Line l : kLines)
+    if (target.wants(l)) std::printf(" %s located, rms error (mean) |", line_name(l));
+  std::printf("\n| --- | --- | --- |");
+  for (Line l : kLines)
+    if (target.wants(l)) std::printf(" --- |");
+  auto row = [&](const std::string& name, const TrueError& e) {
+    std::printf("\n| %s | %.3g | %.2f |", name.c_str(), e.particle_steps, e.particle_steps / adaptive.particle_steps);
+    for (Line l : kLines)
+      if (target.wants(l)) std::printf(" %d, %.4f (%+.4f) |", e.located.at(l), e.rms.at(l), e.bias.at(l));
+  };
+  row("adaptive", adaptive);
+  const std::pair<Grid, TrueError>*winner = nullptr, *winner_90 = nullptr;
+  for (const auto& d : designs) {
+    char name[128];
+    const bool good = as_precise(d.second, adaptive, target, 1.0);
+    const bool good_90 = as_precise(d.second, adaptive, target, 0.9);
+    std::snprintf(name, sizeof name, "grid, step %g, %d seeds, T_max %g%s", d.first.step, d.first.seeds, d.first.t_max,
+                  good ? " (as precise)" : good_90 ? " (as precise where located, 90%)" : "");
+    row(name, d.second);
+    if (good && !winner) winner = &d;
+    if (good_90 && !winner_90) winner_90 = &d;
+  }
+  std::printf("\n\n");
+  for (const auto& [w, what] : {std::pair{winner, "located as often"}, {winner_90, "located in 90% as often"}}) {
+    if (w)
+      std::printf("mean particle-steps, cheapest grid as precise (%s) / adaptive: %.2f\n", what,
+                  w->second.particle_steps / adaptive.particle_steps);
+    else
+      std::printf("no grid run in every universe is as precise (%s): the ratio is above the costliest row's\n", what);
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K]] [--threads N] [--max-ratio R]\n";
+    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K] [--true-error]] [--threads N] [--max-ratio R]\n";
     return 2;
   }
   const std::string spec_file = argv[1], out = argv[2];
-  bool synthetic = false;
+  bool synthetic = false, by_true_error = false;
   int threads = 0, universes = 1;
   double max_ratio = 8;
   for (int k = 3; k < argc; ++k) {
@@ -214,6 +306,11 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
     if (!std::strcmp(argv[k], "--max-ratio") && k + 1 < argc) max_ratio = std::atof(argv[++k]);
     if (!std::strcmp(argv[k], "--universes") && k + 1 < argc) universes = std::max(1, std::atoi(argv[++k]));
+    if (!std::strcmp(argv[k], "--true-error")) by_true_error = true;
+  }
+  if (by_true_error && !synthetic) {
+    std::cerr << "--true-error needs the synthetic engine's known lines: it needs --synthetic\n";
+    return 2;
   }
   if (universes > 1 && !synthetic) {
     std::cerr << "--universes draws other realizations of the synthetic engine's laws: it needs --synthetic\n";
@@ -229,9 +326,23 @@ int main(int argc, char** argv) {
   int lower_bounds = 0;
   // How far each campaign's lines fall from the synthetic truth, in errors.
   std::map<std::string, std::vector<double>> pulls;
+  // --true-error: each universe's adaptive result and every grid's, by design.
+  std::vector<jamfarm::testing::SyntheticLines> truths;
+  std::vector<Result> adaptive_results;
+  std::map<std::tuple<double, int, double>, std::pair<Grid, std::vector<Result>>> grid_results;
   for (int u = 0; u < universes; ++u) {
     jamfarm::testing::SyntheticLines lines;
     lines.universe = static_cast<std::uint64_t>(u);
+    if (by_true_error) {
+      // Lines off every grid: on a grid point, a bracket sits on the truth
+      // (the default lines 0.600, 0.620, 0.640 are points of every grid and
+      // of the adaptive spec's first round).
+      Random shift(mix_seed(0x7a11e5, lines.universe));
+      lines.j1 += shift.uniform(-0.0015, 0.0015);
+      lines.j2 += shift.uniform(-0.0015, 0.0015);
+      lines.j3 += shift.uniform(-0.0015, 0.0015);
+    }
+    truths.push_back(lines);
     jamfarm::testing::SyntheticExecutor fake(lines);
     FarmOptions o;
     o.code_version = "bench";
@@ -240,8 +351,14 @@ int main(int argc, char** argv) {
     if (synthetic) o.executor = &fake;
     const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(u) : out;
     if (universes > 1) std::printf("### universe %d\n\n", u);
-    const Comparison c = compare(spec, spec_file, dir, o, max_ratio);
+    const Comparison c = compare(spec, spec_file, dir, o, max_ratio, by_true_error);
     print_table(target, c.adaptive, c.grid, c.winner);
+    adaptive_results.push_back(c.adaptive);
+    for (const auto& [g, r] : c.grids) {
+      auto& slot = grid_results[{g.step, g.seeds, g.t_max}];
+      slot.first = g;
+      slot.second.push_back(r);
+    }
     ratios.push_back(c.ratio());
     lower_bounds += !c.winner;
     for (Line l : kLines) {
@@ -266,6 +383,16 @@ int main(int argc, char** argv) {
         std::printf("| %s | %zu | %+.2f | %ld |\n", name.c_str(), v.size(), mean_std(v).mean, static_cast<long>(within));
       }
     }
+  }
+  if (by_true_error) {
+    // Only designs run in every universe (a grid past max_ratio x one
+    // universe's adaptive cost is not run there), cheapest first.
+    std::vector<std::pair<Grid, TrueError>> designs;
+    for (const auto& [key, slot] : grid_results)
+      if (static_cast<int>(slot.second.size()) == universes) designs.emplace_back(slot.first, true_error(slot.second, truths));
+    std::stable_sort(designs.begin(), designs.end(),
+                     [](const auto& x, const auto& y) { return x.second.particle_steps < y.second.particle_steps; });
+    print_true_errors(target, true_error(adaptive_results, truths), designs, universes);
   }
   return 0;
 }
