@@ -87,6 +87,39 @@ double linear_fit(const Prepared& d, double pc, double& a, double& p) {
   return (A * s - b).squaredNorm();
 }
 
+// The sum of the squared residuals (a deviance, for counts); infinite when
+// one is not finite.
+double deviance(const Residuals& f, const Eigen::VectorXd& x) {
+  Eigen::VectorXd r(f.values());
+  f(x, r);
+  return r.allFinite() ? r.squaredNorm() : std::numeric_limits<double>::infinity();
+}
+
+// A start for counts from the deviance itself: the least over the starting
+// gaps (1e-4 up to `top`) and exponents -6 to 1 (step 0.25), each with the
+// amplitude that makes the expected events total the observed ones.
+bool start_on_deviance(const Prepared& d, const Residuals& f, double top, Eigen::VectorXd& start) {
+  double events = 0;
+  for (const Count& c : d.counts) events += c.events;
+  if (!(events > 0)) return false;
+  Eigen::VectorXd trial(3);
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 80; ++k) {
+    const double q = d.q_of(std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / 80.0));
+    const double pc = d.phi_c(q);
+    for (double p = -6.0; p <= 1.0 + 1e-9; p += 0.25) {
+      double exposure = 0;  // sum of T_i gap_i^-p where the law is defined
+      for (const Count& c : d.counts)
+        if ((c.phi - pc) * d.sign > 0) exposure += c.exposure * std::exp(-p * std::log((c.phi - pc) * d.sign));
+      if (!(exposure > 0)) continue;
+      trial << std::log(exposure / events), p, q;
+      const double dev = deviance(f, trial);
+      if (dev < best) best = dev, start = trial;
+    }
+  }
+  return best < std::numeric_limits<double>::infinity();
+}
+
 // Whether the fit's exponent lies more than two standard errors from zero,
 // the errors from the Jacobian at the fit (Gauss-Newton covariance, scaled
 // by chi2/dof when the scatter exceeds the errors).
@@ -171,34 +204,13 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   const bool on_edge = !x.allFinite() || d.gap(x[2]) < 1e-4 ||
                        status == Eigen::LevenbergMarquardtSpace::TooManyFunctionEvaluation;
   if (!d.counts.empty() && on_edge) {
-    auto deviance = [&](const Eigen::VectorXd& v) {
-      Eigen::VectorXd r(f.values());
-      f(v, r);
-      return r.allFinite() ? r.squaredNorm() : std::numeric_limits<double>::infinity();
-    };
-    double events = 0;
-    for (const Count& c : d.counts) events += c.events;
-    Eigen::VectorXd start(3), trial(3);
-    double best_start = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= 80 && events > 0; ++k) {
-      const double q = d.q_of(std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / 80.0));
-      const double pc = d.phi_c(q);
-      for (double p = -6.0; p <= 1.0 + 1e-9; p += 0.25) {
-        double exposure = 0;  // sum of T_i gap_i^-p where the law is defined
-        for (const Count& c : d.counts)
-          if ((c.phi - pc) * d.sign > 0) exposure += c.exposure * std::exp(-p * std::log((c.phi - pc) * d.sign));
-        if (!(exposure > 0)) continue;
-        trial << std::log(exposure / events), p, q;
-        const double dev = deviance(trial);
-        if (dev < best_start) best_start = dev, start = trial;
-      }
-    }
-    if (best_start < std::numeric_limits<double>::infinity()) {
+    Eigen::VectorXd start(3);
+    if (start_on_deviance(d, f, top, start)) {
       Eigen::LevenbergMarquardt<Eigen::NumericalDiff<Residuals>> second(nd);
       second.setMaxfev(kMaxEvaluations);
       const auto second_status = second.minimize(start);
       const bool usable = second_status != Eigen::LevenbergMarquardtSpace::ImproperInputParameters && start.allFinite();
-      if (usable && (!x.allFinite() || deviance(start) < deviance(x))) x = start, status = second_status;
+      if (usable && (!x.allFinite() || deviance(f, start) < deviance(f, x))) x = start, status = second_status;
     }
   }
   // Held at a bound the gap's parameter runs off to infinity: that is the answer, not a failure.
