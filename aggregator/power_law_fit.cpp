@@ -14,6 +14,12 @@ namespace {
 
 constexpr int kMaxEvaluations = 2000;  // of the residuals, by Levenberg-Marquardt
 constexpr double kDevianceCap = 1e200;  // one count's deviance at most (finite, summable)
+constexpr int kStartingGaps = 80;        // the starts scan gaps 1e-4 .. top in this many log steps
+
+// The k-th gap of the starts' scan, from 1e-4 (k = 0) to top (k = kStartingGaps).
+double starting_gap(int k, double top) {
+  return std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / static_cast<double>(kStartingGaps));
+}
 
 struct Prepared {
   std::vector<double> phi, logy, w;  // w = 1 / sigma_log
@@ -104,8 +110,8 @@ bool start_on_deviance(const Prepared& d, const Residuals& f, double top, Eigen:
   if (!(events > 0)) return false;
   Eigen::VectorXd trial(3);
   double best = std::numeric_limits<double>::infinity();
-  for (int k = 0; k <= 80; ++k) {
-    const double q = d.q_of(std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / 80.0));
+  for (int k = 0; k <= kStartingGaps; ++k) {
+    const double q = d.q_of(starting_gap(k, top));
     const double pc = d.phi_c(q);
     for (double p = -6.0; p <= 1.0 + 1e-9; p += 0.25) {
       double exposure = 0;  // sum of T_i gap_i^-p where the law is defined
@@ -174,8 +180,8 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   // Start: the best linear fit over a grid of gaps from 1e-4 to 0.3 (or the bound).
   double best = std::numeric_limits<double>::infinity(), q0 = 0, a0 = 0, p0 = 0;
   const double top = std::min(0.3, 0.999 * d.max_gap);
-  for (int k = 0; k <= 80; ++k) {
-    const double g = std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / 80.0);
+  for (int k = 0; k <= kStartingGaps; ++k) {
+    const double g = starting_gap(k, top);
     const double q = d.q_of(g);
     double a, p;
     const double c2 = linear_fit(d, d.phi_c(q), a, p);

@@ -132,14 +132,22 @@ std::string shortfall(const Result& r, const Result& adaptive, const AdaptiveTar
   return out;
 }
 
-void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
-                 const std::optional<Grid>& winner) {
-  std::printf("| campaign | runs | particle-steps | core-hours |");
+// A markdown table's header: these columns, then one per targeted line
+// (its name and `line_suffix`).
+void print_header(const AdaptiveTarget& target, const std::vector<std::string>& columns, const std::string& line_suffix) {
+  std::printf("|");
+  for (const std::string& c : columns) std::printf(" %s |", c.c_str());
   for (Line l : kLines)
-    if (target.wants(l)) std::printf(" %s |", line_name(l));
-  std::printf("\n| --- | --- | --- | --- |");
+    if (target.wants(l)) std::printf(" %s%s |", line_name(l), line_suffix.c_str());
+  std::printf("\n|");
+  for (std::size_t k = 0; k < columns.size(); ++k) std::printf(" --- |");
   for (Line l : kLines)
     if (target.wants(l)) std::printf(" --- |");
+}
+
+void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
+                 const std::optional<Grid>& winner) {
+  print_header(target, {"campaign", "runs", "particle-steps", "core-hours"}, "");
   auto row = [&](const std::string& name, const Result& r) {
     std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
     for (Line l : kLines)
@@ -257,12 +265,7 @@ bool as_precise(const TrueError& grid, const TrueError& adaptive, const Adaptive
 void print_true_errors(const AdaptiveTarget& target, const TrueError& adaptive,
                        const std::vector<std::pair<Grid, TrueError>>& designs, int universes) {
   std::printf("\n### By the lines' true error over %d universes (the lines drawn off the phi grids)\n\n", universes);
-  std::printf("| campaign | mean particle-steps | / adaptive |");
-  for (Line l : kLines)
-    if (target.wants(l)) std::printf(" %s located, rms error (mean) |", line_name(l));
-  std::printf("\n| --- | --- | --- |");
-  for (Line l : kLines)
-    if (target.wants(l)) std::printf(" --- |");
+  print_header(target, {"campaign", "mean particle-steps", "/ adaptive"}, " located, rms error (mean)");
   auto row = [&](const std::string& name, const TrueError& e) {
     std::printf("\n| %s | %.3g | %.2f |", name.c_str(), e.particle_steps, e.particle_steps / adaptive.particle_steps);
     for (Line l : kLines)
