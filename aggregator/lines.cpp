@@ -216,20 +216,24 @@ void spread(const std::vector<double>& v, double& err) {
 // at 0.57 - 0.62, whose t_jam fell too slowly to show a divergence): such a
 // fit is not a location. Applied to the fit of the data only; bootstrap
 // replicas that wander as far still widen the error, as they should.
-void reject_extrapolated_j1(LineFit& f, const std::vector<PointSummary>& pts) {
-  if (!f.ok || f.data.phi.empty()) return;
+double lowest_j1_allowed(const LineFit& f, const std::vector<PointSummary>& pts) {
   const auto [lo, hi] = std::minmax_element(f.data.phi.begin(), f.data.phi.end());
   double measured = *lo;
   for (const auto& q : pts)
     if (q.creep_runs > 0) measured = std::min(measured, q.phi);
-  const double lowest_allowed = *lo - std::max(*lo - measured, *hi - *lo);
+  return *lo - std::max(*lo - measured, *hi - *lo);
+}
+
+void reject_extrapolated_j1(LineFit& f, const std::vector<PointSummary>& pts) {
+  if (!f.ok || f.data.phi.empty()) return;
+  const double lowest_allowed = lowest_j1_allowed(f, pts);
   if (f.phi_c >= lowest_allowed) return;
   f.ok = false;
   char b[240];
   std::snprintf(b, sizeof b,
                 "the fit puts phi_J1 at %.4f, below %.4f (the Flow & Jam points, from %.4f, extrapolated further "
                 "than they span and below every phi measured): t_jam shows no divergence within the data",
-                f.phi_c, lowest_allowed, *lo);
+                f.phi_c, lowest_allowed, *std::min_element(f.data.phi.begin(), f.data.phi.end()));
   f.reason = b;
 }
 
@@ -271,6 +275,21 @@ void correct_j1_bias(LineFit& f, const std::vector<double>& replicas, int drawn)
     return;
   const double corrected = 2 * f.phi_c - mean_std(replicas).mean;
   if (corrected < *std::min_element(f.data.phi.begin(), f.data.phi.end())) f.phi_c = corrected;
+}
+
+// The error of phi_J1 at least a quarter of its 95% profile interval
+// (count_profile_interval, delta 4), so that two errors span it: replicas
+// drawn from a fit that put phi_J1 close under the lowest jams with a
+// shallow exponent stay close to it too, and their spread misses the
+// steeper laws further below that fit the counts almost as well (seen:
+// 0.6043 +- 0.0014 for a truth of 0.5994 on synthetic universes;
+// bench/README.md). Such a profile is far from a parabola, steep near its
+// least and long below it, so the 68% interval would say too little of it.
+// The interval runs down to the lowest phi_J1 the data can locate
+// (lowest_j1_allowed).
+void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
+  const ProfileInterval in = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 4.0);
+  if (in.ok) f.phi_c_err = std::max(f.phi_c_err, 0.25 * (in.hi - in.lo));
 }
 
 }  // namespace
@@ -336,7 +355,10 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     if (!f->ok) continue;
     f->bootstrap_ok = static_cast<int>(pc[f->line].size());
     spread(pc[f->line], f->phi_c_err);
-    if (f->line == Line::J1) correct_j1_bias(*f, pc[f->line], o.bootstrap);
+    if (f->line == Line::J1) {
+      widen_j1_to_profile(*f, pts);
+      correct_j1_bias(*f, pc[f->line], o.bootstrap);
+    }
     spread(ex[f->line], f->exponent_err);
     spread(am[f->line], f->amplitude_err);
     // Held at the bracket's end: the data alone place it beyond, the

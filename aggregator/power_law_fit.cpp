@@ -101,27 +101,36 @@ double deviance(const Residuals& f, const Eigen::VectorXd& x) {
   return r.allFinite() ? r.squaredNorm() : std::numeric_limits<double>::infinity();
 }
 
-// A start for counts from the deviance itself: the least over the starting
-// gaps (1e-4 up to `top`) and exponents -6 to 1 (step 0.25), each with the
-// amplitude that makes the expected events total the observed ones.
-bool start_on_deviance(const Prepared& d, const Residuals& f, double top, Eigen::VectorXd& start) {
+// The deviance of counts at exponent p and gap parameter q, with the
+// amplitude that makes the expected events total the observed ones (the
+// deviance's own least over it); infinite where the law covers no count.
+double deviance_at(const Prepared& d, const Residuals& f, double p, double q, double events, Eigen::VectorXd& x) {
+  const double pc = d.phi_c(q);
+  double exposure = 0;  // sum of T_i gap_i^-p where the law is defined
+  for (const Count& c : d.counts)
+    if ((c.phi - pc) * d.sign > 0) exposure += c.exposure * std::exp(-p * std::log((c.phi - pc) * d.sign));
+  if (!(exposure > 0)) return std::numeric_limits<double>::infinity();
+  x << std::log(exposure / events), p, q;
+  return deviance(f, x);
+}
+
+double total_events(const Prepared& d) {
   double events = 0;
   for (const Count& c : d.counts) events += c.events;
+  return events;
+}
+
+// A start for counts from the deviance itself: the least over the starting
+// gaps (1e-4 up to `top`) and exponents -6 to 1 (step 0.25).
+bool start_on_deviance(const Prepared& d, const Residuals& f, double top, Eigen::VectorXd& start) {
+  const double events = total_events(d);
   if (!(events > 0)) return false;
   Eigen::VectorXd trial(3);
   double best = std::numeric_limits<double>::infinity();
   for (int k = 0; k <= kStartingGaps; ++k) {
     const double q = d.q_of(starting_gap(k, top));
-    const double pc = d.phi_c(q);
-    for (double p = -6.0; p <= 1.0 + 1e-9; p += 0.25) {
-      double exposure = 0;  // sum of T_i gap_i^-p where the law is defined
-      for (const Count& c : d.counts)
-        if ((c.phi - pc) * d.sign > 0) exposure += c.exposure * std::exp(-p * std::log((c.phi - pc) * d.sign));
-      if (!(exposure > 0)) continue;
-      trial << std::log(exposure / events), p, q;
-      const double dev = deviance(f, trial);
-      if (dev < best) best = dev, start = trial;
-    }
+    for (double p = -6.0; p <= 1.0 + 1e-9; p += 0.25)
+      if (const double dev = deviance_at(d, f, p, q, events, trial); dev < best) best = dev, start = trial;
   }
   return best < std::numeric_limits<double>::infinity();
 }
@@ -139,7 +148,69 @@ bool exponent_resolved(Eigen::NumericalDiff<Residuals>& nd, const Eigen::VectorX
   return var > 0 && std::abs(x[1]) > 2 * std::sqrt(var);
 }
 
+// The least deviance of counts at a fixed phi_c (gap parameter q) over the
+// exponent: a grid from -12 to 1, then golden-section refinement.
+double profile_deviance(const Prepared& d, const Residuals& f, double q) {
+  const double events = total_events(d);
+  Eigen::VectorXd x(3);
+  auto at = [&](double p) { return deviance_at(d, f, p, q, events, x); };
+  constexpr double kLow = -12, kHigh = 1, kStep = 0.25;
+  double best_p = kLow, best = std::numeric_limits<double>::infinity();
+  for (double p = kLow; p <= kHigh + 1e-9; p += kStep)
+    if (const double v = at(p); v < best) best = v, best_p = p;
+  double a = std::max(kLow, best_p - kStep), b = std::min(kHigh, best_p + kStep);
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), e = a + g * (b - a), fc = at(c), fe = at(e);
+  for (int k = 0; k < 40; ++k) {
+    if (fc < fe) {
+      b = e, e = c, fe = fc;
+      c = b - g * (b - a), fc = at(c);
+    } else {
+      a = c, c = e, fc = fe;
+      e = a + g * (b - a), fe = at(e);
+    }
+  }
+  return std::min({best, fc, fe});
+}
+
 }  // namespace
+
+ProfileInterval count_profile_interval(const FitData& data, double phi_c, double lowest, double delta) {
+  ProfileInterval out;
+  if (data.counts.empty() || data.phi.empty()) return out;
+  Prepared d;
+  d.sign = 1.0;
+  d.edge = *std::min_element(data.phi.begin(), data.phi.end());
+  d.max_gap = 0.5;
+  for (const Count& c : data.counts)
+    if (c.exposure > 0) d.counts.push_back(c);
+  if (!(phi_c < d.edge) || !(lowest < phi_c) || !(total_events(d) > 0)) return out;
+  Residuals f(d);
+  // phi_c on a log scale of the gap, from 1e-5 below the edge to `lowest`.
+  constexpr int kSteps = 240;
+  const double g_lo = 1e-5, g_hi = d.edge - lowest;
+  std::vector<double> pcs, devs;
+  for (int k = 0; k <= kSteps; ++k) {
+    const double g = std::exp(std::log(g_lo) + (std::log(g_hi) - std::log(g_lo)) * k / kSteps);
+    pcs.push_back(d.edge - g);
+    devs.push_back(profile_deviance(d, f, d.q_of(g)));
+  }
+  pcs.push_back(phi_c);
+  devs.push_back(profile_deviance(d, f, d.q_of(d.edge - phi_c)));
+  const double least = *std::min_element(devs.begin(), devs.end());
+  if (!std::isfinite(least)) return out;
+  // The contiguous run of the scan within delta around phi_c (the scan's
+  // phi_c fall with k: those above it first).
+  const std::size_t n = pcs.size() - 1;
+  std::size_t first_below = 0;
+  while (first_below < n && pcs[first_below] > phi_c) ++first_below;
+  out.lo = out.hi = phi_c;
+  for (std::size_t k = first_below; k-- > 0 && devs[k] - least <= delta;) out.hi = pcs[k];
+  std::size_t k = first_below;
+  for (; k < n && devs[k] - least <= delta; ++k) out.lo = pcs[k];
+  out.ok = true;
+  return out;
+}
 
 FitData counted_data(std::vector<Count> counts) {
   FitData d;

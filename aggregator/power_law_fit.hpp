@@ -59,4 +59,17 @@ inline constexpr int kPowerLawMinPoints = 4;
 PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap = 0.5);
 double evaluate(const PowerLaw& f, double phi);
 
+// The interval of phi_c whose profile deviance (exponent and amplitude
+// refitted at each phi_c) lies within `delta` of the least (1: 68%), for a
+// fit of counts (FitData::counts) with phi_c below the data. A fit of few
+// events pins phi_c on one side only: the jams near the lowest one bound it
+// from above, while further below a steeper exponent fits about as well, and
+// a bootstrap drawn from the fit does not see that side. The scan ends at
+// `lowest` (lo is `lowest` when the deviance has not risen by delta there).
+struct ProfileInterval {
+  bool ok = false;
+  double lo = 0, hi = 0;
+};
+ProfileInterval count_profile_interval(const FitData& data, double phi_c, double lowest, double delta = 1.0);
+
 }  // namespace jamfarm

@@ -5,10 +5,12 @@
 // particle-steps and core-hours of both and their phi_J +- error
 // (bench/README.md). The grids share one catalog: a denser grid adds only
 // its new runs, and each grid's lines are fitted on its own runs alone.
-//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K] [--true-error]] [--threads N] [--max-ratio R]
+//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R]
 // --synthetic: the stand-in engine with known lines of the tests (seconds);
 // --universes K: K realizations of its noise (OUTDIR/universe-k each), and
-// the median, least and largest ratio over them: one draw is one draw.
+// the median, least and largest ratio over them: one draw is one draw;
+// --first-universe F: universes F .. F + K - 1 (another set than the one a
+// rule was studied on).
 // --true-error: the lines drawn off the phi grids in each universe, every
 // grid up to --max-ratio run in each, and designs judged by how far their
 // lines fall from the truth over the universes (rms), not by their own
@@ -297,18 +299,19 @@ void print_true_errors(const AdaptiveTarget& target, const TrueError& adaptive,
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K] [--true-error]] [--threads N] [--max-ratio R]\n";
+    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R]\n";
     return 2;
   }
   const std::string spec_file = argv[1], out = argv[2];
   bool synthetic = false, by_true_error = false;
-  int threads = 0, universes = 1;
+  int threads = 0, universes = 1, first_universe = 0;
   double max_ratio = 8;
   for (int k = 3; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--synthetic")) synthetic = true;
     if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
     if (!std::strcmp(argv[k], "--max-ratio") && k + 1 < argc) max_ratio = std::atof(argv[++k]);
     if (!std::strcmp(argv[k], "--universes") && k + 1 < argc) universes = std::max(1, std::atoi(argv[++k]));
+    if (!std::strcmp(argv[k], "--first-universe") && k + 1 < argc) first_universe = std::max(0, std::atoi(argv[++k]));
     if (!std::strcmp(argv[k], "--true-error")) by_true_error = true;
   }
   if (by_true_error && !synthetic) {
@@ -335,7 +338,7 @@ int main(int argc, char** argv) {
   std::map<std::tuple<double, int, double>, std::pair<Grid, std::vector<Result>>> grid_results;
   for (int u = 0; u < universes; ++u) {
     jamfarm::testing::SyntheticLines lines;
-    lines.universe = static_cast<std::uint64_t>(u);
+    lines.universe = static_cast<std::uint64_t>(first_universe + u);
     if (by_true_error) {
       // Lines off every grid: on a grid point, a bracket sits on the truth
       // (the default lines 0.600, 0.620, 0.640 are points of every grid and
@@ -352,10 +355,11 @@ int main(int argc, char** argv) {
     o.threads = threads;
     o.progress = !synthetic;
     if (synthetic) o.executor = &fake;
-    const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(u) : out;
-    if (universes > 1) std::printf("### universe %d\n\n", u);
+    const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(lines.universe) : out;
+    if (universes > 1) std::printf("### universe %d\n\n", static_cast<int>(lines.universe));
     const Comparison c = compare(spec, spec_file, dir, o, max_ratio, by_true_error);
     print_table(target, c.adaptive, c.grid, c.winner);
+    if (by_true_error) std::printf("\ntruth: phi_J1 %.4f, phi_J2 %.4f, phi_J3 %.4f\n", lines.j1, lines.j2, lines.j3);
     adaptive_results.push_back(c.adaptive);
     for (const auto& [g, r] : c.grids) {
       auto& slot = grid_results[{g.step, g.seeds, g.t_max}];

@@ -319,12 +319,19 @@ class TargetPlanner {
     // lowest Flow & Jam phi, with longer runs (t_jam grows there). When the
     // fit sees no divergence among the points, it lies below them: look
     // there more finely, and watch the highest unjammed flows longer.
+    // An error still above the target after the points' jams has the same
+    // cause where it comes from the profile of the counts (a steeper law
+    // further below fits about as well: aggregator/lines.cpp): only runs
+    // nearer the divergence, and long, tell the two apart.
     double mid = 0;
-    const double step = f.ok ? prec : finest_step(prec);
+    const bool below_unresolved = !f.ok || f.phi_c_err > prec;
+    const double step = below_unresolved ? finest_step(prec) : prec;
     if (new_phi_between(top_flow, lowest_fj, step, mid))
       add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
-    if (!f.ok && phis_.count(top_flow))
-      add(top_flow, "creep", a_.seeds_min, "J1: " + f.reason + ": longer runs at the highest unjammed flow",
+    if (below_unresolved && phis_.count(top_flow))
+      add(top_flow, "creep", a_.seeds_min,
+          "J1: " + (f.ok ? "error " + fmt(f.phi_c_err) + " above the target" : f.reason) +
+              ": longer runs at the highest unjammed flow",
           longer(top_flow));
     // Enough jams at each point for the target: the error falls as 1/sqrt(jams)
     // (and a fit that fails needs at least a 50% error, 4 jams, everywhere).

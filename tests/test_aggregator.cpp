@@ -206,6 +206,65 @@ TEST(PowerLawFit, ACountFitDoesNotFallIntoTheOverflowOfItsExpectedCounts) {
   EXPECT_NEAR(f.exponent, -1.46, 0.2);
 }
 
+// The counts of an adaptive campaign on the synthetic engine (bench/README.md,
+// universe 13: phi_J1 = 0.5992, alpha 1.75) that stopped on phi_J1 = 0.6020
+// +- 0.0006, 4.7 errors from the truth: the jams at 0.6038 - 0.6175 and the
+// long flows at 0.6025 that did not jam pin phi_J1 from above, but below it
+// a steeper law fits nearly as well, and replicas drawn from the fit (its
+// bootstrap) never go there. Its profile deviance does: the 95% interval
+// reaches below the truth, and the quoted error is a quarter of it.
+const std::vector<std::tuple<double, int, double>> kCountsThatStoppedHigh{
+    {0.56, 0, 120.0},      {0.58, 0, 120.0},      {0.59, 0, 120.0},     {0.60, 0, 360.0},
+    {0.6025, 0, 720.0},    {0.6038, 3, 375.4255}, {0.605, 4, 669.5422}, {0.6075, 2, 245.5961},
+    {0.61, 7, 220.1717},   {0.615, 8, 212.9929},  {0.6171, 4, 86.7868}, {0.6175, 4, 71.5413}};
+
+TEST(PowerLawFit, TheProfileOfFewJamsReachesTheSteeperLawsBelowTheFit) {
+  std::vector<Count> counts;
+  for (const auto& [phi, k, t] : kCountsThatStoppedHigh) counts.push_back({phi, k, t});
+  const FitData data = counted_data(counts);
+  const PowerLaw f = fit_power_law(data, CriticalSide::below_data);
+  ASSERT_TRUE(f.ok) << f.reason;
+  const ProfileInterval i68 = count_profile_interval(data, f.phi_c, 0.56, 1.0);
+  const ProfileInterval i95 = count_profile_interval(data, f.phi_c, 0.56, 4.0);
+  ASSERT_TRUE(i68.ok && i95.ok);
+  EXPECT_LE(i95.lo, i68.lo);
+  EXPECT_GE(i95.hi, i68.hi);
+  EXPECT_LT(i95.hi, 0.6038);                   // below the lowest jam
+  EXPECT_LT(i95.lo, 0.5992);                   // the truth inside
+  EXPECT_GT(f.phi_c - i95.lo, 3 * (i95.hi - f.phi_c));  // long below, short above
+  EXPECT_GT(f.phi_c - i95.lo, 4 * (f.phi_c - i68.lo));  // far from a parabola
+}
+
+TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
+  // The same counts as runs: each jam a flow that jammed at its mean time,
+  // each point without one a flow watched that long.
+  std::vector<RunRecord> runs;
+  long seed = 1;
+  for (const auto& [phi, k, t] : kCountsThatStoppedHigh) {
+    if (k == 0) {
+      RunRecord r = jamfarm::testing::synthetic_run("creep", phi, seed++);
+      r.regime = "flow";
+      r.censored = true;
+      r.t_end = t;
+      runs.push_back(r);
+    }
+    for (int j = 0; j < k; ++j) {
+      RunRecord r = jamfarm::testing::synthetic_run("creep", phi, seed++);
+      r.regime = "flow_then_jam";
+      r.t_jam = t / k;
+      runs.push_back(r);
+    }
+  }
+  LineOptions o;
+  o.bootstrap = 60;
+  const LineFit j1 = fit_lines(runs, o).j1;
+  ASSERT_TRUE(j1.ok) << j1.reason;
+  const ProfileInterval i95 = count_profile_interval(j1.data, 0.6025, 0.5, 4.0);
+  ASSERT_TRUE(i95.ok);
+  EXPECT_GE(j1.phi_c_err, 0.2 * (i95.hi - i95.lo));
+  EXPECT_LE(std::abs(j1.phi_c - 0.5992), 2 * j1.phi_c_err) << j1.phi_c << " +- " << j1.phi_c_err;
+}
+
 // Synthetic catalogs from known laws, with noise between seeds: over many
 // draws the fitted values fall within their reported (bootstrap) errors about
 // as often as a standard error promises.
