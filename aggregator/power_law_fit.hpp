@@ -65,7 +65,10 @@ double evaluate(const PowerLaw& f, double phi);
 // events pins phi_c on one side only: the jams near the lowest one bound it
 // from above, while further below a steeper exponent fits about as well, and
 // a bootstrap drawn from the fit does not see that side. The scan ends at
-// `lowest` (lo is `lowest` when the deviance has not risen by delta there).
+// `lowest` (lo is `lowest` when the deviance has not risen by delta there);
+// the exponent is refitted within -12 .. 1 (alpha up to 12), so where the
+// counts would take a steeper law still, that range bounds lo, not the data
+// (the paper box's counts at round 10: 0.625 at alpha 12).
 struct ProfileInterval {
   bool ok = false;
   double lo = 0, hi = 0;
