@@ -287,6 +287,18 @@ void correct_j1_bias(LineFit& f, const std::vector<double>& replicas, int drawn)
 // least and long below it, so the 68% interval would say too little of it.
 // The interval runs down to the lowest phi_J1 the data can locate
 // (lowest_j1_allowed).
+// Where phi_J1's counts put it when their bootstrap cannot (a replica that
+// loses a point's jams cannot be fitted): its 68% and 95% profile intervals,
+// a range to read, not a location.
+std::string j1_profile_text(const LineFit& f, const std::vector<PointSummary>& pts) {
+  const double lowest = lowest_j1_allowed(f, pts);
+  const ProfileInterval i68 = count_profile_interval(f.data, f.phi_c, lowest, 1.0);
+  const ProfileInterval i95 = count_profile_interval(f.data, f.phi_c, lowest, 4.0);
+  if (!i68.ok || !i95.ok) return "";
+  return "; the counts' profile deviance puts it in " + fixed_text(i68.lo, 4) + " - " + fixed_text(i68.hi, 4) +
+         " (68%), " + fixed_text(i95.lo, 4) + " - " + fixed_text(i95.hi, 4) + " (95%; alpha up to 12)";
+}
+
 void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
   const ProfileInterval in = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 4.0);
   if (in.ok) f.phi_c_err = std::max(f.phi_c_err, 0.25 * (in.hi - in.lo));
@@ -375,6 +387,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
       f->reason = "unstable: the fit of the data gives " + fixed_text(f->phi_c, 4) + " (exponent " +
                   fixed_text(f->exponent, 2) + "), but only " + std::to_string(f->bootstrap_ok) + " of " +
                   std::to_string(o.bootstrap) + " bootstrap replicas converge; more seeds needed";
+      if (f->line == Line::J1) f->reason += j1_profile_text(*f, pts);
     }
   }
   return out;

@@ -235,12 +235,12 @@ TEST(PowerLawFit, TheProfileOfFewJamsReachesTheSteeperLawsBelowTheFit) {
   EXPECT_GT(f.phi_c - i95.lo, 4 * (f.phi_c - i68.lo));  // far from a parabola
 }
 
-TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
-  // The same counts as runs: each jam a flow that jammed at its mean time,
-  // each point without one a flow watched that long.
+// Counts (phi, jams, time watched) as creep runs: each jam a flow that
+// jammed at the mean time, each point without one a flow watched that long.
+std::vector<RunRecord> runs_of_counts(const std::vector<std::tuple<double, int, double>>& counts) {
   std::vector<RunRecord> runs;
   long seed = 1;
-  for (const auto& [phi, k, t] : kCountsThatStoppedHigh) {
+  for (const auto& [phi, k, t] : counts) {
     if (k == 0) {
       RunRecord r = jamfarm::testing::synthetic_run("creep", phi, seed++);
       r.regime = "flow";
@@ -255,6 +255,11 @@ TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
       runs.push_back(r);
     }
   }
+  return runs;
+}
+
+TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
+  const std::vector<RunRecord> runs = runs_of_counts(kCountsThatStoppedHigh);
   LineOptions o;
   o.bootstrap = 60;
   const LineFit j1 = fit_lines(runs, o).j1;
@@ -263,6 +268,28 @@ TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
   ASSERT_TRUE(i95.ok);
   EXPECT_GE(j1.phi_c_err, 0.2 * (i95.hi - i95.lo));
   EXPECT_LE(std::abs(j1.phi_c - 0.5992), 2 * j1.phi_c_err) << j1.phi_c << " +- " << j1.phi_c_err;
+}
+
+// The paper box's counts after round 10 (results/paper-sigma2e-3-mu0.1):
+// nine jams at four phi. A replica that loses a point's jams cannot be
+// fitted, so the bootstrap fails in most of them and phi_J1 is not located;
+// what the counts do say, their profile intervals, comes with the reason.
+TEST(Lines, AnUnstablePhiJ1SaysWhereItsCountsPutIt) {
+  const std::vector<RunRecord> runs = runs_of_counts({{0.63, 0, 400},
+                                                      {0.635, 0, 400},
+                                                      {0.6375, 0, 5000},
+                                                      {0.6381, 0, 4800},
+                                                      {0.6387, 3, 3207.75},
+                                                      {0.6394, 0, 800},
+                                                      {0.64, 0, 300},
+                                                      {0.6406, 4, 842.59},
+                                                      {0.6413, 1, 305.64},
+                                                      {0.6419, 1, 43.32}});
+  const LineFit j1 = fit_lines(runs).j1;
+  EXPECT_FALSE(j1.ok);
+  ASSERT_TRUE(j1.unstable) << j1.reason;
+  EXPECT_NE(j1.reason.find("profile deviance puts it in 0.637"), std::string::npos) << j1.reason;
+  EXPECT_NE(j1.reason.find(" - 0.6387 (95%"), std::string::npos) << j1.reason;
 }
 
 // Synthetic catalogs from known laws, with noise between seeds: over many
