@@ -277,16 +277,17 @@ void correct_j1_bias(LineFit& f, const std::vector<double>& replicas, int drawn)
   if (corrected < *std::min_element(f.data.phi.begin(), f.data.phi.end())) f.phi_c = corrected;
 }
 
-// The error of phi_J1 at least a quarter of its 95% profile interval
-// (count_profile_interval, delta 4), so that two errors span it: replicas
-// drawn from a fit that put phi_J1 close under the lowest jams with a
-// shallow exponent stay close to it too, and their spread misses the
-// steeper laws further below that fit the counts almost as well (seen:
+// The error of phi_J1 at least half the longer side of its 95% profile
+// interval (count_profile_interval, delta 4), so that two errors reach its
+// far end: replicas drawn from a fit that put phi_J1 close under the lowest
+// jams with a shallow exponent stay close to it too, and their spread misses
+// the steeper laws further below that fit the counts almost as well (seen:
 // 0.6043 +- 0.0014 for a truth of 0.5994 on synthetic universes;
-// bench/README.md). Such a profile is far from a parabola, steep near its
-// least and long below it, so the 68% interval would say too little of it.
-// The interval runs down to the lowest phi_J1 the data can locate
-// (lowest_j1_allowed).
+// bench/README.md). Such a profile is steep above its least and long below
+// it: with a quarter of the interval as the error, 8 - 16% of fixed-design
+// draws still lay more than two errors above the truth and almost none
+// below (bench/jamfarm_j1_estimator). The interval runs down to the lowest
+// phi_J1 the data can locate (lowest_j1_allowed).
 // Where phi_J1's counts put it when their bootstrap cannot (a replica that
 // loses a point's jams cannot be fitted): its 68% and 95% profile intervals,
 // a range to read, not a location.
@@ -301,7 +302,7 @@ std::string j1_profile_text(const LineFit& f, const std::vector<PointSummary>& p
 
 void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
   const ProfileInterval in = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 4.0);
-  if (in.ok) f.phi_c_err = std::max(f.phi_c_err, 0.25 * (in.hi - in.lo));
+  if (in.ok) f.phi_c_err = std::max(f.phi_c_err, 0.5 * std::max(f.phi_c - in.lo, in.hi - f.phi_c));
 }
 
 }  // namespace

@@ -212,7 +212,7 @@ TEST(PowerLawFit, ACountFitDoesNotFallIntoTheOverflowOfItsExpectedCounts) {
 // long flows at 0.6025 that did not jam pin phi_J1 from above, but below it
 // a steeper law fits nearly as well, and replicas drawn from the fit (its
 // bootstrap) never go there. Its profile deviance does: the 95% interval
-// reaches below the truth, and the quoted error is a quarter of it.
+// reaches below the truth, and two quoted errors reach as far.
 const std::vector<std::tuple<double, int, double>> kCountsThatStoppedHigh{
     {0.56, 0, 120.0},      {0.58, 0, 120.0},      {0.59, 0, 120.0},     {0.60, 0, 360.0},
     {0.6025, 0, 720.0},    {0.6038, 3, 375.4255}, {0.605, 4, 669.5422}, {0.6075, 2, 245.5961},
@@ -264,9 +264,10 @@ TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
   o.bootstrap = 60;
   const LineFit j1 = fit_lines(runs, o).j1;
   ASSERT_TRUE(j1.ok) << j1.reason;
-  const ProfileInterval i95 = count_profile_interval(j1.data, 0.6025, 0.5, 4.0);
-  ASSERT_TRUE(i95.ok);
-  EXPECT_GE(j1.phi_c_err, 0.2 * (i95.hi - i95.lo));
+  const PowerLaw fit = fit_power_law(j1.data, CriticalSide::below_data);
+  const ProfileInterval i95 = count_profile_interval(j1.data, fit.phi_c, 0.5, 4.0);
+  ASSERT_TRUE(fit.ok && i95.ok);
+  EXPECT_GE(j1.phi_c_err, 0.5 * (fit.phi_c - i95.lo) - 1e-12);  // two errors reach the interval's far end
   EXPECT_LE(std::abs(j1.phi_c - 0.5992), 2 * j1.phi_c_err) << j1.phi_c << " +- " << j1.phi_c_err;
 }
 
