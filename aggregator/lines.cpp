@@ -216,6 +216,7 @@ void spread(const std::vector<double>& v, double& err) {
 // at 0.57 - 0.62, whose t_jam fell too slowly to show a divergence): such a
 // fit is not a location. Applied to the fit of the data only; bootstrap
 // replicas that wander as far still widen the error, as they should.
+// The lowest phi_J1 that is a location:
 double lowest_j1_allowed(const LineFit& f, const std::vector<PointSummary>& pts) {
   const auto [lo, hi] = std::minmax_element(f.data.phi.begin(), f.data.phi.end());
   double measured = *lo;
@@ -277,17 +278,6 @@ void correct_j1_bias(LineFit& f, const std::vector<double>& replicas, int drawn)
   if (corrected < *std::min_element(f.data.phi.begin(), f.data.phi.end())) f.phi_c = corrected;
 }
 
-// The error of phi_J1 at least half the longer side of its 95% profile
-// interval (count_profile_interval, delta 4), so that two errors reach its
-// far end: replicas drawn from a fit that put phi_J1 close under the lowest
-// jams with a shallow exponent stay close to it too, and their spread misses
-// the steeper laws further below that fit the counts almost as well (seen:
-// 0.6043 +- 0.0014 for a truth of 0.5994 on synthetic universes;
-// bench/README.md). Such a profile is steep above its least and long below
-// it: with a quarter of the interval as the error, 8 - 16% of fixed-design
-// draws still lay more than two errors above the truth and almost none
-// below (bench/jamfarm_j1_estimator). The interval runs down to the lowest
-// phi_J1 the data can locate (lowest_j1_allowed).
 // Where phi_J1's counts put it when their bootstrap cannot (a replica that
 // loses a point's jams cannot be fitted): its 68% and 95% profile intervals,
 // a range to read, not a location.
@@ -300,6 +290,17 @@ std::string j1_profile_text(const LineFit& f, const std::vector<PointSummary>& p
          " (68%), " + fixed_text(i95.lo, 4) + " - " + fixed_text(i95.hi, 4) + " (95%; alpha up to 12)";
 }
 
+// The error of phi_J1 at least half the longer side of its 95% profile
+// interval (count_profile_interval, delta 4), so that two errors reach its
+// far end: replicas drawn from a fit that put phi_J1 close under the lowest
+// jams with a shallow exponent stay close to it too, and their spread misses
+// the steeper laws further below that fit the counts almost as well (seen:
+// 0.6043 +- 0.0014 for a truth of 0.5994 on synthetic universes;
+// bench/README.md). Such a profile is steep above its least and long below
+// it: with a quarter of the interval as the error, 8 - 16% of fixed-design
+// draws still lay more than two errors above the truth and almost none
+// below (bench/jamfarm_j1_estimator). The interval runs down to the lowest
+// phi_J1 the data can locate (lowest_j1_allowed).
 void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
   const ProfileInterval in = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 4.0);
   if (in.ok) f.phi_c_err = std::max(f.phi_c_err, 0.5 * std::max(f.phi_c - in.lo, in.hi - f.phi_c));
