@@ -71,11 +71,13 @@ std::string fixed(double v, int d) {
 
 json line_json(const LineFit& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
-  return {{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
-          {"exponent_err", f.exponent_err}, {"amplitude", f.amplitude}, {"amplitude_err", f.amplitude_err},
-          {"chi2_dof", f.chi2_dof}, {"points", f.points}, {"runs", f.runs}, {"bootstrap_ok", f.bootstrap_ok},
-          {"phi_used", f.phi_used}, {"bound", f.bound ? json(*f.bound) : json(nullptr)},
-          {"beyond_data", beyond_data(f)}};
+  json j{{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
+         {"exponent_err", f.exponent_err}, {"amplitude", f.amplitude}, {"amplitude_err", f.amplitude_err},
+         {"chi2_dof", f.chi2_dof}, {"points", f.points}, {"runs", f.runs}, {"bootstrap_ok", f.bootstrap_ok},
+         {"phi_used", f.phi_used}, {"bound", f.bound ? json(*f.bound) : json(nullptr)},
+         {"beyond_data", beyond_data(f)}};
+  if (f.profile_95) j["profile_95"] = {f.profile_95->first, f.profile_95->second};
+  return j;
 }
 
 // What to do about a line that could not be located.

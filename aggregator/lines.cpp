@@ -303,7 +303,9 @@ std::string j1_profile_text(const LineFit& f, const std::vector<PointSummary>& p
 // phi_J1 the data can locate (lowest_j1_allowed).
 void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
   const ProfileInterval in = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 4.0);
-  if (in.ok) f.phi_c_err = std::max(f.phi_c_err, 0.5 * std::max(f.phi_c - in.lo, in.hi - f.phi_c));
+  if (!in.ok) return;
+  f.phi_c_err = std::max(f.phi_c_err, 0.5 * std::max(f.phi_c - in.lo, in.hi - f.phi_c));
+  f.profile_95 = std::pair(in.lo, in.hi);
 }
 
 }  // namespace

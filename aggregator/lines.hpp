@@ -10,6 +10,7 @@
 // replacement, the points summarised and the line fitted again.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "aggregator/line.hpp"
@@ -40,6 +41,10 @@ struct LineFit {
   // error is then at least half the bracket.
   std::optional<double> bound;
   bool at_bound = false;
+  // phi_J1: the 95% interval of its counts' profile deviance (lo, hi), whose
+  // longer side sets the error at least (aggregator/lines.cpp): a fit of few
+  // jams is pinned from above and loose below, and this says how.
+  std::optional<std::pair<double, double>> profile_95;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
   // The data's fit converged but fewer than half its bootstrap replicas did:

@@ -269,6 +269,11 @@ TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
   ASSERT_TRUE(fit.ok && i95.ok);
   EXPECT_GE(j1.phi_c_err, 0.5 * (fit.phi_c - i95.lo) - 1e-12);  // two errors reach the interval's far end
   EXPECT_LE(std::abs(j1.phi_c - 0.5992), 2 * j1.phi_c_err) << j1.phi_c << " +- " << j1.phi_c_err;
+  // The interval itself, as phase_diagram.json gives it: loose below, tight above.
+  ASSERT_TRUE(j1.profile_95.has_value());
+  EXPECT_LT(j1.profile_95->first, 0.5992);
+  EXPECT_LT(j1.profile_95->second, 0.6038);
+  EXPECT_GT(fit.phi_c - j1.profile_95->first, 3 * (j1.profile_95->second - fit.phi_c));
 }
 
 // The paper box's counts after round 10 (results/paper-sigma2e-3-mu0.1):
