@@ -279,15 +279,14 @@ void correct_j1_bias(LineFit& f, const std::vector<double>& replicas, int drawn)
 }
 
 // Where phi_J1's counts put it when their bootstrap cannot (a replica that
-// loses a point's jams cannot be fitted): its 68% and 95% profile intervals,
-// a range to read, not a location.
+// loses a point's jams cannot be fitted): its 68% and 95% profile intervals
+// (the 95% one widen_j1_to_profile found), a range to read, not a location.
 std::string j1_profile_text(const LineFit& f, const std::vector<PointSummary>& pts) {
-  const double lowest = lowest_j1_allowed(f, pts);
-  const ProfileInterval i68 = count_profile_interval(f.data, f.phi_c, lowest, 1.0);
-  const ProfileInterval i95 = count_profile_interval(f.data, f.phi_c, lowest, 4.0);
-  if (!i68.ok || !i95.ok) return "";
+  const ProfileInterval i68 = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 1.0);
+  if (!i68.ok || !f.profile_95) return "";
   return "; the counts' profile deviance puts it in " + fixed_text(i68.lo, 4) + " - " + fixed_text(i68.hi, 4) +
-         " (68%), " + fixed_text(i95.lo, 4) + " - " + fixed_text(i95.hi, 4) + " (95%; alpha up to 12)";
+         " (68%), " + fixed_text(f.profile_95->first, 4) + " - " + fixed_text(f.profile_95->second, 4) +
+         " (95%; alpha up to 12)";
 }
 
 // The error of phi_J1 at least half the longer side of its 95% profile

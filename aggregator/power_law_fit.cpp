@@ -16,10 +16,13 @@ constexpr int kMaxEvaluations = 2000;  // of the residuals, by Levenberg-Marquar
 constexpr double kDevianceCap = 1e200;  // one count's deviance at most (finite, summable)
 constexpr int kStartingGaps = 80;        // the starts scan gaps 1e-4 .. top in this many log steps
 
-// The k-th gap of the starts' scan, from 1e-4 (k = 0) to top (k = kStartingGaps).
-double starting_gap(int k, double top) {
-  return std::exp(std::log(1e-4) + (std::log(top) - std::log(1e-4)) * k / static_cast<double>(kStartingGaps));
+// The k-th of n + 1 values spaced evenly in log from lo (k = 0) to hi (k = n).
+double log_spaced(double lo, double hi, int k, int n) {
+  return std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / static_cast<double>(n));
 }
+
+// The k-th gap of the starts' scan, from 1e-4 (k = 0) to top (k = kStartingGaps).
+double starting_gap(int k, double top) { return log_spaced(1e-4, top, k, kStartingGaps); }
 
 struct Prepared {
   std::vector<double> phi, logy, w;  // w = 1 / sigma_log
@@ -150,8 +153,7 @@ bool exponent_resolved(Eigen::NumericalDiff<Residuals>& nd, const Eigen::VectorX
 
 // The least deviance of counts at a fixed phi_c (gap parameter q) over the
 // exponent: a grid from -12 to 1, then golden-section refinement.
-double profile_deviance(const Prepared& d, const Residuals& f, double q) {
-  const double events = total_events(d);
+double profile_deviance(const Prepared& d, const Residuals& f, double q, double events) {
   Eigen::VectorXd x(3);
   auto at = [&](double p) { return deviance_at(d, f, p, q, events, x); };
   constexpr double kLow = -12, kHigh = 1, kStep = 0.25;
@@ -184,24 +186,23 @@ ProfileInterval count_profile_interval(const FitData& data, double phi_c, double
   d.max_gap = 0.5;
   for (const Count& c : data.counts)
     if (c.exposure > 0) d.counts.push_back(c);
-  if (!(phi_c < d.edge) || !(lowest < phi_c) || !(total_events(d) > 0)) return out;
+  const double events = total_events(d);
+  if (!(phi_c < d.edge) || !(lowest < phi_c) || !(events > 0)) return out;
   Residuals f(d);
   // phi_c on a log scale of the gap, from 1e-5 below the edge to `lowest`.
   constexpr int kSteps = 240;
-  const double g_lo = 1e-5, g_hi = d.edge - lowest;
   std::vector<double> pcs, devs;
   for (int k = 0; k <= kSteps; ++k) {
-    const double g = std::exp(std::log(g_lo) + (std::log(g_hi) - std::log(g_lo)) * k / kSteps);
+    const double g = log_spaced(1e-5, d.edge - lowest, k, kSteps);
     pcs.push_back(d.edge - g);
-    devs.push_back(profile_deviance(d, f, d.q_of(g)));
+    devs.push_back(profile_deviance(d, f, d.q_of(g), events));
   }
-  pcs.push_back(phi_c);
-  devs.push_back(profile_deviance(d, f, d.q_of(d.edge - phi_c)));
-  const double least = *std::min_element(devs.begin(), devs.end());
+  const double least = std::min(*std::min_element(devs.begin(), devs.end()),
+                                profile_deviance(d, f, d.q_of(d.edge - phi_c), events));
   if (!std::isfinite(least)) return out;
   // The contiguous run of the scan within delta around phi_c (the scan's
   // phi_c fall with k: those above it first).
-  const std::size_t n = pcs.size() - 1;
+  const std::size_t n = pcs.size();
   std::size_t first_below = 0;
   while (first_below < n && pcs[first_below] > phi_c) ++first_below;
   out.lo = out.hi = phi_c;

@@ -229,6 +229,10 @@ struct TrueError {
   double particle_steps = 0;
 };
 
+double truth_of(const jamfarm::testing::SyntheticLines& lines, Line l) {
+  return l == Line::J1 ? lines.j1 : l == Line::J2 ? lines.j2 : lines.j3;
+}
+
 TrueError true_error(const std::vector<Result>& per_universe, const std::vector<jamfarm::testing::SyntheticLines>& truth) {
   TrueError e;
   for (Line l : kLines) {
@@ -237,7 +241,7 @@ TrueError true_error(const std::vector<Result>& per_universe, const std::vector<
     for (std::size_t u = 0; u < per_universe.size(); ++u) {
       const LineFit& f = per_universe[u].lines.fit(l);
       if (!f.ok) continue;
-      const double t = l == Line::J1 ? truth[u].j1 : l == Line::J2 ? truth[u].j2 : truth[u].j3;
+      const double t = truth_of(truth[u], l);
       sum += (f.phi_c - t) * (f.phi_c - t);
       sum_signed += f.phi_c - t;
       ++n;
@@ -370,7 +374,7 @@ int main(int argc, char** argv) {
     lower_bounds += !c.winner;
     for (Line l : kLines) {
       if (!target.wants(l)) continue;
-      const double truth = l == Line::J1 ? lines.j1 : l == Line::J2 ? lines.j2 : lines.j3;
+      const double truth = truth_of(lines, l);
       for (const auto& [name, r] : {std::pair<std::string, const Result*>{"adaptive", &c.adaptive}, {"grid", &c.grid}}) {
         const LineFit& f = r->lines.fit(l);
         if (f.ok && f.phi_c_err > 0) pulls[name + " " + line_name(l)].push_back((f.phi_c - truth) / f.phi_c_err);
