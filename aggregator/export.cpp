@@ -76,6 +76,9 @@ json line_json(const LineFit& f) {
          {"chi2_dof", f.chi2_dof}, {"points", f.points}, {"runs", f.runs}, {"bootstrap_ok", f.bootstrap_ok},
          {"phi_used", f.phi_used}, {"bound", f.bound ? json(*f.bound) : json(nullptr)},
          {"beyond_data", beyond_data(f)}};
+  const auto [below, above] = error_bar(f);
+  j["phi_err_below"] = below;
+  j["phi_err_above"] = above;
   if (f.profile_95) j["profile_95"] = {f.profile_95->first, f.profile_95->second};
   return j;
 }
@@ -166,7 +169,7 @@ void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts
 void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, ExportReport& r) {
   std::ofstream csv(dir / "phase_diagram.csv");
   csv << "sigma,mu,phi_J1,phi_J1_err,alpha,alpha_err,phi_J2,phi_J2_err,gamma,gamma_err,phi_J3,phi_J3_err,beta,"
-         "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs\n";
+         "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs,phi_J1_err_below,phi_J1_err_above\n";
   json js = json::array();
   for (const auto& l : lines) {
     csv << num(l.sigma) << ',' << num(l.mu);
@@ -179,7 +182,11 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, Expo
         csv << ",,,,";
     }
     csv << ',' << (l.j3.ok ? to_string(l.j3.method) : "") << ',' << l.j1.points << ',' << l.j2.points << ',' << l.j3.points << ','
-        << l.j1.runs << ',' << l.j3.runs << '\n';
+        << l.j1.runs << ',' << l.j3.runs;
+    // phi_J1's error is asymmetric (its counts' profile: loose below the
+    // lowest jams, tight above); phi_J1_err is the larger side.
+    if (l.j1.ok) csv << ',' << num(error_bar(l.j1).first) << ',' << num(error_bar(l.j1).second) << '\n';
+    else csv << ",,\n";
     json row{{"sigma", l.sigma}, {"mu", l.mu}};
     for (Line line : kLines) {
       row[line_name(line)] = line_json(l.fit(line));
@@ -254,13 +261,15 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     for (const auto& l : lines) {
       if (l.mu != mu) continue;
       const LineFit& f = l.fit(kLines[k]);
-      if (f.ok) rows << 1.0 / f.phi_c << ' ' << l.sigma << ' ' << f.phi_c_err / (f.phi_c * f.phi_c) << '\n';
+      // x, y, x_low, x_high: 1/phi's bar from phi's, asymmetric for phi_J1.
+      const auto [below, above] = error_bar(f);
+      if (f.ok) rows << 1.0 / f.phi_c << ' ' << l.sigma << ' ' << 1.0 / (f.phi_c + above) << ' ' << 1.0 / (f.phi_c - below) << '\n';
       if (extrapolated(f)) beyond << 1.0 / f.phi_c << ' ' << l.sigma << '\n';
     }
     if (rows.str().empty()) continue;
     const fs::path f = dir / (name + "_line" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
-    items.push_back(plot_item(f, std::string("using 1:2:3 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
+    items.push_back(plot_item(f, std::string("using 1:2:3:4 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
   }
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
@@ -293,7 +302,7 @@ void plot_fit(const fs::path& dir, const LineFit& f, double sigma, double mu, Ex
   const std::string ylabel = line.label, xlabel = line.distance;
   const double p = line.vanishes ? f.exponent : -f.exponent;
   s << "set title '" << ylabel << ", sigma = " << sigma << ", mu = " << mu << ": " << line_name(f.line) << " = "
-    << fixed(f.phi_c, 4) << " +- " << fixed(f.phi_c_err, 4) << ", exponent " << fixed(f.exponent, 2) << " +- "
+    << phi_text(f) << ", exponent " << fixed(f.exponent, 2) << " +- "
     << fixed(f.exponent_err, 2) << ", chi2/dof " << fixed(f.chi2_dof, 2) << "' font ',10'\n"
     << "set logscale xy\nset xlabel '" << xlabel << "'\nset ylabel '" << ylabel << "'\nset grid\nset key top right\n"
     << "f(x) = " << f.amplitude << " * x**(" << p << ")\n"
@@ -329,7 +338,7 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     Gnuplot g(dir, name, r);
     auto& s = g.script();
     s << "set title '" << q.label << " against phi, sigma = " << l.sigma << ", mu = " << l.mu;
-    if (fit->ok) s << ": " << line_name(line) << " = " << fixed(fit->phi_c, 4) << " +- " << fixed(fit->phi_c_err, 4);
+    if (fit->ok) s << ": " << line_name(line) << " = " << phi_text(*fit);
     s << "'\nset logscale y\nset xlabel 'phi'\nset ylabel '" << q.label << "'\nset grid\nset key top left box opaque\n";
     if (fit->ok) s << "set arrow from " << fit->phi_c << ", graph 0 to " << fit->phi_c << ", graph 1 nohead dt 2\n";
     std::vector<std::string> items;
@@ -469,13 +478,14 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
     for (const auto& l : lines) {
       if (l.sigma != sigma) continue;
       const LineFit& f = l.fit(kLines[k]);
-      if (f.ok) rows << l.mu << ' ' << f.phi_c << ' ' << f.phi_c_err << '\n';
+      const auto [below, above] = error_bar(f);  // x, y, y_low, y_high
+      if (f.ok) rows << l.mu << ' ' << f.phi_c << ' ' << f.phi_c - below << ' ' << f.phi_c + above << '\n';
       if (extrapolated(f)) beyond << l.mu << ' ' << f.phi_c << '\n';
     }
     if (rows.str().empty()) continue;
     const fs::path f = dir / (name + "_J" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
-    items.push_back(plot_item(f, std::string("using 1:2:3 with yerrorlines ") + style[k]));
+    items.push_back(plot_item(f, std::string("using 1:2:3:4 with yerrorlines ") + style[k]));
   }
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);

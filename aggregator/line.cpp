@@ -1,5 +1,6 @@
 #include "aggregator/line.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -46,6 +47,13 @@ std::string fixed_text(double value, int decimals) {
 std::string estimate_text(double value, double error, int decimals) {
   while (decimals < 8 && std::abs(error) * std::pow(10.0, decimals) < 1.0 && error != 0) ++decimals;
   return fixed_text(value, decimals) + " +- " + fixed_text(error, decimals);
+}
+
+std::string estimate_text(double value, double below, double above, int decimals) {
+  const double smaller = std::min(below, above);
+  while (decimals < 8 && smaller * std::pow(10.0, decimals) < 1.0 && smaller != 0) ++decimals;
+  if (fixed_text(below, decimals) == fixed_text(above, decimals)) return estimate_text(value, below, decimals);
+  return fixed_text(value, decimals) + " -" + fixed_text(below, decimals) + " +" + fixed_text(above, decimals);
 }
 
 }  // namespace jamfarm

@@ -34,6 +34,8 @@ const char* to_string(FitMethod m);  // "power law", "power law, held at the bra
 // 0.0006", both to `decimals` (4 for a phi_J, 2 for an exponent), or more
 // where the error would otherwise print as 0.
 std::string estimate_text(double value, double error, int decimals = 4);
+// An asymmetric one, "0.5800 -0.0100 +0.0025" (the +- form when both agree).
+std::string estimate_text(double value, double below, double above, int decimals);
 std::string fixed_text(double value, int decimals);  // printf's %.*f
 
 }  // namespace jamfarm

@@ -303,11 +303,22 @@ std::string j1_profile_text(const LineFit& f, const std::vector<PointSummary>& p
 void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
   const ProfileInterval in = count_profile_interval(f.data, f.phi_c, lowest_j1_allowed(f, pts), 4.0);
   if (!in.ok) return;
-  f.phi_c_err = std::max(f.phi_c_err, 0.5 * std::max(f.phi_c - in.lo, in.hi - f.phi_c));
+  const double bootstrap = f.phi_c_err;
+  f.error_below_above = std::pair(std::max(bootstrap, 0.5 * (f.phi_c - in.lo)), std::max(bootstrap, 0.5 * (in.hi - f.phi_c)));
+  f.phi_c_err = std::max(f.error_below_above->first, f.error_below_above->second);
   f.profile_95 = std::pair(in.lo, in.hi);
 }
 
 }  // namespace
+
+std::pair<double, double> error_bar(const LineFit& f) {
+  return f.error_below_above ? *f.error_below_above : std::pair(f.phi_c_err, f.phi_c_err);
+}
+
+std::string phi_text(const LineFit& f) {
+  const auto [below, above] = error_bar(f);
+  return estimate_text(f.phi_c, below, above, 4);
+}
 
 double beyond_data(const LineFit& f) {
   if (!f.ok || f.method == FitMethod::inflection || f.data.phi.empty()) return 0;

@@ -45,6 +45,10 @@ struct LineFit {
   // longer side sets the error at least (aggregator/lines.cpp): a fit of few
   // jams is pinned from above and loose below, and this says how.
   std::optional<std::pair<double, double>> profile_95;
+  // phi_J1 with a profile: its error below and above phi_c, each the larger
+  // of the bootstrap's and half that side of profile_95 (phi_c_err is the
+  // larger of the two). error_bar() reads it.
+  std::optional<std::pair<double, double>> error_below_above;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
   // The data's fit converged but fewer than half its bootstrap replicas did:
@@ -59,6 +63,12 @@ struct PhaseLines {
   LineFit j1, j2, j3;
   const LineFit& fit(Line l) const { return l == Line::J1 ? j1 : l == Line::J2 ? j2 : j3; }
 };
+
+// The error bar of a located line, (below, above) phi_c: phi_J1's
+// asymmetric one where its profile gave it, else phi_c_err on both sides.
+std::pair<double, double> error_bar(const LineFit& f);
+// "0.5800 -0.0100 +0.0025" or "0.6425 +- 0.0003", as every message writes it.
+std::string phi_text(const LineFit& f);
 
 // How far the line lies beyond the nearest point it was fitted to (0 for
 // the inflection): with no bound above it (phi_J2 where no phi above the

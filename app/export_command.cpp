@@ -26,7 +26,7 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
         std::cout << "not determined (" << f->reason << ")\n";
         continue;
       }
-      std::cout << estimate_text(f->phi_c, f->phi_c_err);
+      std::cout << phi_text(*f);
       if (f->method != FitMethod::inflection)
         std::cout << ", " << info(line).exponent << " " << estimate_text(f->exponent, f->exponent_err, 2)
                   << " (chi2/dof " << fixed_text(f->chi2_dof, 2) << ", " << f->points << " points"

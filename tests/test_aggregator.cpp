@@ -274,6 +274,20 @@ TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
   EXPECT_LT(j1.profile_95->first, 0.5992);
   EXPECT_LT(j1.profile_95->second, 0.6038);
   EXPECT_GT(fit.phi_c - j1.profile_95->first, 3 * (j1.profile_95->second - fit.phi_c));
+  // Its error bar as the tables and plots draw it: the long side below,
+  // the short one above, the quoted error the larger.
+  const auto [below, above] = error_bar(j1);
+  EXPECT_DOUBLE_EQ(below, j1.phi_c_err);
+  EXPECT_LT(above, 0.5 * below);
+  EXPECT_GE(above, 0.5 * (j1.profile_95->second - fit.phi_c) - 1e-12);
+  EXPECT_EQ(phi_text(j1), estimate_text(j1.phi_c, below, above, 4));
+  EXPECT_NE(phi_text(j1).find(" -"), std::string::npos) << phi_text(j1);
+}
+
+TEST(Line, AnAsymmetricEstimateSaysBothSidesAndASymmetricOneItsPlusMinus) {
+  EXPECT_EQ(estimate_text(0.58, 0.01, 0.0025, 4), "0.5800 -0.0100 +0.0025");
+  EXPECT_EQ(estimate_text(0.6425, 0.0003, 0.0003, 4), "0.6425 +- 0.0003");
+  EXPECT_EQ(estimate_text(0.6425, 0.00004, 0.0003, 4), "0.64250 -0.00004 +0.00030");
 }
 
 // The paper box's counts after round 10 (results/paper-sigma2e-3-mu0.1):
