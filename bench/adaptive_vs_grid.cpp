@@ -124,11 +124,11 @@ std::string shortfall(const Result& r, const Result& adaptive, const AdaptiveTar
     // (Errors held at a bracket are half its width on the 1e-4 grid: equal
     // up to round-off counts as equal.)
     if (fg.ok && fg.phi_c_err <= wanted * (1 + 1e-9)) continue;
-    char b[96];
+    char b[160];
     if (fg.ok)
       std::snprintf(b, sizeof b, "%s %.4f +- %.3g > %.3g", line_name(l), fg.phi_c, fg.phi_c_err, wanted);
-    else
-      std::snprintf(b, sizeof b, "%s not located", line_name(l));
+    else  // (the reason up to its first colon: what kind of failure)
+      std::snprintf(b, sizeof b, "%s not located (%s)", line_name(l), fg.reason.substr(0, fg.reason.find(':')).c_str());
     out += (out.empty() ? "" : ", ") + std::string(b);
   }
   return out;
