@@ -185,7 +185,8 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, Expo
         << l.j1.runs << ',' << l.j3.runs;
     // phi_J1's error is asymmetric (its counts' profile: loose below the
     // lowest jams, tight above); phi_J1_err is the larger side.
-    if (l.j1.ok) csv << ',' << num(error_bar(l.j1).first) << ',' << num(error_bar(l.j1).second) << '\n';
+    const auto [j1_below, j1_above] = error_bar(l.j1);
+    if (l.j1.ok) csv << ',' << num(j1_below) << ',' << num(j1_above) << '\n';
     else csv << ",,\n";
     json row{{"sigma", l.sigma}, {"mu", l.mu}};
     for (Line line : kLines) {

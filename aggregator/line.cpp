@@ -44,14 +44,21 @@ std::string fixed_text(double value, int decimals) {
   return b;
 }
 
-std::string estimate_text(double value, double error, int decimals) {
+namespace {
+// At least `decimals`, more (up to 8) until the error shows a nonzero digit.
+int decimals_for(double error, int decimals) {
   while (decimals < 8 && std::abs(error) * std::pow(10.0, decimals) < 1.0 && error != 0) ++decimals;
+  return decimals;
+}
+}  // namespace
+
+std::string estimate_text(double value, double error, int decimals) {
+  decimals = decimals_for(error, decimals);
   return fixed_text(value, decimals) + " +- " + fixed_text(error, decimals);
 }
 
 std::string estimate_text(double value, double below, double above, int decimals) {
-  const double smaller = std::min(below, above);
-  while (decimals < 8 && smaller * std::pow(10.0, decimals) < 1.0 && smaller != 0) ++decimals;
+  decimals = decimals_for(std::min(below, above), decimals);
   if (fixed_text(below, decimals) == fixed_text(above, decimals)) return estimate_text(value, below, decimals);
   return fixed_text(value, decimals) + " -" + fixed_text(below, decimals) + " +" + fixed_text(above, decimals);
 }
