@@ -113,7 +113,7 @@ void farm(const CampaignSpec& spec, const FarmArgs& a, const Shard& shard) {
               << (r.adaptive_stop.empty() ? std::string("not finished") : r.adaptive_stop) << "\n";
     for (const auto& l : r.lines)
       std::cerr << "jamfarm:   sigma " << l.sigma << " mu " << l.mu << " " << line_name(l.line) << ": "
-                << (l.ok ? estimate_text(l.phi_c, l.error) +
+                << (l.ok ? l.estimate() +
                                (l.met() ? " (target met)" : " (target " + fixed_text(l.precision, 4) + " not met)")
                          : "not located (" + l.note + ")")
                 << "\n";

@@ -22,6 +22,8 @@ json line_json(const LineStatus& l) {
   if (l.ok) {
     j["phi_c"] = l.phi_c;
     j["error"] = l.error;
+    j["error_below"] = l.error_below;
+    j["error_above"] = l.error_above;
     j["met"] = l.met();
   } else {
     j["note"] = l.note;
@@ -105,7 +107,9 @@ void print_adaptive(const json& a) {
     std::cout << "    sigma " << l["sigma"].get<double>() << " mu " << l["mu"].get<double>() << " "
               << l["line"].get<std::string>() << ": ";
     if (l["located"])
-      std::cout << estimate_text(l["phi_c"].get<double>(), l["error"].get<double>()) << (l["met"] ? " (met" : " (target")
+      std::cout << estimate_text(l["phi_c"].get<double>(), l["error_below"].get<double>(),
+                                 l["error_above"].get<double>(), 4)
+                << (l["met"] ? " (met" : " (target")
                 << " +-" << l["precision"].get<double>() << ")\n";
     else
       std::cout << "not located (" << l["note"].get<std::string>() << ")\n";

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "aggregator/lines.hpp"
 #include "aggregator/points.hpp"
@@ -26,11 +27,14 @@ const char* to_string(RoundPlan::Stop s) {
   return "?";
 }
 
+std::string LineStatus::estimate() const { return estimate_text(phi_c, error_below, error_above, 4); }
+
 json RoundPlan::summary() const {
   json l = json::array();
   for (const auto& s : lines)
     l.push_back({{"sigma", s.sigma}, {"mu", s.mu}, {"line", line_name(s.line)}, {"ok", s.ok}, {"note", s.note},
-                 {"phi_c", s.phi_c}, {"error", s.error}, {"precision", s.precision}, {"met", s.met()},
+                 {"phi_c", s.phi_c}, {"error", s.error}, {"error_below", s.error_below},
+                 {"error_above", s.error_above}, {"precision", s.precision}, {"met", s.met()},
                  {"exponent", s.exponent}, {"exponent_err", s.exponent_err}, {"chi2_dof", s.chi2_dof}});
   return {{"round", round}, {"lines", l}, {"proposals", proposals.size()}, {"stop", to_string(stop)},
           {"stop_text", stop_text}};
@@ -99,6 +103,7 @@ class TargetPlanner {
       s.note = f.ok ? "" : f.reason;
       s.phi_c = f.phi_c;
       s.error = f.phi_c_err;
+      std::tie(s.error_below, s.error_above) = error_bar(f);
       s.precision = t_.precision_of(l);
       s.exponent = f.exponent;
       s.exponent_err = f.exponent_err;

@@ -40,8 +40,12 @@ struct LineStatus {
   bool ok = false;           // the aggregator located it
   std::string note;          // when not ok: what is missing
   double phi_c = 0, error = 0, precision = 0;
+  // The bar's two sides (phi_J1's may differ: docs/regions.md); `error`,
+  // which the target is judged by, is the larger.
+  double error_below = 0, error_above = 0;
   double exponent = 0, exponent_err = 0, chi2_dof = 0;
   bool met() const { return ok && error <= precision; }
+  std::string estimate() const;  // "0.6381 -0.0051 +0.0003", or "0.6425 +- 0.0003"
 };
 
 struct RoundPlan {

@@ -23,7 +23,7 @@ void print_lines(const RoundPlan& plan) {
   for (const auto& s : plan.lines) {
     std::cerr << "jamfarm:   sigma " << s.sigma << " mu " << s.mu << " " << line_name(s.line) << ": ";
     if (s.ok)
-      std::cerr << estimate_text(s.phi_c, s.error) << (s.met() ? " (met, " : " (target ")
+      std::cerr << s.estimate() << (s.met() ? " (met, " : " (target ")
                 << s.precision << ")";
     else
       std::cerr << "not located yet (" << s.note << ")";

@@ -72,8 +72,23 @@ void expect_lines_found(const Outcome& r, const SyntheticLines& truth) {
     const LineStatus& s = line(r.report, l);
     ASSERT_TRUE(s.ok) << line_name(l) << ": " << s.note;
     EXPECT_LE(s.error, 0.003) << line_name(l);
+    EXPECT_DOUBLE_EQ(s.error, std::max(s.error_below, s.error_above)) << line_name(l);
     EXPECT_NEAR(s.phi_c, value, 3 * std::max(s.error, 1e-3)) << line_name(l) << " +- " << s.error;
   }
+}
+
+// What status and resume print: both sides of an asymmetric bar (phi_J1's),
+// +- for a symmetric one.
+TEST(Adaptive, ALinesEstimateSaysBothSidesOfItsBar) {
+  LineStatus s;
+  s.ok = true;
+  s.phi_c = 0.6381;
+  s.error = 0.0051;
+  s.error_below = 0.0051;
+  s.error_above = 0.0003;
+  EXPECT_EQ(s.estimate(), "0.6381 -0.0051 +0.0003");
+  s.error_above = 0.0051;
+  EXPECT_EQ(s.estimate(), "0.6381 +- 0.0051");
 }
 
 TEST(Adaptive, FindsKnownLinesToItsPrecision) {
