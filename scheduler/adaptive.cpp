@@ -60,6 +60,34 @@ std::string fmt(double x, int digits = 4) {
 int region_rank(Region r) { return r == Region::none ? -1 : static_cast<int>(r) - 1; }
 bool jammed_region(Region r) { return r == Region::slip_and_jam || r == Region::jam; }
 
+// One from each list in turn, until every list is used up.
+std::vector<Proposal> round_robin(const std::vector<std::vector<Proposal>>& lists) {
+  std::vector<Proposal> all;
+  for (std::size_t k = 0;; ++k) {
+    bool any = false;
+    for (const auto& l : lists)
+      if (k < l.size()) {
+        all.push_back(l[k]);
+        any = true;
+      }
+    if (!any) return all;
+  }
+}
+
+// A rule's runs at several phi taken one phi at a time (in the order the
+// phi first appear; at one phi, in their own order), so that a round cut
+// short by its cap gives every phi the rule asked for some of its runs.
+std::vector<Proposal> interleaved_by_phi(const std::vector<Proposal>& in) {
+  std::vector<std::vector<Proposal>> by_phi;
+  std::map<double, std::size_t> index;
+  for (const auto& p : in) {
+    auto [it, fresh] = index.try_emplace(p.phi, by_phi.size());
+    if (fresh) by_phi.emplace_back();
+    by_phi[it->second].push_back(p);
+  }
+  return round_robin(by_phi);
+}
+
 bool has_protocol(const CampaignSpec& spec, Protocol p) {
   return std::find(spec.protocols.begin(), spec.protocols.end(), p) != spec.protocols.end();
 }
@@ -128,19 +156,15 @@ class TargetPlanner {
     };
     group([&] { bracket_regions(); });
     if (wants_unmet(Line::J2)) group([&] { plan_j2(); });
-    if (wants_unmet(Line::J1)) group([&] { plan_j1(); });
+    // phi_J1's points each need their jams: interleaved, so that the first
+    // ones do not take every round (seen in the paper campaign, rounds 10-13).
+    if (wants_unmet(Line::J1)) group([&] {
+      plan_j1();
+      out_ = interleaved_by_phi(out_);
+    });
     if (wants_unmet(Line::J3)) group([&] { plan_j3(); });
     group([&] { plan_modulus(); });
-    std::vector<Proposal> all;
-    for (std::size_t k = 0;; ++k) {
-      bool any = false;
-      for (const auto& g : groups)
-        if (k < g.size()) {
-          all.push_back(g[k]);
-          any = true;
-        }
-      if (!any) return all;
-    }
+    return round_robin(groups);
   }
 
  private:

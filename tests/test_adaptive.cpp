@@ -369,5 +369,28 @@ TEST(Adaptive, AnUnstablePhiJ3GetsMoreCyclesAtItsSlippingPhi) {
   EXPECT_GE(more_cycles, 4) << plan.stop_text;
 }
 
+// A round cut short by its cap still serves every Flow & Jam point that
+// phi_J1 wants jams from, not only the lowest (in the paper campaign the two
+// highest kept one jam each for rounds 10 - 13 while the two lowest took
+// every run).
+TEST(Adaptive, ACappedRoundGivesEveryPhiJ1PointItsRuns) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J1"};
+  j["adaptive"]["precision"] = 0.0005;  // unmet: every point wants more jams
+  j["adaptive"]["round_tasks"] = 12;  // half of it to the bracket of Flow | Flow & Jam
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  Random rng(5);
+  std::vector<RunRecord> runs = testing::flows_near_j1(rng, 0.05, 30, 0, 2e-3);
+  for (auto& r : runs) r.seed -= 100;  // seeds 1 - 8, as the campaign's own
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  ASSERT_EQ(plan.proposals.size(), 12u) << plan.stop_text;
+  std::set<double> served;
+  for (const Proposal& p : plan.proposals)
+    if (p.reason.find("J1: t_jam at phi") != std::string::npos) served.insert(p.phi);
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.reason;
+  EXPECT_GE(served.size(), 4u) << "the round's runs went to " << served.size() << " phi:" << proposed;
+}
+
 }  // namespace
 }  // namespace jamfarm
