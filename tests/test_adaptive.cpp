@@ -370,9 +370,9 @@ TEST(Adaptive, AnUnstablePhiJ3GetsMoreCyclesAtItsSlippingPhi) {
 }
 
 // A round cut short by its cap still serves every Flow & Jam point that
-// phi_J1 wants jams from, not only the lowest (in the paper campaign the two
-// highest kept one jam each for rounds 10 - 13 while the two lowest took
-// every run).
+// phi_J1 wants jams from, not only the lowest (in the paper campaign 0.6413
+// and 0.6419 kept one jam each for rounds 10 - 13 while the highest unjammed
+// flow and the two lowest Flow & Jam points took every run).
 TEST(Adaptive, ACappedRoundGivesEveryPhiJ1PointItsRuns) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J1"};
