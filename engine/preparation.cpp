@@ -108,6 +108,8 @@ class PlacementGrid {
 
 }  // namespace
 
+bool grains_do_not_fit(std::string_view why) { return why.find(kGrainsDoNotFit) != std::string_view::npos; }
+
 Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates,
                    const GrainSizes& sizes, double scale, std::uint64_t seed) {
   Scene s;
@@ -141,8 +143,9 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
   while (s.grains.size() < n) {
     if (++tries > 200 * n + 1000) {
       std::ostringstream os;
-      os << "preparation: could not place " << n << " grains at " << scale << " of their diameters in the "
-         << box.lx << " x " << box.ly << " x " << box.lz << (bulk ? " box" : " gap") << " (placed " << s.grains.size() << ")";
+      os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz
+         << (bulk ? " box" : " gap") << ": could not place them at " << scale << " of their diameters (placed "
+         << s.grains.size() << ")";
       throw PackingNotMade(os.str());
     }
     const double d = scale * diameter[s.grains.size()];
@@ -162,8 +165,9 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
   const double phi = phi_of_grains(box, n, 0.0, spec.sizes);
   if (phi > kDensestPacking) {
     std::ostringstream os;
-    os << "preparation: phi = " << phi << " (" << n << " grains in " << box.lx << " x " << box.ly << " x " << box.lz
-       << ") is above the densest packing of spheres (" << kDensestPacking << ")";
+    os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz
+       << (box.periodic_z ? " box" : " gap") << ": phi = " << phi << " is above the densest packing of spheres ("
+       << kDensestPacking << ")";
     throw PackingNotMade(os.str());
   }
   if (!(spec.initial_diameter > 0 && spec.initial_diameter < 1))
@@ -202,7 +206,7 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
   const Observables o = e.observables();
   if (o.max_overlap > spec.max_final_overlap) {
     std::ostringstream os;
-    os << "preparation: " << n << " grains do not fit in the " << box.lx << " x " << box.ly << " x " << box.lz
+    os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz
        << " gap (nominal phi " << phi << "): the relaxed packing is compressed to overlaps of " << o.max_overlap
        << " D (> " << spec.max_final_overlap << ")";
     throw PackingNotMade(os.str());

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 #include "engine/engine.hpp"
 #include "engine/grain_sizes.hpp"
@@ -54,6 +55,13 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
 struct PackingNotMade : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
+
+// Every PackingNotMade that says the grains do not fit (a phi this geometry
+// cannot hold, for any seed) has this phrase; one that still moves (a packing
+// near its jamming point relaxes slowly: that seed's packing only) has not.
+// The reason travels as text (catalog, MPI messages), so it is read as text.
+inline constexpr std::string_view kGrainsDoNotFit = "grains do not fit";
+bool grains_do_not_fit(std::string_view why);
 
 struct PreparedPacking {
   Scene scene;              // at rest, friction set to model.mu, plates at zero displacement

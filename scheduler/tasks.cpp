@@ -58,7 +58,9 @@ constexpr std::string_view kUnpackable = "the packing cannot be prepared: ";
 
 std::string unpackable_failure(const std::string& why) { return std::string(kUnpackable) + why; }
 
-bool failed_unpackable(const TaskRecord& t) { return t.status == "failed" && t.error.starts_with(kUnpackable); }
+bool failed_unpackable(const TaskRecord& t) {
+  return t.status == "failed" && t.error.starts_with(kUnpackable) && grains_do_not_fit(t.error);
+}
 
 double task_cost(const CampaignSpec& s) {
   const double area_grains = s.geometry.lx * s.geometry.ly;

@@ -41,8 +41,10 @@ TaskPlan::Task make_task(const CampaignSpec& spec, double dV, const CampaignSpec
 PreparedPacking prepare_from_params(const nlohmann::json& packing_params, const EngineOptions& options,
                                     const std::atomic<bool>* stop = nullptr);
 
-// A task whose packing cannot be prepared (its phi does not pack in the
-// geometry) fails with this reason; the adaptive planner reads it back.
+// A task whose packing cannot be prepared fails with this reason. The
+// adaptive planner reads back the ones whose phi does not pack in the
+// geometry (the grains do not fit); a packing that still moves after its
+// relaxation, or any other error, fails that task only.
 std::string unpackable_failure(const std::string& why);
 bool failed_unpackable(const TaskRecord& t);
 

@@ -23,6 +23,10 @@ struct SyntheticLines {
   double noise = 0.03;          // relative scatter of eta, Delta L and G between seeds
   double modulus = 2e-3;        // G of the jammed packings, kn/D
   double unpackable_from = 1.0; // packings at this phi and above cannot be prepared
+  // This fraction of the packings, at any phi, still move after their
+  // relaxation (as one near the frictionless jamming point can): that seed's
+  // packing fails, the phi packs.
+  double restless_fraction = 0.0;
   // Below phi_J2, this fraction of the prepared packings hold: the run slips
   // and jams within ~1 tau without flowing (the preparation, not a flow jamming).
   double held_fraction = 0.0;
@@ -43,6 +47,8 @@ class SyntheticExecutor : public TaskExecutor {
   PackingResult prepare(const nlohmann::json& params, const EngineOptions&, const std::atomic<bool>*) override {
     if (params.at("phi").get<double>() >= l_.unpackable_from)
       throw std::invalid_argument("preparation: the grains do not fit (synthetic)");
+    if (l_.restless_fraction > 0 && Random(content_hash64(params.dump())).uniform() < l_.restless_fraction)
+      throw std::invalid_argument("preparation: the packing of 100 grains still moves after 60 tau (synthetic)");
     return {"{}", {{"grains", 100}, {"phi", 0.0}, {"phi_nominal", 0.0}, {"pressure", 0.0}, {"Z", 0.0}, {"steps", 0}}};
   }
 

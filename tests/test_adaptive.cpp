@@ -220,6 +220,51 @@ TEST(Adaptive, NoRunsAreProposedWherePackingsCannotBePrepared) {
   EXPECT_FALSE(line(r.report, Line::J3).met());
 }
 
+// Only grains that do not fit mark a phi unpackable for the planner; a
+// packing still moving after its relaxation, or another error, fails its task
+// only. (The texts are those of the paper campaign's catalog: its one
+// restless packing at 0.6419 had cut the range to 0.6418 from round 8 on.)
+TEST(Adaptive, OnlyGrainsThatDoNotFitMakeAPhiUnpackable) {
+  TaskRecord t;
+  t.status = "failed";
+  t.error = unpackable_failure(
+      "preparation: 2562 grains do not fit in the 16 x 16 x 8 gap (nominal phi 0.65501): the relaxed packing is "
+      "compressed to overlaps of 0.0517599 D (> 0.05)");
+  EXPECT_TRUE(failed_unpackable(t));
+  t.error = unpackable_failure(
+      "preparation: the packing of 2418 grains (phi 0.618194) still moves after 60 tau of relaxation (K_t per grain "
+      "1.93254e-07)");
+  EXPECT_FALSE(failed_unpackable(t));
+  t.error = unpackable_failure("engine: a grain left the gap");
+  EXPECT_FALSE(failed_unpackable(t));
+  t.error = "engine: grains do not fit";  // not a packing's failure
+  EXPECT_FALSE(failed_unpackable(t));
+}
+
+// A tenth of the packings, at every phi, still move after their relaxation:
+// those tasks fail with their reason, the range is not cut short at the
+// lowest of them, and the lines are found as without them.
+TEST(Adaptive, APackingThatStillMovesFailsItsTaskNotItsPhi) {
+  SyntheticLines truth;
+  truth.restless_fraction = 0.1;
+  const Outcome r = run_adaptive(adaptive_spec(), testing::temp_db("adaptive_restless"), 2, nullptr, {}, truth);
+  int failed = 0;
+  double lowest_failed = 1, highest_run = 0;
+  for (const auto& t : r.tasks) {
+    if (t.status == "failed") {
+      ++failed;
+      lowest_failed = std::min(lowest_failed, t.phi);
+      EXPECT_NE(t.error.find("still moves"), std::string::npos) << t.error;
+    }
+    highest_run = std::max(highest_run, t.phi);
+  }
+  ASSERT_GT(failed, 0);
+  EXPECT_LT(lowest_failed, 0.62) << "a restless packing below the top of the range";
+  EXPECT_GT(highest_run, 0.679) << "runs still proposed at the top of the range";
+  EXPECT_EQ(r.report.adaptive_stop.find("could not be prepared"), std::string::npos) << r.report.adaptive_stop;
+  expect_lines_found(r, truth);
+}
+
 // A quarter of the packings below phi_J2 hold (slip and jam within ~1 tau
 // without flowing), also below phi_J1: t_jam counts the flows only, so the
 // lines are found as without them.

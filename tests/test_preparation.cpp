@@ -83,8 +83,26 @@ TEST(Preparation, UnreachablePhiIsAClearError) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("above the densest packing"), std::string::npos) << e.what();
+    EXPECT_TRUE(grains_do_not_fit(e.what())) << e.what();
   }
   EXPECT_THROW(preparation_variant_from_string("shake"), std::invalid_argument);
+}
+
+// A packing that has not come to rest when its relaxation time is up fails
+// as such, not as grains that do not fit: the phi may pack with more time or
+// another seed (seen: one seed of the paper box at calibrated phi 0.6419,
+// still moving after 60 tau, K_t per grain 1.9e-7).
+TEST(Preparation, APackingStillMovingIsNotAPhiThatDoesNotFit) {
+  const Box box{6, 6, 4, false};
+  PreparationSpec hurried = testing::lattice_plates();
+  hurried.max_relax_time = 0.05;
+  try {
+    prepare_packing(box, grains_for_phi(box, 0.58), paper_model(0.1), hurried, 42);
+    FAIL();
+  } catch (const PackingNotMade& e) {
+    EXPECT_NE(std::string(e.what()).find("still moves after 0.05 tau"), std::string::npos) << e.what();
+    EXPECT_FALSE(grains_do_not_fit(e.what())) << e.what();
+  }
 }
 
 }  // namespace
