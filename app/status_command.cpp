@@ -25,6 +25,8 @@ json line_json(const LineStatus& l) {
     j["error_below"] = l.error_below;
     j["error_above"] = l.error_above;
     j["met"] = l.met();
+    j["confirmed"] = l.confirmed;
+    if (!l.confirmed) j["note"] = l.note;
   } else {
     j["note"] = l.note;
   }
@@ -110,7 +112,8 @@ void print_adaptive(const json& a) {
       std::cout << estimate_text(l["phi_c"].get<double>(), l["error_below"].get<double>(),
                                  l["error_above"].get<double>(), 4)
                 << (l["met"] ? " (met" : " (target")
-                << " +-" << l["precision"].get<double>() << ")\n";
+                << " +-" << l["precision"].get<double>()
+                << (l.value("confirmed", true) ? "" : "; " + l["note"].get<std::string>()) << ")\n";
     else
       std::cout << "not located (" << l["note"].get<std::string>() << ")\n";
   }

@@ -34,7 +34,8 @@ json RoundPlan::summary() const {
   for (const auto& s : lines)
     l.push_back({{"sigma", s.sigma}, {"mu", s.mu}, {"line", line_name(s.line)}, {"ok", s.ok}, {"note", s.note},
                  {"phi_c", s.phi_c}, {"error", s.error}, {"error_below", s.error_below},
-                 {"error_above", s.error_above}, {"precision", s.precision}, {"met", s.met()},
+                 {"error_above", s.error_above}, {"precision", s.precision}, {"confirmed", s.confirmed},
+                 {"met", s.met()},
                  {"exponent", s.exponent}, {"exponent_err", s.exponent_err}, {"chi2_dof", s.chi2_dof}});
   return {{"round", round}, {"lines", l}, {"proposals", proposals.size()}, {"stop", to_string(stop)},
           {"stop_text", stop_text}};
@@ -136,6 +137,11 @@ class TargetPlanner {
       s.exponent = f.exponent;
       s.exponent_err = f.exponent_err;
       s.chi2_dof = f.chi2_dof;
+      if (const auto end = unconfirmed_bracket_end(l)) {
+        s.confirmed = false;
+        s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(creep_runs_at(*end)) +
+                 " creep runs (fewer than seeds.min " + std::to_string(a_.seeds_min) + ") saw no steady flow";
+      }
       out.push_back(s);
     }
     return out;
@@ -171,7 +177,24 @@ class TargetPlanner {
   bool wants_unmet(Line l) const {
     if (!t_.wants(l)) return false;
     const LineFit& f = lines_.fit(l);
-    return !(f.ok && f.phi_c_err <= t_.precision_of(l));
+    return !(f.ok && f.phi_c_err <= t_.precision_of(l)) || unconfirmed_bracket_end(l);
+  }
+  int creep_runs_at(double phi) const {
+    for (const auto& p : points_)
+      if (p.phi == phi) return p.creep_runs;
+    return 0;
+  }
+  // phi_J2 held at its bracket: the bracket's upper end, when fewer than
+  // seeds.min packings there were seen not to flow (in a finite box the
+  // fraction of packings that flow falls gradually: two runs without a flow
+  // are weak evidence; seen: lines-vs-mu-8x8x8 at mu 0.1, whose flows at
+  // 0.6425 and 0.6443 appeared in 1 of 4 and 1 of 2 runs, and whose bracket
+  // ended at 0.646 on 2 runs).
+  std::optional<double> unconfirmed_bracket_end(Line l) const {
+    const LineFit& f = lines_.fit(l);
+    if (l != Line::J2 || !f.ok || f.method != FitMethod::power_law_at_bracket || !f.bound) return std::nullopt;
+    if (creep_runs_at(*f.bound) >= a_.seeds_min) return std::nullopt;
+    return f.bound;
   }
   bool has_protocol(Protocol p) const { return jamfarm::has_protocol(spec_, p); }
   double creep_t_max() const { return spec_.protocol_specs.creep.stop.t_max; }
@@ -291,6 +314,11 @@ class TargetPlanner {
       if (p.creep_runs > 0 && !p.eta && p.phi > top_flow) lowest_stuck = std::min(lowest_stuck, p.phi);
     const LineFit& f = lines_.j2;
     const double prec = t_.precision_of(Line::J2);
+    if (const auto end = unconfirmed_bracket_end(Line::J2)) {
+      add(*end, "creep", a_.seeds_min - creep_runs_at(*end),
+          "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(creep_runs_at(*end)) + ")");
+      if (f.phi_c_err <= prec) return;  // the rest of the line is met
+    }
     if (flowing.size() < kPowerLawMinPoints) {
       fill(a_.phi_min, lowest_stuck, kPowerLawMinPoints - static_cast<int>(flowing.size()), prec,
            "J2: eta needs " + std::to_string(kPowerLawMinPoints) + " flowing phi, has " + std::to_string(flowing.size()),

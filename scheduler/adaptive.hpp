@@ -44,7 +44,11 @@ struct LineStatus {
   // which the target is judged by, is the larger.
   double error_below = 0, error_above = 0;
   double exponent = 0, exponent_err = 0, chi2_dof = 0;
-  bool met() const { return ok && error <= precision; }
+  // False while phi_J2 is held at a bracket whose upper end (the lowest phi
+  // above every flow where none flowed) has fewer than seeds.min creep runs:
+  // that end says "no flow" on too few packings to hold the line (`note`).
+  bool confirmed = true;
+  bool met() const { return ok && confirmed && error <= precision; }
   std::string estimate() const;  // "0.6381 -0.0051 +0.0003", or "0.6425 +- 0.0003"
 };
 

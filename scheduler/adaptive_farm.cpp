@@ -23,8 +23,8 @@ void print_lines(const RoundPlan& plan) {
   for (const auto& s : plan.lines) {
     std::cerr << "jamfarm:   sigma " << s.sigma << " mu " << s.mu << " " << line_name(s.line) << ": ";
     if (s.ok)
-      std::cerr << s.estimate() << (s.met() ? " (met, " : " (target ")
-                << s.precision << ")";
+      std::cerr << s.estimate() << (s.met() ? " (met, " : " (target ") << s.precision
+                << (s.confirmed ? "" : "; " + s.note) << ")";
     else
       std::cerr << "not located yet (" << s.note << ")";
     std::cerr << "\n";

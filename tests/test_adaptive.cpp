@@ -394,6 +394,56 @@ TEST(Adaptive, PhiJ3IsBracketedAboveTheSlippingPhiNotBelowThem) {
   EXPECT_TRUE(bracketed) << "no bracket above the highest slipping phi; proposed:" << proposed << "\n" << plan.stop_text;
 }
 
+// Steady flows up to 0.63 whose eta diverges at 0.64, and at 0.632 runs
+// that slip and jam: phi_J2 is held at the bracket 0.63 - 0.632 to +-0.001,
+// within the target. On two runs at 0.632 that end is not yet held: the
+// line is unmet and the next round tops 0.632 up to seeds.min; on four it is.
+TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J2"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  auto runs_with_stuck = [](int stuck) {
+    std::vector<RunRecord> runs;
+    for (double phi : {0.60, 0.61, 0.62, 0.625, 0.63})
+      for (long seed = 1; seed <= 4; ++seed) {
+        RunRecord r = testing::synthetic_run("creep", phi, seed);
+        r.regime = "flow";
+        r.censored = true;
+        r.t_end = 30;
+        r.eta = 1e-4 * std::pow(0.64 - phi, -0.75) * (1 + 0.02 * (static_cast<double>(seed) - 2.5));
+        r.v_s = r.sigma * 3 / *r.eta;
+        runs.push_back(r);
+      }
+    for (long seed = 1; seed <= stuck; ++seed) {
+      RunRecord r = testing::synthetic_run("creep", 0.632, seed);
+      r.regime = "slip_then_jam";
+      r.t_jam = 2;
+      runs.push_back(r);
+    }
+    return runs;
+  };
+  const auto two = runs_with_stuck(2);
+  const PhaseLines lines = fit_lines(two);
+  ASSERT_TRUE(lines.j2.ok) << lines.j2.reason;
+  ASSERT_EQ(lines.j2.method, FitMethod::power_law_at_bracket);
+  ASSERT_LE(lines.j2.phi_c_err, 0.003);
+  const RoundPlan plan = propose_round(spec, 1, two, placed_of(two), Spent{}, 60);
+  const LineStatus& j2 = plan.lines.at(0);
+  EXPECT_FALSE(j2.confirmed);
+  EXPECT_FALSE(j2.met());
+  EXPECT_NE(j2.note.find("held at the bracket's end 0.632, where 2 creep runs"), std::string::npos) << j2.note;
+  int at_end = 0;
+  for (const Proposal& p : plan.proposals) {
+    EXPECT_EQ(p.phi, 0.632) << p.reason;  // the rest of the line is met
+    at_end += p.protocol == "creep" && p.seed > 2;
+  }
+  EXPECT_EQ(at_end, 2) << plan.stop_text;
+  const auto four = runs_with_stuck(4);
+  const RoundPlan then = propose_round(spec, 2, four, placed_of(four), Spent{}, 60);
+  EXPECT_TRUE(then.lines.at(0).met()) << then.lines.at(0).note;
+  EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
+}
+
 // A phi_J3 fit that stands on its points but not over the seeds (fewer than
 // half its replicas converge) gets more cycles at them, not nothing.
 TEST(Adaptive, AnUnstablePhiJ3GetsMoreCyclesAtItsSlippingPhi) {
