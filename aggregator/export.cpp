@@ -69,7 +69,13 @@ std::string fixed(double v, int d) {
   return os.str();
 }
 
-json line_json(const LineFit& f) {
+json shape_json(const JamTimeShape& s) {
+  if (!s.ok) return {{"ok", false}, {"reason", s.reason}};
+  return {{"ok", true}, {"shape", s.shape}, {"shape_68", {s.shape_lo, s.shape_hi}}, {"p_exponential", s.p_exponential},
+          {"jams", s.jams}, {"flows", s.flows}, {"points", s.points}};
+}
+
+json line_fit_json(const LineFit& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
   json j{{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
          {"exponent_err", f.exponent_err}, {"amplitude", f.amplitude}, {"amplitude_err", f.amplitude_err},
@@ -80,6 +86,12 @@ json line_json(const LineFit& f) {
   j["phi_err_below"] = below;
   j["phi_err_above"] = above;
   if (f.profile_95) j["profile_95"] = {f.profile_95->first, f.profile_95->second};
+  return j;
+}
+
+json line_json(const LineFit& f) {
+  json j = line_fit_json(f);
+  if (f.jam_time_shape) j["jam_time_shape"] = shape_json(*f.jam_time_shape);
   return j;
 }
 

@@ -340,6 +340,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   for (const auto& r : runs) (r.protocol == "cycle" ? cycles : creep) += r.protocol != "modulus";
   out.j1 = fit_one(Line::J1, pts, o, creep, J3Method::from_data);
   reject_extrapolated_j1(out.j1, pts);
+  out.j1.jam_time_shape = jam_time_shape(runs, o.aggregate);
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);
   // Bootstrap over seeds: resample the runs of each (point, protocol) group

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "aggregator/jam_time_shape.hpp"
 #include "aggregator/line.hpp"
 #include "aggregator/points.hpp"
 #include "aggregator/power_law_fit.hpp"
@@ -49,6 +50,9 @@ struct LineFit {
   // of the bootstrap's and half that side of profile_95 (phi_c_err is the
   // larger of the two). error_bar() reads it.
   std::optional<std::pair<double, double>> error_below_above;
+  // phi_J1: whether its flows jam at a constant rate, as its t_jam assumes
+  // (jam_time_shape.hpp); set whenever flows jammed, located or not.
+  std::optional<JamTimeShape> jam_time_shape;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
   // The data's fit converged but fewer than half its bootstrap replicas did:

@@ -22,8 +22,11 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
     for (Line line : kLines) {
       const LineFit* f = &l.fit(line);
       std::cout << "    " << line_name(line) << ": ";
+      // (whether its flows jam at a constant rate, as t_jam assumes)
+      const std::string shape =
+          f->jam_time_shape && f->jam_time_shape->ok ? "      its flows' jams: " + to_text(*f->jam_time_shape) + "\n" : "";
       if (!f->ok) {
-        std::cout << "not determined (" << f->reason << ")\n";
+        std::cout << "not determined (" << f->reason << ")\n" << shape;
         continue;
       }
       std::cout << phi_text(*f);
@@ -37,7 +40,7 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
                   << ")";
       else
         std::cout << " (" << to_string(f->method) << ")";
-      std::cout << "\n";
+      std::cout << "\n" << shape;
     }
   }
   if (!r.missing.empty()) {

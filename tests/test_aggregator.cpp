@@ -579,6 +579,68 @@ TEST(CensoredJammingTime, IsTheTimeAFlowLastsSoRunsThatNeverFlowedAreLeftOut) {
   EXPECT_DOUBLE_EQ(p.t_jam_lower_bound, 200.0);
 }
 
+// Flows at three phi whose jamming times follow a Weibull law of shape k
+// (k = 1: the constant rate t_jam assumes), each watched for at most 3 of
+// its phi's scales; runs that slip and jam without flowing, and flows at a
+// phi where none jammed, say nothing of k.
+std::vector<RunRecord> weibull_flows(double k, std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<RunRecord> runs;
+  for (auto [phi, scale] : {std::pair{0.64, 50.0}, std::pair{0.645, 20.0}, std::pair{0.65, 8.0}})
+    for (long s = 1; s <= 60; ++s) {
+      RunRecord r = testing::synthetic_run("creep", phi, s);
+      const double t = scale * std::pow(-std::log(1.0 - rng.uniform()), 1.0 / k), watched = 3 * scale;
+      if (t < watched) {
+        r.regime = "flow_then_jam";
+        r.t_jam = t;
+      } else {
+        r.regime = "flow";
+        r.censored = true;
+        r.t_end = watched;
+      }
+      runs.push_back(r);
+    }
+  RunRecord held = testing::synthetic_run("creep", 0.65, 99);
+  held.regime = "slip_then_jam";
+  held.t_jam = 3;
+  runs.push_back(held);
+  RunRecord never = testing::synthetic_run("creep", 0.63, 1);
+  never.regime = "flow";
+  never.censored = true;
+  never.t_end = 1e4;
+  runs.push_back(never);
+  return runs;
+}
+
+TEST(JamTimeShape, ConstantRateJamsGiveShapeOneAndFallingRatesAShapeBelowIt) {
+  const JamTimeShape one = jam_time_shape(weibull_flows(1.0, 3));
+  ASSERT_TRUE(one.ok) << one.reason;
+  EXPECT_EQ(one.points, 3);
+  EXPECT_EQ(one.flows, 180);
+  EXPECT_GT(one.jams, 120);
+  EXPECT_LT(one.shape_lo, one.shape);
+  EXPECT_GT(one.shape_hi, one.shape);
+  EXPECT_NEAR(one.shape, 1.0, 3 * (one.shape_hi - one.shape_lo) / 2) << to_text(one);
+  EXPECT_GT(one.p_exponential, 0.01) << to_text(one);
+  // The flows that last jam less: the exponential is rejected.
+  const JamTimeShape half = jam_time_shape(weibull_flows(0.5, 3));
+  ASSERT_TRUE(half.ok) << half.reason;
+  EXPECT_NEAR(half.shape, 0.5, 0.1) << to_text(half);
+  EXPECT_LT(half.shape_hi, 0.7) << to_text(half);
+  EXPECT_LT(half.p_exponential, 1e-4) << to_text(half);
+  // Jams that wait for a time of their own.
+  const JamTimeShape late = jam_time_shape(weibull_flows(2.0, 3));
+  EXPECT_NEAR(late.shape, 2.0, 0.35) << to_text(late);
+  EXPECT_LT(late.p_exponential, 1e-4) << to_text(late);
+  // Too few jams: said, not fitted.
+  std::vector<RunRecord> few = weibull_flows(1.0, 3);
+  int kept = 0;
+  std::erase_if(few, [&](const RunRecord& r) { return r.regime == "flow_then_jam" && ++kept > 4; });
+  const JamTimeShape none = jam_time_shape(few);
+  EXPECT_FALSE(none.ok);
+  EXPECT_NE(none.reason.find("4 flows jammed (the shape needs 5)"), std::string::npos) << none.reason;
+}
+
 // A stress cycle still moving at the end of its rest at sigma = 0 (the
 // demo box: the unloaded packing unjams and the plate drifts through it) has
 // no residual: counted, and left out of Delta L.
