@@ -112,6 +112,7 @@ class TargetPlanner {
       }
     }
     if (unpackable_) phi_top_ = std::min(phi_top_, on_phi_grid(*unpackable_ - AdaptiveSpec::kPhiGrid));
+    placed_ = seeds_;
     points_ = summarize_points(runs_);
     LineOptions lo;
     lo.bootstrap = bootstrap;
@@ -160,6 +161,7 @@ class TargetPlanner {
       rule();
       groups.push_back(std::move(out_));
     };
+    group([&] { complete_points(); });
     group([&] { bracket_regions(); });
     if (wants_unmet(Line::J2)) group([&] { plan_j2(); });
     // phi_J1's points each need their jams: interleaved, so that the first
@@ -275,6 +277,19 @@ class TargetPlanner {
   }
   double longer(double phi) const { return std::min(2 * run_length(phi), a_.t_max_limit); }
 
+  // Every rule gives a new point seeds.min runs of a protocol, but a round
+  // cut by its cap can keep fewer (seen: in lines-vs-mu-8x8x8, 19 points
+  // with 1 - 3 runs after 8 rounds, phi_J2's bracket ends among them): the
+  // next rounds bring them to seeds.min, lowest phi first.
+  void complete_points() {
+    std::vector<std::pair<double, std::string>> short_points;
+    for (const auto& [key, seeds] : seeds_)
+      if (static_cast<int>(seeds.size()) < a_.seeds_min) short_points.push_back(key);
+    for (const auto& [phi, protocol] : short_points)
+      add(phi, protocol, a_.seeds_min - count(phi, protocol),
+          "seeds.min runs at a point a round's cap left with " + std::to_string(count(phi, protocol)));
+  }
+
   // Region boundaries: bisect consecutive points of different regions while
   // they are further apart than the precision of a wanted line between them.
   void bracket_regions() {
@@ -315,7 +330,11 @@ class TargetPlanner {
     const LineFit& f = lines_.j2;
     const double prec = t_.precision_of(Line::J2);
     if (const auto end = unconfirmed_bracket_end(Line::J2)) {
-      add(*end, "creep", a_.seeds_min - creep_runs_at(*end),
+      // (finished runs wanted; a round's runs there so far, e.g. from
+      // complete_points, count; a failed one is replaced)
+      const int placed_before = static_cast<int>(placed_[{*end, "creep"}].size());
+      const int this_round = count(*end, "creep") - placed_before;
+      add(*end, "creep", a_.seeds_min - creep_runs_at(*end) - this_round,
           "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(creep_runs_at(*end)) + ")");
       if (f.phi_c_err <= prec) return;  // the rest of the line is met
     }
@@ -489,6 +508,7 @@ class TargetPlanner {
   std::vector<PointSummary> points_;
   PhaseLines lines_;
   std::map<std::pair<double, std::string>, std::set<long>> seeds_;
+  std::map<std::pair<double, std::string>, std::set<long>> placed_;  // seeds_ before this round's proposals
   std::set<double> phis_;
   std::vector<Proposal> out_;
   std::optional<double> unpackable_;  // the lowest phi whose packing could not be prepared

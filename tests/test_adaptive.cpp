@@ -437,11 +437,31 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
     EXPECT_EQ(p.phi, 0.632) << p.reason;  // the rest of the line is met
     at_end += p.protocol == "creep" && p.seed > 2;
   }
-  EXPECT_EQ(at_end, 2) << plan.stop_text;
+  EXPECT_EQ(at_end, 2) << plan.stop_text;  // the point completed once, not once per rule
   const auto four = runs_with_stuck(4);
   const RoundPlan then = propose_round(spec, 2, four, placed_of(four), Spent{}, 60);
   EXPECT_TRUE(then.lines.at(0).met()) << then.lines.at(0).note;
   EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
+}
+
+// A point that a round's cap left with fewer than seeds.min runs of a
+// protocol is completed by the next round, whatever rule placed it.
+TEST(Adaptive, APointACappedRoundLeftShortIsCompletedToSeedsMin) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  // (where Delta L has vanished, above the line: no line's rule adds there)
+  auto runs = cycles_with_slip({{0.61, 3.0}, {0.62, 1.0}, {0.63, 0.3}, {0.64, 0.05}, {0.65, 0.002}, {0.66, 0.001}});
+  std::erase_if(runs, [](const RunRecord& r) { return r.phi == 0.66 && r.seed > 1; });  // 1 cycle at 0.66
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  std::set<long> seeds;
+  for (const Proposal& p : plan.proposals)
+    if (p.phi == 0.66) {
+      EXPECT_EQ(p.protocol, "cycle");
+      EXPECT_EQ(p.reason, "seeds.min runs at a point a round's cap left with 1");
+      seeds.insert(p.seed);
+    }
+  EXPECT_EQ(seeds, (std::set<long>{2, 3, 4})) << plan.stop_text;
 }
 
 // A phi_J3 fit that stands on its points but not over the seeds (fewer than
