@@ -280,14 +280,16 @@ class TargetPlanner {
   // Every rule gives a new point seeds.min runs of a protocol, but a round
   // cut by its cap can keep fewer (seen: in lines-vs-mu-8x8x8, 19 points
   // with 1 - 3 runs after 8 rounds, phi_J2's bracket ends among them): the
-  // next rounds bring them to seeds.min, lowest phi first.
+  // next rounds bring them to seeds.min, lowest phi first, creep runs as
+  // long as the point's longest (a rule may have asked for longer ones).
   void complete_points() {
     std::vector<std::pair<double, std::string>> short_points;
     for (const auto& [key, seeds] : seeds_)
       if (static_cast<int>(seeds.size()) < a_.seeds_min) short_points.push_back(key);
     for (const auto& [phi, protocol] : short_points)
       add(phi, protocol, a_.seeds_min - count(phi, protocol),
-          "seeds.min runs at a point a round's cap left with " + std::to_string(count(phi, protocol)));
+          "seeds.min runs at a point a round's cap left with " + std::to_string(count(phi, protocol)),
+          protocol == "creep" ? std::optional<double>(run_length(phi)) : std::nullopt);
   }
 
   // Region boundaries: bisect consecutive points of different regions while
