@@ -23,10 +23,12 @@ inline RunRecord synthetic_run(const std::string& protocol, double phi, long see
   return r;
 }
 
-// One flow at (phi, sigma, mu 0.1), of the given seed.
-inline RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng, double sigma = 3e-3) {
+// One flow at (phi, sigma, mu 0.1), of the given seed: it jams after a
+// Weibull time of scale tau and the given shape (1: the exponential).
+inline RunRecord flow_watched_for_jam(double phi, long seed, double tau, double T, Random& rng, double sigma = 3e-3,
+                                      double shape = 1.0) {
   RunRecord r = synthetic_run("creep", phi, seed, sigma);
-  const double t = -tau * std::log(1.0 - rng.uniform());
+  const double t = tau * std::pow(-std::log(1.0 - rng.uniform()), 1.0 / shape);
   if (t < T) {
     r.regime = "flow_then_jam";
     r.t_jam = t;

@@ -587,19 +587,8 @@ std::vector<RunRecord> weibull_flows(double k, std::uint64_t seed) {
   Random rng(seed);
   std::vector<RunRecord> runs;
   for (auto [phi, scale] : {std::pair{0.64, 50.0}, std::pair{0.645, 20.0}, std::pair{0.65, 8.0}})
-    for (long s = 1; s <= 60; ++s) {
-      RunRecord r = testing::synthetic_run("creep", phi, s);
-      const double t = scale * std::pow(-std::log(1.0 - rng.uniform()), 1.0 / k), watched = 3 * scale;
-      if (t < watched) {
-        r.regime = "flow_then_jam";
-        r.t_jam = t;
-      } else {
-        r.regime = "flow";
-        r.censored = true;
-        r.t_end = watched;
-      }
-      runs.push_back(r);
-    }
+    for (long s = 1; s <= 60; ++s)
+      runs.push_back(flow_watched_for_jam(phi, s, scale, 3 * scale, rng, 2e-3, k));
   RunRecord held = testing::synthetic_run("creep", 0.65, 99);
   held.regime = "slip_then_jam";
   held.t_jam = 3;
