@@ -223,7 +223,7 @@ TEST(Adaptive, NoRunsAreProposedWherePackingsCannotBePrepared) {
 // Only grains that do not fit mark a phi unpackable for the planner; a
 // packing still moving after its relaxation, or another error, fails its task
 // only. (The texts are those of the paper campaign's catalog: its one
-// restless packing at 0.6419 had cut the range to 0.6418 from round 8 on.)
+// restless packing at 0.6419 (round 8) had cut the range to 0.6418 in rounds 9 - 14.)
 TEST(Adaptive, OnlyGrainsThatDoNotFitMakeAPhiUnpackable) {
   TaskRecord t;
   t.status = "failed";
