@@ -278,10 +278,11 @@ class TargetPlanner {
   double longer(double phi) const { return std::min(2 * run_length(phi), a_.t_max_limit); }
 
   // Every rule gives a new point seeds.min runs of a protocol, but a round
-  // cut by its cap can keep fewer (seen: in lines-vs-mu-8x8x8, 19 points
-  // with 1 - 3 runs after 8 rounds, phi_J2's bracket ends among them): the
-  // next rounds bring them to seeds.min, lowest phi first, creep runs as
-  // long as the point's longest (a rule may have asked for longer ones).
+  // cut by its cap can keep fewer (seen: in lines-vs-mu-8x8x8, 32 (phi,
+  // protocol) with 1 - 3 runs once rounds 0 - 7 were placed, phi_J2's
+  // bracket ends among them): the next rounds bring them to seeds.min,
+  // lowest phi first, creep runs as long as the point's longest (a rule may
+  // have asked for longer ones).
   void complete_points() {
     std::vector<std::pair<double, std::string>> short_points;
     for (const auto& [key, seeds] : seeds_)
