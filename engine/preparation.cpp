@@ -110,6 +110,16 @@ class PlacementGrid {
 
 bool grains_do_not_fit(std::string_view why) { return why.find(kGrainsDoNotFit) != std::string_view::npos; }
 
+namespace {
+// "preparation: N grains do not fit in the LX x LY x LZ": how every
+// does-not-fit message begins (grains_do_not_fit reads it back).
+std::ostringstream does_not_fit(std::size_t n, const Box& box) {
+  std::ostringstream os;
+  os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz;
+  return os;
+}
+}  // namespace
+
 Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, const PlateSpec& plates,
                    const GrainSizes& sizes, double scale, std::uint64_t seed) {
   Scene s;
@@ -142,9 +152,8 @@ Scene random_scene(const Box& box, std::size_t n, const ModelParams& model, cons
   std::size_t tries = 0;
   while (s.grains.size() < n) {
     if (++tries > 200 * n + 1000) {
-      std::ostringstream os;
-      os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz
-         << (bulk ? " box" : " gap") << ": could not place them at " << scale << " of their diameters (placed "
+      std::ostringstream os = does_not_fit(n, box);
+      os << (bulk ? " box" : " gap") << ": could not place them at " << scale << " of their diameters (placed "
          << s.grains.size() << ")";
       throw PackingNotMade(os.str());
     }
@@ -164,9 +173,8 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
   spec.sizes.check();
   const double phi = phi_of_grains(box, n, 0.0, spec.sizes);
   if (phi > kDensestPacking) {
-    std::ostringstream os;
-    os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz
-       << (box.periodic_z ? " box" : " gap") << ": phi = " << phi << " is above the densest packing of spheres ("
+    std::ostringstream os = does_not_fit(n, box);
+    os << (box.periodic_z ? " box" : " gap") << ": phi = " << phi << " is above the densest packing of spheres ("
        << kDensestPacking << ")";
     throw PackingNotMade(os.str());
   }
@@ -205,9 +213,8 @@ PreparedPacking prepare_packing(const Box& box, std::size_t n, const ModelParams
   }
   const Observables o = e.observables();
   if (o.max_overlap > spec.max_final_overlap) {
-    std::ostringstream os;
-    os << "preparation: " << n << " " << kGrainsDoNotFit << " in the " << box.lx << " x " << box.ly << " x " << box.lz
-       << " gap (nominal phi " << phi << "): the relaxed packing is compressed to overlaps of " << o.max_overlap
+    std::ostringstream os = does_not_fit(n, box);
+    os << " gap (nominal phi " << phi << "): the relaxed packing is compressed to overlaps of " << o.max_overlap
        << " D (> " << spec.max_final_overlap << ")";
     throw PackingNotMade(os.str());
   }
