@@ -178,7 +178,8 @@ void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts
   }
 }
 
-void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, ExportReport& r) {
+void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std::optional<double> watch_time,
+                 ExportReport& r) {
   std::ofstream csv(dir / "phase_diagram.csv");
   csv << "sigma,mu,phi_J1,phi_J1_err,alpha,alpha_err,phi_J2,phi_J2_err,gamma,gamma_err,phi_J3,phi_J3_err,beta,"
          "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs,phi_J1_err_below,phi_J1_err_above\n";
@@ -201,6 +202,7 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, Expo
     if (l.j1.ok) csv << ',' << num(j1_below) << ',' << num(j1_above) << '\n';
     else csv << ",,\n";
     json row{{"sigma", l.sigma}, {"mu", l.mu}};
+    if (watch_time) row["watch_time"] = *watch_time;
     for (Line line : kLines) {
       row[line_name(line)] = line_json(l.fit(line));
       row["laws"][line_name(line)] = info(line).law;
@@ -645,7 +647,12 @@ void plot_time_courses(const fs::path& dir, Catalog& catalog, double sigma, doub
 
 ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, const ExportOptions& o) {
   ExportReport r;
-  const std::vector<RunRecord> runs = read_runs(catalog);
+  std::vector<RunRecord> runs = read_runs(catalog);
+  if (o.watch_time) {
+    r.watched = watched_for(runs, *o.watch_time);
+    runs = std::move(r.watched.runs);
+    r.watched.runs.clear();
+  }
   if (runs.empty())
     throw std::runtime_error(catalog.path() + ": no finished runs yet: run the campaign (jamfarm run SPEC --db " +
                              catalog.path() + ") before exporting");
@@ -655,7 +662,7 @@ ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, 
   std::map<std::pair<double, double>, std::vector<RunRecord>> by;
   for (const auto& run : runs) by[{run.sigma, run.mu}].push_back(run);
   for (const auto& [k, v] : by) r.lines.push_back(fit_lines(v, o.lines));
-  write_lines(dir, r.lines, r);
+  write_lines(dir, r.lines, o.watch_time, r);
   write_points_csv(dir / "points.csv", r.points);
   r.files.push_back((dir / "points.csv").string());
   for (const auto& l : r.lines)

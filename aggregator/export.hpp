@@ -4,10 +4,12 @@
 //   points.csv                              one row per (phi, sigma, mu)
 //   *.png, *.svg                            gnuplot figures (Fig. 1a-d, 3, S2, S11)
 //   missing.txt                             what is missing for what was not drawn
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "aggregator/lines.hpp"
+#include "aggregator/watch_window.hpp"
 
 namespace jamfarm {
 
@@ -16,6 +18,9 @@ class Catalog;
 struct ExportOptions {
   LineOptions lines;
   bool plots = true;
+  // Every creep run as if watched for at most this long (tau): the diagram a
+  // shorter T_max would have given (watch_window.hpp). Unset: the runs as run.
+  std::optional<double> watch_time;
 };
 
 struct ExportReport {
@@ -23,6 +28,7 @@ struct ExportReport {
   std::vector<std::string> missing;  // what could not be determined, and why
   std::vector<PhaseLines> lines;
   std::vector<PointSummary> points;
+  WatchedRuns watched;  // what the watch time changed (runs left empty)
 };
 
 ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, const ExportOptions& o = {});

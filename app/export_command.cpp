@@ -9,14 +9,20 @@ namespace jamfarm::app {
 
 namespace {
 
-void export_command(const std::string& db, const std::string& out, int bootstrap, bool include_ordered, bool plots) {
+void export_command(const std::string& db, const std::string& out, int bootstrap, bool include_ordered, bool plots,
+                    double watch_time) {
   Catalog catalog(db, Catalog::Access::read_only);
   ExportOptions o;
   o.lines.bootstrap = bootstrap;
   o.lines.aggregate.include_ordered = include_ordered;
   o.plots = plots;
+  if (watch_time > 0) o.watch_time = watch_time;
   const ExportReport r = export_phase_diagram(catalog, out, o);
   std::cout << "phase diagram of " << db << " (" << r.points.size() << " points):\n";
+  if (o.watch_time)
+    std::cout << "  every creep run as if watched for " << watch_time << " tau: " << r.watched.shortened
+              << " runs cut there, " << r.watched.jams_censored << " flows that jammed later now censored flows, "
+              << r.watched.left_out << " left out (stopped later without a steady flow)\n";
   for (const auto& l : r.lines) {
     std::cout << "  sigma " << l.sigma << ", mu " << l.mu << ":\n";
     for (Line line : kLines) {
@@ -59,13 +65,18 @@ void add_export_command(CLI::App& app) {
   auto bootstrap = std::make_shared<int>(200);
   auto ordered = std::make_shared<bool>(false);
   auto no_plots = std::make_shared<bool>(false);
+  auto watch_time = std::make_shared<double>(0.0);
   auto* c = app.add_subcommand("export", "The phase diagram from a catalog: tables (CSV, JSON) and plots");
   c->add_option("--db", *db, "catalog file")->required()->check(CLI::ExistingFile);
   c->add_option("--out", *out, "output directory")->required();
   c->add_option("--bootstrap", *bootstrap, "bootstrap replicas for the errors")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_flag("--include-ordered", *ordered, "keep the runs flagged ordered (Q6) in the statistics");
   c->add_flag("--no-plots", *no_plots, "tables only");
-  c->callback([=] { export_command(*db, *out, *bootstrap, *ordered, !*no_plots); });
+  c->add_option("--watch-time", *watch_time,
+                "tau: every creep run as if watched for at most this long (the jamming statistics of a shorter T_max; "
+                "phi_J1 must not move with it if the flows jam at a constant rate)")
+      ->check(CLI::PositiveNumber);
+  c->callback([=] { export_command(*db, *out, *bootstrap, *ordered, !*no_plots, *watch_time); });
 }
 
 }  // namespace jamfarm::app

@@ -10,6 +10,7 @@
 #include "aggregator/export.hpp"
 #include "aggregator/lines.hpp"
 #include "aggregator/pooled_spread.hpp"
+#include "aggregator/watch_window.hpp"
 #include "catalog/catalog.hpp"
 #include "engine/random.hpp"
 #include "scheduler/farm.hpp"
@@ -630,6 +631,72 @@ TEST(JamTimeShape, ConstantRateJamsGiveShapeOneAndFallingRatesAShapeBelowIt) {
   EXPECT_NE(none.reason.find("4 flows jammed (the shape needs 5)"), std::string::npos) << none.reason;
 }
 
+TEST(WatchWindow, AFlowThatJamsAfterTheWatchTimeIsAFlowCensoredThere) {
+  std::vector<RunRecord> runs(6, creep_run(0.64, 1));
+  runs[0].regime = "flow";  // watched 400 tau, never jammed
+  runs[0].censored = true;
+  runs[0].t_end = 400;
+  runs[1].regime = "flow_then_jam";  // jammed at 300 tau: a flow at 200
+  runs[1].t_jam = 300;
+  runs[1].t_end = 310;
+  runs[1].Z = 5.9;
+  runs[1].Z_flowing = 5.3;
+  runs[2].regime = "flow_then_jam";  // jammed at 50 tau: as it was
+  runs[2].t_jam = 50;
+  runs[2].t_end = 260;
+  runs[3].regime = "slip_then_jam";  // stopped at 3 tau: as it was
+  runs[3].t_jam = 3;
+  runs[3].t_end = 13;
+  runs[4].regime = "slip_then_jam";  // stopped only at 250 tau: nothing to say at 200
+  runs[4].t_jam = 250;
+  runs[4].t_end = 260;
+  runs[5].protocol = "cycle";  // other protocols untouched
+  runs[5].t_end = 900;
+  const WatchedRuns w = watched_for(runs, 200);
+  ASSERT_EQ(w.runs.size(), 5u);
+  EXPECT_EQ(w.shortened, 4);
+  EXPECT_EQ(w.jams_censored, 1);
+  EXPECT_EQ(w.left_out, 1);
+  EXPECT_EQ(w.runs[0].t_end, 200);
+  EXPECT_EQ(w.runs[1].regime, "flow");
+  EXPECT_TRUE(w.runs[1].censored);
+  EXPECT_FALSE(w.runs[1].t_jam);
+  EXPECT_EQ(w.runs[1].t_end, 200);
+  EXPECT_EQ(w.runs[1].Z, 5.3);  // the flow's, not the jammed state's
+  EXPECT_EQ(w.runs[2].regime, "flow_then_jam");
+  EXPECT_EQ(*w.runs[2].t_jam, 50);
+  EXPECT_EQ(*w.runs[3].t_jam, 3);
+  EXPECT_EQ(w.runs[4].protocol, "cycle");
+  EXPECT_EQ(w.runs[4].t_end, 900);
+  // The point: t_jam = (200 + 200 + 50) / 1 jam.
+  const PointSummary p = summarize_point(w.runs);
+  ASSERT_TRUE(p.t_jam);
+  EXPECT_DOUBLE_EQ(p.t_jam->value, 450.0);
+  EXPECT_THROW(watched_for(runs, 0), std::invalid_argument);
+}
+
+TEST(WatchWindow, LongRunsWatchedForTGiveTheRunsOfTMaxT) {
+  // The same draws watched for 4000 tau and cut at 500, or run for 500.
+  Random a(11), b(11);
+  const std::vector<RunRecord> long_runs = flows_near_j1(a, 5e-2, 4000), short_runs = flows_near_j1(b, 5e-2, 500);
+  const WatchedRuns w = watched_for(long_runs, 500);
+  ASSERT_EQ(w.runs.size(), short_runs.size());
+  EXPECT_GT(w.jams_censored, 0);
+  for (std::size_t k = 0; k < w.runs.size(); ++k) {
+    EXPECT_EQ(w.runs[k].regime, short_runs[k].regime) << k;
+    EXPECT_EQ(w.runs[k].t_jam, short_runs[k].t_jam) << k;
+    if (!w.runs[k].t_jam) EXPECT_EQ(w.runs[k].t_end, short_runs[k].t_end) << k;
+  }
+  // At a constant jamming rate the line does not move with the watch time
+  // (beyond its errors).
+  LineOptions o;
+  o.bootstrap = 50;
+  const LineFit all = fit_lines(long_runs, o).j1, cut = fit_lines(w.runs, o).j1;
+  ASSERT_TRUE(all.ok) << all.reason;
+  ASSERT_TRUE(cut.ok) << cut.reason;
+  EXPECT_NEAR(all.phi_c, cut.phi_c, 2 * std::hypot(all.phi_c_err, cut.phi_c_err));
+}
+
 // A stress cycle still moving at the end of its rest at sigma = 0 (the
 // demo box: the unloaded packing unjams and the plate drifts through it) has
 // no residual: counted, and left out of Delta L.
@@ -845,6 +912,15 @@ TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   // Four points cannot locate phi_J1: the export says so instead of drawing it.
   EXPECT_FALSE(r.missing.empty());
   EXPECT_EQ(r.points.size(), 4u);
+  // The same catalog as if its creep runs had been watched for 1.5 of their 3 tau.
+  ExportOptions half = o;
+  half.plots = false;
+  half.watch_time = 1.5;
+  const ExportReport w = export_phase_diagram(c, (dir / "watched").string(), half);
+  EXPECT_GT(w.watched.shortened, 0);
+  const auto js = nlohmann::json::parse(std::ifstream(dir / "watched" / "phase_diagram.json"));
+  ASSERT_FALSE(js.empty());
+  for (const auto& row : js) EXPECT_EQ(row.value("watch_time", 0.0), 1.5);
 }
 
 TEST(Export, EmptyCatalogSaysWhatIsMissing) {
