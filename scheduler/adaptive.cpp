@@ -112,7 +112,6 @@ class TargetPlanner {
       }
     }
     if (unpackable_) phi_top_ = std::min(phi_top_, on_phi_grid(*unpackable_ - AdaptiveSpec::kPhiGrid));
-    placed_ = seeds_;
     points_ = summarize_points(runs_);
     LineOptions lo;
     lo.bootstrap = bootstrap;
@@ -153,8 +152,12 @@ class TargetPlanner {
 
   // Every rule group (region boundaries, then each unmet line), their
   // proposals interleaved one by one, so that a round cut short by its cap
-  // still serves every line.
+  // still serves every line; before them all, the runs that confirm a
+  // phi_J2 held at its bracket (a line that may stand on too few runs).
   std::vector<Proposal> plan() {
+    out_.clear();
+    if (wants_unmet(Line::J2)) confirm_bracket_end();
+    std::vector<Proposal> first = std::move(out_);
     std::vector<std::vector<Proposal>> groups;
     auto group = [&](auto rule) {
       out_.clear();
@@ -172,7 +175,9 @@ class TargetPlanner {
     });
     if (wants_unmet(Line::J3)) group([&] { plan_j3(); });
     group([&] { plan_modulus(); });
-    return round_robin(groups);
+    const std::vector<Proposal> rest = round_robin(groups);
+    first.insert(first.end(), rest.begin(), rest.end());
+    return first;
   }
 
  private:
@@ -320,6 +325,19 @@ class TargetPlanner {
     }
   }
 
+  // phi_J2 held at a bracket whose end has fewer than seeds.min creep runs:
+  // that many finished there (a failed one is replaced). Ahead of every
+  // other rule (plan): complete_points, lowest phi first, would otherwise
+  // add them behind the thin points deep in the Flow region, and a round's
+  // cap cut them (seen: lines-vs-sigma-8x8x8, round 6, all three bracket
+  // ends of 2 runs left out).
+  void confirm_bracket_end() {
+    const auto end = unconfirmed_bracket_end(Line::J2);
+    if (!end) return;
+    add(*end, "creep", a_.seeds_min - creep_runs_at(*end),
+        "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(creep_runs_at(*end)) + ")");
+  }
+
   // phi_J2: eta = B (phi_J2 - phi)^-gamma needs flows, the closer to the
   // divergence the more they pin it.
   void plan_j2() {
@@ -332,15 +350,8 @@ class TargetPlanner {
       if (p.creep_runs > 0 && !p.eta && p.phi > top_flow) lowest_stuck = std::min(lowest_stuck, p.phi);
     const LineFit& f = lines_.j2;
     const double prec = t_.precision_of(Line::J2);
-    if (const auto end = unconfirmed_bracket_end(Line::J2)) {
-      // (finished runs wanted; a round's runs there so far, e.g. from
-      // complete_points, count; a failed one is replaced)
-      const int placed_before = static_cast<int>(placed_[{*end, "creep"}].size());
-      const int this_round = count(*end, "creep") - placed_before;
-      add(*end, "creep", a_.seeds_min - creep_runs_at(*end) - this_round,
-          "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(creep_runs_at(*end)) + ")");
-      if (f.phi_c_err <= prec) return;  // the rest of the line is met
-    }
+    // (the bracket's end has its runs from confirm_bracket_end)
+    if (unconfirmed_bracket_end(Line::J2) && f.phi_c_err <= prec) return;  // the rest of the line is met
     if (flowing.size() < kPowerLawMinPoints) {
       fill(a_.phi_min, lowest_stuck, kPowerLawMinPoints - static_cast<int>(flowing.size()), prec,
            "J2: eta needs " + std::to_string(kPowerLawMinPoints) + " flowing phi, has " + std::to_string(flowing.size()),
@@ -511,7 +522,6 @@ class TargetPlanner {
   std::vector<PointSummary> points_;
   PhaseLines lines_;
   std::map<std::pair<double, std::string>, std::set<long>> seeds_;
-  std::map<std::pair<double, std::string>, std::set<long>> placed_;  // seeds_ before this round's proposals
   std::set<double> phis_;
   std::vector<Proposal> out_;
   std::optional<double> unpackable_;  // the lowest phi whose packing could not be prepared

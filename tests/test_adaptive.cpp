@@ -394,6 +394,24 @@ TEST(Adaptive, PhiJ3IsBracketedAboveTheSlippingPhiNotBelowThem) {
   EXPECT_TRUE(bracketed) << "no bracket above the highest slipping phi; proposed:" << proposed << "\n" << plan.stop_text;
 }
 
+// A steady flow watched 30 tau whose eta diverges at 0.64 (2% apart between seeds).
+RunRecord steady_flow(double phi, long seed) {
+  RunRecord r = testing::synthetic_run("creep", phi, seed);
+  r.regime = "flow";
+  r.censored = true;
+  r.t_end = 30;
+  r.eta = 1e-4 * std::pow(0.64 - phi, -0.75) * (1 + 0.02 * (static_cast<double>(seed) - 2.5));
+  r.v_s = r.sigma * 3 / *r.eta;
+  return r;
+}
+// A packing at 0.632 that slips and jams without flowing.
+RunRecord stuck_at_0632(long seed) {
+  RunRecord r = testing::synthetic_run("creep", 0.632, seed);
+  r.regime = "slip_then_jam";
+  r.t_jam = 2;
+  return r;
+}
+
 // Steady flows up to 0.63 whose eta diverges at 0.64, and at 0.632 runs
 // that slip and jam: phi_J2 is held at the bracket 0.63 - 0.632 to +-0.001,
 // within the target. On two runs at 0.632 that end is not yet held: the
@@ -405,21 +423,8 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
   auto runs_with_stuck = [](int stuck) {
     std::vector<RunRecord> runs;
     for (double phi : {0.60, 0.61, 0.62, 0.625, 0.63})
-      for (long seed = 1; seed <= 4; ++seed) {
-        RunRecord r = testing::synthetic_run("creep", phi, seed);
-        r.regime = "flow";
-        r.censored = true;
-        r.t_end = 30;
-        r.eta = 1e-4 * std::pow(0.64 - phi, -0.75) * (1 + 0.02 * (static_cast<double>(seed) - 2.5));
-        r.v_s = r.sigma * 3 / *r.eta;
-        runs.push_back(r);
-      }
-    for (long seed = 1; seed <= stuck; ++seed) {
-      RunRecord r = testing::synthetic_run("creep", 0.632, seed);
-      r.regime = "slip_then_jam";
-      r.t_jam = 2;
-      runs.push_back(r);
-    }
+      for (long seed = 1; seed <= 4; ++seed) runs.push_back(steady_flow(phi, seed));
+    for (long seed = 1; seed <= stuck; ++seed) runs.push_back(stuck_at_0632(seed));
     return runs;
   };
   const auto two = runs_with_stuck(2);
@@ -442,6 +447,29 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
   const RoundPlan then = propose_round(spec, 2, four, placed_of(four), Spent{}, 60);
   EXPECT_TRUE(then.lines.at(0).met()) << then.lines.at(0).note;
   EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
+}
+
+// The runs that confirm phi_J2's bracket end come before every other rule:
+// a round whose cap is taken by thin points deep in the Flow region (the
+// lowest phi are completed first) still gives the end its runs (seen in
+// lines-vs-sigma-8x8x8, round 6).
+TEST(Adaptive, ABracketEndIsConfirmedBeforeThinPointsAreCompleted) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J2"};
+  j["adaptive"]["round_tasks"] = 3;
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  std::vector<RunRecord> runs;
+  for (double phi : {0.57, 0.58, 0.60, 0.61, 0.62, 0.625, 0.63})
+    for (long seed = 1; seed <= (phi < 0.6 ? 2 : 4); ++seed) runs.push_back(steady_flow(phi, seed));  // 0.57, 0.58: 2
+  for (long seed = 1; seed <= 2; ++seed) runs.push_back(stuck_at_0632(seed));
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  ASSERT_EQ(plan.proposals.size(), 3u) << plan.stop_text;
+  EXPECT_FALSE(plan.lines.at(0).confirmed) << plan.lines.at(0).note;
+  for (int k : {0, 1}) {
+    EXPECT_EQ(plan.proposals[k].phi, 0.632);
+    EXPECT_EQ(plan.proposals[k].reason, "J2: seeds.min runs at the bracket's end (held there on 2)");
+  }
+  EXPECT_EQ(plan.proposals[2].phi, 0.57) << plan.proposals[2].reason;  // then the thin points
 }
 
 // A point that a round's cap left with fewer than seeds.min runs of a
