@@ -685,7 +685,9 @@ TEST(WatchWindow, LongRunsWatchedForTGiveTheRunsOfTMaxT) {
   for (std::size_t k = 0; k < w.runs.size(); ++k) {
     EXPECT_EQ(w.runs[k].regime, short_runs[k].regime) << k;
     EXPECT_EQ(w.runs[k].t_jam, short_runs[k].t_jam) << k;
-    if (!w.runs[k].t_jam) EXPECT_EQ(w.runs[k].t_end, short_runs[k].t_end) << k;
+    if (!w.runs[k].t_jam) {
+      EXPECT_EQ(w.runs[k].t_end, short_runs[k].t_end) << k;
+    }
   }
   // At a constant jamming rate the line does not move with the watch time
   // (beyond its errors).
