@@ -649,9 +649,9 @@ ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, 
   ExportReport r;
   std::vector<RunRecord> runs = read_runs(catalog);
   if (o.watch_time) {
-    r.watched = watched_for(runs, *o.watch_time);
-    runs = std::move(r.watched.runs);
-    r.watched.runs.clear();
+    WatchedRuns w = watched_for(runs, *o.watch_time);
+    runs = std::move(w.runs);
+    r.watched = w.counts;
   }
   if (runs.empty())
     throw std::runtime_error(catalog.path() + ": no finished runs yet: run the campaign (jamfarm run SPEC --db " +

@@ -28,7 +28,7 @@ struct ExportReport {
   std::vector<std::string> missing;  // what could not be determined, and why
   std::vector<PhaseLines> lines;
   std::vector<PointSummary> points;
-  WatchedRuns watched;  // what the watch time changed (runs left empty)
+  WatchCounts watched;  // what the watch time changed
 };
 
 ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, const ExportOptions& o = {});

@@ -14,10 +14,10 @@ WatchedRuns watched_for(const std::vector<RunRecord>& runs, double watch_time) {
       out.runs.push_back(r);
       continue;
     }
-    ++out.shortened;
+    ++out.counts.shortened;
     const bool stopped_later = r.t_jam && *r.t_jam > watch_time;
     if (stopped_later && r.regime == "flow_then_jam") {
-      ++out.jams_censored;
+      ++out.counts.jams_censored;
       r.regime = "flow";
       r.t_jam.reset();
       r.censored = true;
@@ -26,7 +26,7 @@ WatchedRuns watched_for(const std::vector<RunRecord>& runs, double watch_time) {
       r.Z_flowing.reset();
       r.P_flowing.reset();
     } else if (stopped_later && (r.regime == "slip_then_jam" || r.regime == "jam")) {
-      ++out.left_out;
+      ++out.counts.left_out;
       continue;
     }
     // (a run still flowing, or one that stopped before watch_time, keeps its

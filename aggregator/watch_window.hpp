@@ -10,11 +10,16 @@
 
 namespace jamfarm {
 
-struct WatchedRuns {
-  std::vector<RunRecord> runs;
+// What a watch time changed.
+struct WatchCounts {
   int shortened = 0;      // creep runs cut at the watch time
   int jams_censored = 0;  // flows that jammed after it: now flows, censored there
   int left_out = 0;       // packings that stopped only after it without a steady flow: unclassified in that time
+};
+
+struct WatchedRuns {
+  std::vector<RunRecord> runs;
+  WatchCounts counts;
 };
 
 // Every creep run longer than watch_time ends there: a flow that jammed

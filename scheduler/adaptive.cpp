@@ -155,15 +155,16 @@ class TargetPlanner {
   // still serves every line; before them all, the runs that confirm a
   // phi_J2 held at its bracket (a line that may stand on too few runs).
   std::vector<Proposal> plan() {
-    out_.clear();
-    if (wants_unmet(Line::J2)) confirm_bracket_end();
-    std::vector<Proposal> first = std::move(out_);
-    std::vector<std::vector<Proposal>> groups;
-    auto group = [&](auto rule) {
+    // A rule's proposals (each rule appends to out_).
+    auto proposals_of = [&](auto rule) {
       out_.clear();
       rule();
-      groups.push_back(std::move(out_));
+      return std::move(out_);
     };
+    std::vector<Proposal> first;
+    if (wants_unmet(Line::J2)) first = proposals_of([&] { confirm_bracket_end(); });
+    std::vector<std::vector<Proposal>> groups;
+    auto group = [&](auto rule) { groups.push_back(proposals_of(rule)); };
     group([&] { complete_points(); });
     group([&] { bracket_regions(); });
     if (wants_unmet(Line::J2)) group([&] { plan_j2(); });
@@ -334,8 +335,9 @@ class TargetPlanner {
   void confirm_bracket_end() {
     const auto end = unconfirmed_bracket_end(Line::J2);
     if (!end) return;
-    add(*end, "creep", a_.seeds_min - creep_runs_at(*end),
-        "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(creep_runs_at(*end)) + ")");
+    const int held_on = creep_runs_at(*end);
+    add(*end, "creep", a_.seeds_min - held_on,
+        "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(held_on) + ")");
   }
 
   // phi_J2: eta = B (phi_J2 - phi)^-gamma needs flows, the closer to the

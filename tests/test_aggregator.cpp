@@ -654,9 +654,9 @@ TEST(WatchWindow, AFlowThatJamsAfterTheWatchTimeIsAFlowCensoredThere) {
   runs[5].t_end = 900;
   const WatchedRuns w = watched_for(runs, 200);
   ASSERT_EQ(w.runs.size(), 5u);
-  EXPECT_EQ(w.shortened, 4);
-  EXPECT_EQ(w.jams_censored, 1);
-  EXPECT_EQ(w.left_out, 1);
+  EXPECT_EQ(w.counts.shortened, 4);
+  EXPECT_EQ(w.counts.jams_censored, 1);
+  EXPECT_EQ(w.counts.left_out, 1);
   EXPECT_EQ(w.runs[0].t_end, 200);
   EXPECT_EQ(w.runs[1].regime, "flow");
   EXPECT_TRUE(w.runs[1].censored);
@@ -681,7 +681,7 @@ TEST(WatchWindow, LongRunsWatchedForTGiveTheRunsOfTMaxT) {
   const std::vector<RunRecord> long_runs = flows_near_j1(a, 5e-2, 4000), short_runs = flows_near_j1(b, 5e-2, 500);
   const WatchedRuns w = watched_for(long_runs, 500);
   ASSERT_EQ(w.runs.size(), short_runs.size());
-  EXPECT_GT(w.jams_censored, 0);
+  EXPECT_GT(w.counts.jams_censored, 0);
   for (std::size_t k = 0; k < w.runs.size(); ++k) {
     EXPECT_EQ(w.runs[k].regime, short_runs[k].regime) << k;
     EXPECT_EQ(w.runs[k].t_jam, short_runs[k].t_jam) << k;
