@@ -141,6 +141,11 @@ class TargetPlanner {
         s.confirmed = false;
         s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(creep_runs_at(*end)) +
                  " creep runs (fewer than seeds.min " + std::to_string(a_.seeds_min) + ") saw no steady flow";
+        // add() places nothing at or above a phi that failed to pack: this
+        // end stays as it is (seen: lines-vs-mu-8x8x8-intermediate at mu
+        // 0.05, whose end 0.658 is where one seed's grains did not fit).
+        if (unpackable_ && *end > phi_top_)
+          s.note += "; no more can be placed there: a packing at " + fmt(*unpackable_) + " could not be prepared";
       }
       out.push_back(s);
     }

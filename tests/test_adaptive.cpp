@@ -412,6 +412,15 @@ RunRecord stuck_at_0632(long seed) {
   return r;
 }
 
+// Four steady flows at each of 0.60 - 0.63, and `stuck` packings at 0.632.
+std::vector<RunRecord> runs_with_stuck(int stuck) {
+  std::vector<RunRecord> runs;
+  for (double phi : {0.60, 0.61, 0.62, 0.625, 0.63})
+    for (long seed = 1; seed <= 4; ++seed) runs.push_back(steady_flow(phi, seed));
+  for (long seed = 1; seed <= stuck; ++seed) runs.push_back(stuck_at_0632(seed));
+  return runs;
+}
+
 // Steady flows up to 0.63 whose eta diverges at 0.64, and at 0.632 runs
 // that slip and jam: phi_J2 is held at the bracket 0.63 - 0.632 to +-0.001,
 // within the target. On two runs at 0.632 that end is not yet held: the
@@ -420,13 +429,6 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J2"};
   const CampaignSpec spec = parse_campaign(j, "spec.json");
-  auto runs_with_stuck = [](int stuck) {
-    std::vector<RunRecord> runs;
-    for (double phi : {0.60, 0.61, 0.62, 0.625, 0.63})
-      for (long seed = 1; seed <= 4; ++seed) runs.push_back(steady_flow(phi, seed));
-    for (long seed = 1; seed <= stuck; ++seed) runs.push_back(stuck_at_0632(seed));
-    return runs;
-  };
   const auto two = runs_with_stuck(2);
   const PhaseLines lines = fit_lines(two);
   ASSERT_TRUE(lines.j2.ok) << lines.j2.reason;
@@ -447,6 +449,26 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
   const RoundPlan then = propose_round(spec, 2, four, placed_of(four), Spent{}, 60);
   EXPECT_TRUE(then.lines.at(0).met()) << then.lines.at(0).note;
   EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
+}
+
+// A bracket end where another seed's packing could not be prepared gets no
+// more runs (nothing is placed at or above a phi that failed to pack): the
+// line stays unconfirmed, and its note says why (seen:
+// lines-vs-mu-8x8x8-intermediate at mu 0.05, end 0.658).
+TEST(Adaptive, ABracketEndWhereAPackingFailedSaysItCannotBeConfirmed) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J2"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  const auto runs = runs_with_stuck(2);
+  auto placed = placed_of(runs);
+  placed.push_back({0.632, runs.front().sigma, runs.front().mu, "modulus", 3, true});
+  const RoundPlan plan = propose_round(spec, 1, runs, placed, Spent{}, 60);
+  const LineStatus& j2 = plan.lines.at(0);
+  EXPECT_FALSE(j2.confirmed);
+  EXPECT_NE(j2.note.find("where 2 creep runs"), std::string::npos) << j2.note;
+  EXPECT_NE(j2.note.find("no more can be placed there: a packing at 0.632 could not be prepared"), std::string::npos)
+      << j2.note;
+  for (const Proposal& p : plan.proposals) EXPECT_LT(p.phi, 0.632) << p.reason;
 }
 
 // The runs that confirm phi_J2's bracket end come before every other rule:
