@@ -75,6 +75,13 @@ json shape_json(const JamTimeShape& s) {
           {"jams", s.jams}, {"flows", s.flows}, {"points", s.points}};
 }
 
+json flowing_json(const FlowingFraction& f) {
+  if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}, {"flowed", f.flowed}};
+  return {{"ok", true}, {"law", "P_flow = Phi((phi_half - phi) / width)"}, {"phi_half", f.phi_half},
+          {"phi_68", {f.phi_lo, f.phi_hi}}, {"width", f.width}, {"points", f.points}, {"runs", f.runs},
+          {"flowed", f.flowed}};
+}
+
 json line_fit_json(const LineFit& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
   json j{{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
@@ -182,7 +189,8 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std:
                  ExportReport& r) {
   std::ofstream csv(dir / "phase_diagram.csv");
   csv << "sigma,mu,phi_J1,phi_J1_err,alpha,alpha_err,phi_J2,phi_J2_err,gamma,gamma_err,phi_J3,phi_J3_err,beta,"
-         "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs,phi_J1_err_below,phi_J1_err_above\n";
+         "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs,phi_J1_err_below,phi_J1_err_above,"
+         "phi_J2_half,phi_J2_half_err_below,phi_J2_half_err_above,flowing_width\n";
   json js = json::array();
   for (const auto& l : lines) {
     csv << num(l.sigma) << ',' << num(l.mu);
@@ -199,14 +207,20 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std:
     // phi_J1's error is asymmetric (its counts' profile: loose below the
     // lowest jams, tight above); phi_J1_err is the larger side.
     const auto [j1_below, j1_above] = error_bar(l.j1);
-    if (l.j1.ok) csv << ',' << num(j1_below) << ',' << num(j1_above) << '\n';
-    else csv << ",,\n";
+    if (l.j1.ok) csv << ',' << num(j1_below) << ',' << num(j1_above);
+    else csv << ",,";
+    // phi_J2 where half the packings flow (flowing_fraction.hpp).
+    const FlowingFraction& h = l.j2_flowing;
+    if (h.ok) csv << ',' << num(h.phi_half) << ',' << num(h.phi_half - h.phi_lo) << ',' << num(h.phi_hi - h.phi_half) << ','
+                  << num(h.width) << '\n';
+    else csv << ",,,,\n";
     json row{{"sigma", l.sigma}, {"mu", l.mu}};
     if (watch_time) row["watch_time"] = *watch_time;
     for (Line line : kLines) {
       row[line_name(line)] = line_json(l.fit(line));
       row["laws"][line_name(line)] = info(line).law;
     }
+    row["phi_J2_flowing_fraction"] = flowing_json(l.j2_flowing);
     js.push_back(row);
   }
   std::ofstream(dir / "phase_diagram.json") << js.dump(2) << '\n';

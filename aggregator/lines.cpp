@@ -342,6 +342,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   reject_extrapolated_j1(out.j1, pts);
   out.j1.jam_time_shape = jam_time_shape(runs, o.aggregate);
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
+  out.j2_flowing = flowing_fraction(pts);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);
   // Bootstrap over seeds: resample the runs of each (point, protocol) group
   // (phi_J1: counts drawn from its fit, j1_replica).

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "aggregator/flowing_fraction.hpp"
 #include "aggregator/jam_time_shape.hpp"
 #include "aggregator/line.hpp"
 #include "aggregator/points.hpp"
@@ -65,6 +66,9 @@ struct LineFit {
 struct PhaseLines {
   double sigma = 0, mu = 0;
   LineFit j1, j2, j3;
+  // phi_J2 from the fraction of packings that flow (flowing_fraction.hpp):
+  // beside the eta fit, the finite box's window where flows cease.
+  FlowingFraction j2_flowing;
   const LineFit& fit(Line l) const { return l == Line::J1 ? j1 : l == Line::J2 ? j2 : j3; }
 };
 

@@ -27,6 +27,8 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
     std::cout << "  sigma " << l.sigma << ", mu " << l.mu << ":\n";
     for (Line line : kLines) {
       const LineFit* f = &l.fit(line);
+      // phi_J2 from the fraction of packings that flow, beside the eta fit.
+      if (line == Line::J3) std::cout << "    half the packings flow at: " << to_text(l.j2_flowing) << "\n";
       std::cout << "    " << line_name(line) << ": ";
       // (whether its flows jam at a constant rate, as t_jam assumes)
       const std::string shape =

@@ -631,6 +631,73 @@ TEST(JamTimeShape, ConstantRateJamsGiveShapeOneAndFallingRatesAShapeBelowIt) {
   EXPECT_NE(none.reason.find("4 flows jammed (the shape needs 5)"), std::string::npos) << none.reason;
 }
 
+// Creep runs whose packings flow with probability Phi((phi_half - phi) /
+// width): `per_phi` seeds at each phi of `phis`, drawn from rng.
+std::vector<RunRecord> packings_that_flow(const std::vector<double>& phis, int per_phi, double phi_half, double width,
+                                          Random& rng) {
+  std::vector<RunRecord> runs;
+  for (double phi : phis)
+    for (long seed = 1; seed <= per_phi; ++seed) {
+      RunRecord r = testing::synthetic_run("creep", phi, seed);
+      const bool flows = rng.uniform() < 0.5 * std::erfc(-(phi_half - phi) / width / std::sqrt(2.0));
+      r.regime = flows ? "flow" : "slip_then_jam";
+      runs.push_back(r);
+    }
+  return runs;
+}
+
+// The flowing fraction's phi_half is where half the packings flow: drawn
+// from a known law its 68% interval holds the truth in about 68% of 60
+// campaigns; a clean step puts it between the step's two phi; without a phi
+// where none flowed above the flows it is not located, and says why.
+TEST(FlowingFraction, HalfThePackingsFlowAtPhiHalfWithinItsInterval) {
+  std::vector<double> phis;
+  for (double phi = 0.630; phi < 0.6505; phi += 0.002) phis.push_back(phi);
+  Random rng(7);
+  int covered = 0;
+  const int campaigns = 60;
+  for (int c = 0; c < campaigns; ++c) {
+    const FlowingFraction f = flowing_fraction(summarize_points(packings_that_flow(phis, 6, 0.641, 0.003, rng)));
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_LT(f.phi_lo, f.phi_half);
+    EXPECT_GT(f.phi_hi, f.phi_half);
+    EXPECT_LT(f.phi_hi - f.phi_lo, 0.006) << to_text(f);
+    covered += f.phi_lo <= 0.641 && 0.641 <= f.phi_hi;
+  }
+  EXPECT_GE(covered, 0.5 * campaigns);
+  EXPECT_LE(covered, 0.86 * campaigns);
+  // A clean step: every packing flows up to 0.63, none from 0.632.
+  std::vector<RunRecord> step;
+  for (double phi : {0.62, 0.625, 0.63, 0.632, 0.64})
+    for (long seed = 1; seed <= 4; ++seed) {
+      RunRecord r = testing::synthetic_run("creep", phi, seed);
+      r.regime = phi <= 0.63 ? "flow_then_jam" : "jam";
+      step.push_back(r);
+    }
+  const FlowingFraction s = flowing_fraction(summarize_points(step));
+  ASSERT_TRUE(s.ok) << s.reason;
+  EXPECT_NEAR(s.phi_half, 0.631, 2e-4) << to_text(s);
+  EXPECT_GT(s.phi_lo, 0.6295) << to_text(s);
+  EXPECT_LT(s.phi_hi, 0.6335) << to_text(s);
+  EXPECT_EQ(s.runs, 20);
+  EXPECT_EQ(s.flowed, 12);
+  // A step wider than the scan's margin: phi_half in its middle.
+  std::vector<RunRecord> wide;
+  for (double phi : {0.58, 0.65}) {
+    RunRecord r = testing::synthetic_run("creep", phi, 1);
+    r.regime = phi < 0.6 ? "flow" : "jam";
+    wide.push_back(r);
+  }
+  const FlowingFraction w = flowing_fraction(summarize_points(wide));
+  ASSERT_TRUE(w.ok) << w.reason;
+  EXPECT_NEAR(w.phi_half, 0.615, 1e-3) << to_text(w);
+  // Flows up to the top of what was run.
+  std::erase_if(step, [](const RunRecord& r) { return r.phi > 0.63; });
+  const FlowingFraction top = flowing_fraction(summarize_points(step));
+  EXPECT_FALSE(top.ok);
+  EXPECT_NE(top.reason.find("packings flow up to the highest phi run (0.6300)"), std::string::npos) << top.reason;
+}
+
 TEST(WatchWindow, AFlowThatJamsAfterTheWatchTimeIsAFlowCensoredThere) {
   std::vector<RunRecord> runs(6, creep_run(0.64, 1));
   runs[0].regime = "flow";  // watched 400 tau, never jammed
@@ -922,7 +989,15 @@ TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   EXPECT_GT(w.watched.shortened, 0);
   const auto js = nlohmann::json::parse(std::ifstream(dir / "watched" / "phase_diagram.json"));
   ASSERT_FALSE(js.empty());
-  for (const auto& row : js) EXPECT_EQ(row.value("watch_time", 0.0), 1.5);
+  for (const auto& row : js) {
+    EXPECT_EQ(row.value("watch_time", 0.0), 1.5);
+    EXPECT_TRUE(row.contains("phi_J2_flowing_fraction"));  // beside the eta fit, located or not
+  }
+  std::ifstream csv(dir / "watched" / "phase_diagram.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find(",phi_J2_half,phi_J2_half_err_below,phi_J2_half_err_above,flowing_width"), std::string::npos)
+      << header;
 }
 
 TEST(Export, EmptyCatalogSaysWhatIsMissing) {
