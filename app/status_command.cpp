@@ -30,6 +30,7 @@ json line_json(const LineStatus& l) {
   } else {
     j["note"] = l.note;
   }
+  if (!l.flowing_fraction.empty()) j["flowing_fraction"] = l.flowing_fraction;
   return j;
 }
 
@@ -116,6 +117,8 @@ void print_adaptive(const json& a) {
                 << (l.value("confirmed", true) ? "" : "; " + l["note"].get<std::string>()) << ")\n";
     else
       std::cout << "not located (" << l["note"].get<std::string>() << ")\n";
+    if (l.contains("flowing_fraction"))
+      std::cout << "      half the packings flow at: " << l["flowing_fraction"].get<std::string>() << "\n";
   }
   if (a.contains("running_round")) {
     const int r = a["running_round"];

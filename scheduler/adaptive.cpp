@@ -137,6 +137,7 @@ class TargetPlanner {
       s.exponent = f.exponent;
       s.exponent_err = f.exponent_err;
       s.chi2_dof = f.chi2_dof;
+      if (l == Line::J2) s.flowing_fraction = to_text(lines_.j2_flowing);
       if (const auto end = unconfirmed_bracket_end(l)) {
         s.confirmed = false;
         s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(creep_runs_at(*end)) +

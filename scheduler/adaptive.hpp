@@ -48,6 +48,9 @@ struct LineStatus {
   // above every flow where none flowed) has fewer than seeds.min creep runs:
   // that end says "no flow" on too few packings to hold the line (`note`).
   bool confirmed = true;
+  // phi_J2: where half the packings flow (aggregator/flowing_fraction.hpp),
+  // as text, beside the eta fit; not what the target is judged by.
+  std::string flowing_fraction;
   bool met() const { return ok && confirmed && error <= precision; }
   std::string estimate() const;  // "0.6381 -0.0051 +0.0003", or "0.6425 +- 0.0003"
 };

@@ -439,6 +439,10 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
   EXPECT_FALSE(j2.confirmed);
   EXPECT_FALSE(j2.met());
   EXPECT_NE(j2.note.find("held at the bracket's end 0.632, where 2 creep runs"), std::string::npos) << j2.note;
+  // Beside it, for `status`: where half the packings flow (here a clean step 0.63 - 0.632).
+  EXPECT_NE(j2.flowing_fraction.find("(flowed in 20 of 22 creep runs at 6 phi)"), std::string::npos)
+      << j2.flowing_fraction;
+  EXPECT_EQ(j2.flowing_fraction.rfind("0.631", 0), 0u) << j2.flowing_fraction;
   int at_end = 0;
   for (const Proposal& p : plan.proposals) {
     EXPECT_EQ(p.phi, 0.632) << p.reason;  // the rest of the line is met
