@@ -237,6 +237,9 @@ const RegionStyle kRegionStyle[] = {{Region::flow, "pt 6 ps 1.6 lc rgb '#1f77b4'
                                     {Region::slip_and_jam, "pt 4 ps 1.6 lc rgb '#ff7f0e'"},
                                     {Region::jam, "pt 7 ps 1.4 lc rgb '#d62728'"}};
 
+// phi_J2 from the fraction of packings that flow, in the line plots.
+constexpr const char* kHalfFlowingStyle = "pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'";
+
 void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pts, const std::vector<PhaseLines>& lines,
                         double mu, ExportReport& r) {
   const std::string name = "phase_diagram_mu" + num(mu);
@@ -299,6 +302,18 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     const fs::path f = dir / (name + "_line" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3:4 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
+  }
+  // phi_J2 where half the packings flow (flowing_fraction.hpp): the finite
+  // box's window, beside the eta fit's line.
+  std::ostringstream half;
+  for (const auto& l : lines)
+    if (l.mu == mu && l.j2_flowing.ok)
+      half << 1.0 / l.j2_flowing.phi_half << ' ' << l.sigma << ' ' << 1.0 / l.j2_flowing.phi_hi << ' '
+           << 1.0 / l.j2_flowing.phi_lo << '\n';
+  if (!half.str().empty()) {
+    const fs::path f = dir / (name + "_half_flowing.dat");
+    std::ofstream(f) << half.str();
+    items.push_back(plot_item(f, std::string("using 1:2:3:4 with xerrorbars ") + kHalfFlowingStyle));
   }
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
@@ -515,6 +530,15 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
     const fs::path f = dir / (name + "_J" + std::to_string(k + 1) + ".dat");
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3:4 with yerrorlines ") + style[k]));
+  }
+  std::ostringstream half;  // phi_J2 where half the packings flow
+  for (const auto& l : lines)
+    if (l.sigma == sigma && l.j2_flowing.ok)
+      half << l.mu << ' ' << l.j2_flowing.phi_half << ' ' << l.j2_flowing.phi_lo << ' ' << l.j2_flowing.phi_hi << '\n';
+  if (!half.str().empty()) {
+    const fs::path f = dir / (name + "_half_flowing.dat");
+    std::ofstream(f) << half.str();
+    items.push_back(plot_item(f, std::string("using 1:2:3:4 with yerrorbars ") + kHalfFlowingStyle));
   }
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
