@@ -45,6 +45,7 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
     if (r.protocol == "cycle") {
       ++p.cycle_runs;
       if (!r.at_rest) ++p.cycles_not_at_rest;
+      else if (r.Z < kRigidContactNumber) ++p.cycles_unjammed;
       else if (r.slip) slip.push_back(*r.slip);
       continue;
     }

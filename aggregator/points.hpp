@@ -50,12 +50,24 @@ struct PointSummary {
   // Cycles still moving at the end of their rest at sigma = 0 (relax_max):
   // their final displacement is a drift, not a residual; not in slip.
   int cycles_not_at_rest = 0;
+  // Cycles that came to rest unjammed, fewer than kRigidContactNumber
+  // contacts per grain: no solid whose slip Delta L could measure (the plate
+  // sits on a loose packing, anywhere); not in slip either.
+  int cycles_unjammed = 0;
   std::optional<Estimate> Z_flowing, P_flowing, Z_jammed, P_jammed, G;
   // G's isotropy: the largest |xi(theta)| of any direction of any modulus
   // run (the paper: within ~4%).
   std::optional<double> G_anisotropy;
   Region region = Region::none;
 };
+
+// Below this mean contact number a packing at rest is not rigid: an
+// isostatic frictional packing has d + 1 = 4 contacts per grain among its
+// non-rattlers, and the mean over all grains stays above 3 with up to a
+// quarter of them rattlers (seen at rest after a cycle: 0.04 - 2.3 in the
+// demo box, where the unloaded packing unjams, against 3.7 - 6.9 where it
+// holds, nothing between).
+inline constexpr double kRigidContactNumber = 3.0;
 
 // Groups the runs by point (exact phi, sigma, mu) and summarises each.
 std::vector<PointSummary> summarize_points(const std::vector<RunRecord>& runs, const AggregateOptions& o = {});

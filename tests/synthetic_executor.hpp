@@ -69,6 +69,7 @@ class SyntheticExecutor : public TaskExecutor {
                                         : 0.002 * rng.uniform();
       o["regime"] = "none";
       o["slip"] = phi < l_.j2 ? 50.0 : slip;  // a cycle through a flow travels far
+      o["Z"] = 6.0;                           // at rest, jammed
       o["steps"] = 1000;
       return {false, o, nlohmann::json::object()};
     }

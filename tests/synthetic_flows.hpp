@@ -20,6 +20,7 @@ inline RunRecord synthetic_run(const std::string& protocol, double phi, long see
   r.sigma = sigma;
   r.mu = 0.1;
   r.seed = seed;
+  if (protocol == "cycle") r.Z = 6.0;  // at rest jammed, as a cycle that measures Delta L is
   return r;
 }
 

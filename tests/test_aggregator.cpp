@@ -769,18 +769,22 @@ TEST(WatchWindow, LongRunsWatchedForTGiveTheRunsOfTMaxT) {
 // A stress cycle still moving at the end of its rest at sigma = 0 (the
 // demo box: the unloaded packing unjams and the plate drifts through it) has
 // no residual: counted, and left out of Delta L.
+// So has one that came to rest unjammed (fewer than 3 contacts per grain:
+// the demo box's 0.04 - 2.3 after a cycle, its plate anywhere on a loose
+// packing, Delta L -0.57 to +1.65 D): counted apart, and left out.
 TEST(Points, CyclesThatNeverCameToRestAreCountedButGiveNoDeltaL) {
   std::vector<RunRecord> runs;
-  for (long s = 1; s <= 3; ++s) {
-    RunRecord r = creep_run(0.63, s);
-    r.protocol = "cycle";
-    r.slip = s == 3 ? -0.7 : 0.1 * s;  // the drift of the one not at rest
+  for (long s = 1; s <= 4; ++s) {
+    RunRecord r = testing::synthetic_run("cycle", 0.63, s);
+    r.slip = s == 3 ? -0.7 : s == 4 ? -0.3 : 0.1 * s;  // the drift of the one not at rest, the unjammed one's
     r.at_rest = s != 3;
+    if (s == 4) r.Z = 1.2;
     runs.push_back(r);
   }
   const PointSummary p = summarize_point(runs);
-  EXPECT_EQ(p.cycle_runs, 3);
+  EXPECT_EQ(p.cycle_runs, 4);
   EXPECT_EQ(p.cycles_not_at_rest, 1);
+  EXPECT_EQ(p.cycles_unjammed, 1);
   ASSERT_TRUE(p.slip);
   EXPECT_EQ(p.slip->n, 2);
   EXPECT_NEAR(p.slip->value, 0.15, 1e-12);
@@ -897,8 +901,7 @@ std::vector<RunRecord> cycles(const std::vector<double>& phis, double (*delta_l)
   std::vector<RunRecord> runs;
   for (double phi : phis)
     for (long s = 1; s <= 4; ++s) {
-      RunRecord r = creep_run(phi, s);
-      r.protocol = "cycle";
+      RunRecord r = testing::synthetic_run("cycle", phi, s);
       r.slip = delta_l(phi) * std::exp(0.2 * gaussian(rng));
       runs.push_back(r);
     }
