@@ -147,6 +147,27 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   return out;
 }
 
+// Why phi_J3 has no point to fit where Delta L vanished at every phi it was
+// measured (seen: the demo box, where below the lowest such phi the unloaded
+// packings unjam or keep moving): the line lies at or below that phi.
+std::string j3_vanished_everywhere(const std::vector<PointSummary>& pts, const LineOptions& o) {
+  double lowest = 1;
+  for (const auto& p : pts)
+    if (slip_point(p) && p.slip->value <= o.slip_tolerance) lowest = std::min(lowest, p.phi);
+  int unjammed = 0, moving = 0;
+  for (const auto& p : pts)
+    if (p.phi < lowest && p.region != Region::flow && p.region != Region::flow_and_jam) {
+      unjammed += p.cycles_unjammed;
+      moving += p.cycles_not_at_rest;
+    }
+  std::string why = "Delta L has vanished (<= " + fixed_text(o.slip_tolerance, 3) + " D) at every phi where a cycle "
+                    "came to rest jammed, from " + fixed_text(lowest, 4) + ": phi_J3 lies at or below it";
+  if (unjammed + moving > 0)
+    why += "; below it, where the packing does not flow, " + std::to_string(unjammed) + " cycles came to rest unjammed and " +
+           std::to_string(moving) + " did not come to rest (no Delta L)";
+  return why;
+}
+
 // How phi_J3 is fitted: decided from the data (the inflection when Delta L
 // never vanishes), or as the original fit was (the bootstrap keeps it).
 enum class J3Method { from_data, power_law, inflection };
@@ -199,6 +220,7 @@ LineFit fit_one(Line line, const std::vector<PointSummary>& pts, const LineOptio
   f.ok = p.ok;
   f.at_bound = p.ok && p.at_bound;
   f.reason = p.reason;
+  if (line == Line::J3 && method == J3Method::power_law && d.phi.empty()) f.reason = j3_vanished_everywhere(pts, o);
   f.phi_c = p.phi_c;
   f.exponent = info(line).vanishes ? p.exponent : -p.exponent;  // alpha, gamma quoted positive
   f.amplitude = p.amplitude;

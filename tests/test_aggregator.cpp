@@ -790,6 +790,27 @@ TEST(Points, CyclesThatNeverCameToRestAreCountedButGiveNoDeltaL) {
   EXPECT_NEAR(p.slip->value, 0.15, 1e-12);
 }
 
+// Delta L vanished at every phi where a cycle came to rest jammed, and
+// below them the unloaded packings unjam (the demo box): phi_J3 has nothing
+// to fit, and says that it lies at or below the lowest such phi.
+TEST(Lines, PhiJ3WhereDeltaLVanishedEverywhereItWasMeasuredIsBoundedFromAbove) {
+  std::vector<RunRecord> runs;
+  for (double phi : {0.62, 0.63, 0.64, 0.65})
+    for (long s = 1; s <= 4; ++s) {
+      RunRecord r = testing::synthetic_run("cycle", phi, s);
+      r.slip = phi < 0.625 ? -0.3 : 0.002;
+      if (phi < 0.625) r.Z = 1.0;  // came to rest unjammed
+      runs.push_back(r);
+    }
+  const PhaseLines l = fit_lines(runs);
+  EXPECT_FALSE(l.j3.ok);
+  EXPECT_NE(l.j3.reason.find("at every phi where a cycle came to rest jammed, from 0.6300: phi_J3 lies at or below it; "
+                             "below it, where the packing does not flow, 4 cycles came to rest unjammed and 0 did not "
+                             "come to rest"),
+            std::string::npos)
+      << l.j3.reason;
+}
+
 TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
   // One jammed run: Z's error is |Z| (a weight for the fits, not a spread);
   // three: the standard error of the mean.
