@@ -15,7 +15,8 @@ struct Count {
   int n, flowed;
 };
 
-// log Phi(z) and log (1 - Phi(z)), without cancellation in either tail.
+// log Phi(z); log (1 - Phi(z)) is log_phi(-z). erfc keeps both tails without
+// cancellation; far out they underflow to -inf, which only rules that width out.
 double log_phi(double z) { return std::log(0.5 * std::erfc(-z / std::sqrt(2.0))); }
 
 double log_likelihood(const std::vector<Count>& counts, double phi_half, double width) {
@@ -57,10 +58,10 @@ FlowingFraction flowing_fraction(const std::vector<PointSummary>& points) {
   // The profile over phi_half (the width at its best for each, over a log
   // grid), scanned in steps of 2e-4 from 0.02 below the window (from the
   // lowest phi where a packing did not flow to the highest where one did,
-  // either way round) to 0.02 above it, its
-  // crossings then bisected. Where the data show a clean step every width
-  // below the gap fits and the profile has a plateau: phi_half is then the
-  // plateau's middle (else its peak).
+  // either way round) to 0.02 above it, its crossings then bisected. Where
+  // the data show a clean step every width below the gap fits and the
+  // profile has a plateau: phi_half is then the plateau's middle (else its
+  // peak).
   auto profile = [&](double phi, double* width = nullptr) {
     double best = -std::numeric_limits<double>::infinity();
     for (double lw = std::log(kFlowingFractionMinWidth); lw <= std::log(0.05); lw += 0.05) {
