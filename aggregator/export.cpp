@@ -119,6 +119,9 @@ std::string advice(const LineFit& f, double sigma, double mu) {
           "creep with watch_for_jam and a longer T_max so that the flows have time to jam";
   else if (f.line == Line::J2)
     os << "It needs steady flows (v_s resolved) at 4 or more phi below the jamming point: add phi below it, or seeds";
+  else if (f.reason.rfind("Delta L has vanished", 0) == 0)
+    os << "Cycles below that phi bracket it only where the unloaded packing stays jammed; where it unjams (or keeps "
+          "moving), a stress cycle has no Delta L to measure";
   else
     os << "It needs stress cycles at 4 or more phi with Delta L > 0 and one where Delta L vanishes (or 5 for the "
           "inflection point): add the cycle protocol, or phi";
