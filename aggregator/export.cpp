@@ -175,7 +175,7 @@ void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts
   f << "sigma,mu,phi,region,creep_runs,flow,flow_then_jam,slip_then_jam,jam,runaway,ordered_left_out,jam_fraction,"
        "t_jam,t_jam_err,t_jam_lower_bound,naive_t_jam,flowing_runs,v_s,v_s_err,eta,eta_err,cycle_runs,cycles_not_at_rest,slip,slip_err,"
        "Z_flowing,Z_flowing_err,P_flowing,P_flowing_err,Z_jammed,Z_jammed_err,P_jammed,P_jammed_err,G,G_err,G_xi_max,"
-       "cycles_unjammed\n";
+       "cycles_unjammed,unjammed_on_unload\n";
   for (const auto& p : pts) {
     f << num(p.sigma) << ',' << num(p.mu) << ',' << num(p.phi) << ",\"" << to_string(p.region) << "\"," << p.creep_runs << ','
       << p.flow << ',' << p.flow_then_jam << ',' << p.slip_then_jam << ',' << p.jam << ',' << p.runaway << ','
@@ -185,7 +185,7 @@ void write_points_csv(const fs::path& file, const std::vector<PointSummary>& pts
       << p.cycle_runs << ',' << p.cycles_not_at_rest << ',' << opt(p.slip, false) << ',' << opt(p.slip, true);
     for (const auto* e : {&p.Z_flowing, &p.P_flowing, &p.Z_jammed, &p.P_jammed, &p.G})
       f << ',' << opt(*e, false) << ',' << opt(*e, true);
-    f << ',' << (p.G_anisotropy ? num(*p.G_anisotropy) : "") << ',' << p.cycles_unjammed << '\n';
+    f << ',' << (p.G_anisotropy ? num(*p.G_anisotropy) : "") << ',' << p.cycles_unjammed << ',' << p.unjammed_on_unload << '\n';
   }
 }
 

@@ -63,6 +63,7 @@ PointSummary summarize_point(const std::vector<RunRecord>& runs, const Aggregate
     if (r.regime == "flow_then_jam") ++p.flow_then_jam;
     if (r.regime == "slip_then_jam") ++p.slip_then_jam;
     if (r.regime == "jam") ++p.jam;
+    if (r.unloaded_Z && *r.unloaded_Z < kRigidContactNumber) ++p.unjammed_on_unload;
     const bool jammed = r.t_jam.has_value(), flowed = r.regime == "flow" || r.regime == "flow_then_jam";
     // t_jam is the time a flow lasts before it jams (the paper: "the average
     // time the system flows before jamming", measured when the system flows,

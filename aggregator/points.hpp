@@ -54,6 +54,9 @@ struct PointSummary {
   // contacts per grain: no solid whose slip Delta L could measure (the plate
   // sits on a loose packing, anywhere); not in slip either.
   int cycles_unjammed = 0;
+  // Creep runs that jammed under sigma and unjammed when unloaded (their
+  // unloaded_Z below kRigidContactNumber): jammed by the stress alone.
+  int unjammed_on_unload = 0;
   std::optional<Estimate> Z_flowing, P_flowing, Z_jammed, P_jammed, G;
   // G's isotropy: the largest |xi(theta)| of any direction of any modulus
   // run (the paper: within ~4%).

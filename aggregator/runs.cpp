@@ -27,6 +27,7 @@ std::vector<RunRecord> read_runs(Catalog& catalog) {
     r.eta = opt(o, "eta");
     r.t_jam = opt(o, "t_jam");
     r.slip = opt(o, "slip");
+    r.unloaded_Z = opt(o, "unloaded_Z");
     r.G = opt(o, "G");
     if (o.contains("xi") && o["xi"].is_array() && !o["xi"].empty()) {
       double worst = 0;

@@ -25,6 +25,9 @@ struct RunRecord {
   // Stress cycles: the packing came to rest at sigma = 0 after the cycle
   // (stop reason "cycle done"); one still moving at relax_max has no residual.
   bool at_rest = true;
+  // Creep runs that jammed: the contact number at rest after unloading
+  // (absent in catalogs written before 2026-12-18, and for flows).
+  std::optional<double> unloaded_Z;
 };
 
 std::vector<RunRecord> read_runs(Catalog& catalog);

@@ -32,6 +32,7 @@ nlohmann::json outcome_to_json(const RunOutcome& o, bool with_series) {
   j["displacement"] = opt(o.displacement);
   j["strain"] = o.displacement && o.h > 0 ? nlohmann::json(*o.displacement / o.h) : nlohmann::json(nullptr);
   j["residual"] = opt(o.residual);
+  j["unloaded_Z"] = opt(o.unloaded_Z);
   j["runaway_time"] = opt(o.runaway_time);
   j["slip"] = opt(o.slip);
   j["G"] = opt(o.G);

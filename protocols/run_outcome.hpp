@@ -45,6 +45,10 @@ struct RunOutcome {
   double t_end = 0;                     // tau: when the run stopped (the censoring time)
   std::optional<double> displacement;   // plate travel before jamming (or to the end), D
   std::optional<double> residual;       // after unloading a jammed creep run, D
+  // The contact number at rest after that unloading: below 3 the packing
+  // unjammed when unloaded (jammed by the stress alone), and `residual` is
+  // where the plate settled on a loose packing, not a solid's slip.
+  std::optional<double> unloaded_Z;
   std::optional<double> runaway_time;   // tau
   // Stress cycle.
   std::optional<double> slip;           // Delta L: residual displacement of the cycle, D

@@ -790,6 +790,22 @@ TEST(Points, CyclesThatNeverCameToRestAreCountedButGiveNoDeltaL) {
   EXPECT_NEAR(p.slip->value, 0.15, 1e-12);
 }
 
+// A creep run that jammed under sigma and unjammed when unloaded (the demo
+// box below 0.635: Z 0.01 - 0.9 at rest after the unload test) is counted;
+// its regime stays what the residual said; catalogs without the field count none.
+TEST(Points, JamsThatUnjamWhenUnloadedAreCounted) {
+  std::vector<RunRecord> runs(3, creep_run(0.62, 1));
+  for (auto& r : runs) {
+    r.regime = "slip_then_jam";
+    r.t_jam = 2;
+  }
+  runs[0].unloaded_Z = 0.4;  // jammed by the stress alone
+  runs[1].unloaded_Z = 5.6;  // still a solid
+  const PointSummary p = summarize_point(runs);
+  EXPECT_EQ(p.slip_then_jam, 3);
+  EXPECT_EQ(p.unjammed_on_unload, 1);
+}
+
 // Delta L vanished at every phi where a cycle came to rest jammed, and
 // below them the unloaded packings unjam (the demo box): phi_J3 has nothing
 // to fit, and says that it lies at or below the lowest such phi.

@@ -57,6 +57,9 @@ TEST(Creep, DensePackingRespondsElasticallyAndStopsEarly) {
   // It springs back: the residual (1.6e-3 D, hysteresis that round-off-level
   // changes of the trajectory move by as much) is well inside slip_tolerance.
   EXPECT_LT(std::abs(*o.residual), 0.25 * CreepSpec{}.slip_tolerance);
+  // Unloaded, it is still a solid: its contact number at rest says so.
+  ASSERT_TRUE(o.unloaded_Z);
+  EXPECT_GT(*o.unloaded_Z, 4.0);
   EXPECT_FALSE(o.censored);
   EXPECT_FALSE(o.v_s);                       // no steady flow to report
   // The stopping rule: far fewer steps than running to T_max.
