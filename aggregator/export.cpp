@@ -59,6 +59,15 @@ std::string extrapolation_item(const fs::path& file, const std::string& rows) {
   return plot_item(file, "using 1:2 with points pt 6 ps 3 lw 2 lc rgb 'grey40' title 'extrapolated: no phi run beyond it stops'");
 }
 
+// phi_J2 where half the packings flow (flowing_fraction.hpp), beside the
+// eta fit's line: rows of x y low high, bars along `bars` (xerrorbars or
+// yerrorbars).
+std::string half_flowing_item(const fs::path& file, const std::string& rows, const char* bars) {
+  std::ofstream(file) << rows;
+  return plot_item(file, std::string("using 1:2:3:4 with ") + bars +
+                             " pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'");
+}
+
 std::string tag(double sigma, double mu) { return "sigma" + num(sigma) + "_mu" + num(mu); }
 // A value for a title: d digits after the point (not the 8 significant of num).
 std::string fixed(double v, int d) {
@@ -241,9 +250,6 @@ const RegionStyle kRegionStyle[] = {{Region::flow, "pt 6 ps 1.6 lc rgb '#1f77b4'
                                     {Region::slip_and_jam, "pt 4 ps 1.6 lc rgb '#ff7f0e'"},
                                     {Region::jam, "pt 7 ps 1.4 lc rgb '#d62728'"}};
 
-// phi_J2 from the fraction of packings that flow, in the line plots.
-constexpr const char* kHalfFlowingStyle = "pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'";
-
 void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pts, const std::vector<PhaseLines>& lines,
                         double mu, ExportReport& r) {
   const std::string name = "phase_diagram_mu" + num(mu);
@@ -307,18 +313,12 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3:4 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
   }
-  // phi_J2 where half the packings flow (flowing_fraction.hpp): the finite
-  // box's window, beside the eta fit's line.
-  std::ostringstream half;
+  std::ostringstream half;  // phi_J2 where half the packings flow: the finite box's window
   for (const auto& l : lines)
     if (l.mu == mu && l.j2_flowing.ok)
       half << 1.0 / l.j2_flowing.phi_half << ' ' << l.sigma << ' ' << 1.0 / l.j2_flowing.phi_hi << ' '
            << 1.0 / l.j2_flowing.phi_lo << '\n';
-  if (!half.str().empty()) {
-    const fs::path f = dir / (name + "_half_flowing.dat");
-    std::ofstream(f) << half.str();
-    items.push_back(plot_item(f, std::string("using 1:2:3:4 with xerrorbars ") + kHalfFlowingStyle));
-  }
+  if (!half.str().empty()) items.push_back(half_flowing_item(dir / (name + "_half_flowing.dat"), half.str(), "xerrorbars"));
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();
@@ -539,11 +539,7 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
   for (const auto& l : lines)
     if (l.sigma == sigma && l.j2_flowing.ok)
       half << l.mu << ' ' << l.j2_flowing.phi_half << ' ' << l.j2_flowing.phi_lo << ' ' << l.j2_flowing.phi_hi << '\n';
-  if (!half.str().empty()) {
-    const fs::path f = dir / (name + "_half_flowing.dat");
-    std::ofstream(f) << half.str();
-    items.push_back(plot_item(f, std::string("using 1:2:3:4 with yerrorbars ") + kHalfFlowingStyle));
-  }
+  if (!half.str().empty()) items.push_back(half_flowing_item(dir / (name + "_half_flowing.dat"), half.str(), "yerrorbars"));
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();

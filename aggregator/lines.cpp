@@ -52,9 +52,8 @@ FitData j2_data(const std::vector<PointSummary>& points) {
 // Delta L measures slip only where the packing does not flow under sigma: a
 // cycle through a flowing state travels without bound. Points the creep runs
 // place in Flow or Flow & Jam are left out (cycle-only campaigns keep all).
-bool slip_point(const PointSummary& p) {
-  return p.slip && p.region != Region::flow && p.region != Region::flow_and_jam;
-}
+bool holds_under_sigma(const PointSummary& p) { return p.region != Region::flow && p.region != Region::flow_and_jam; }
+bool slip_point(const PointSummary& p) { return p.slip && holds_under_sigma(p); }
 
 FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
   std::vector<double> phi;
@@ -156,7 +155,7 @@ std::string j3_vanished_everywhere(const std::vector<PointSummary>& pts, const L
     if (slip_point(p) && p.slip->value <= o.slip_tolerance) lowest = std::min(lowest, p.phi);
   int unjammed = 0, moving = 0;
   for (const auto& p : pts)
-    if (p.phi < lowest && p.region != Region::flow && p.region != Region::flow_and_jam) {
+    if (p.phi < lowest && holds_under_sigma(p)) {
       unjammed += p.cycles_unjammed;
       moving += p.cycles_not_at_rest;
     }

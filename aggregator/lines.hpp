@@ -97,6 +97,9 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = 
 FitData j1_data(const std::vector<PointSummary>& points);
 FitData j2_data(const std::vector<PointSummary>& points);
 FitData j3_data(const std::vector<PointSummary>& points, double slip_tolerance, bool& vanished);
+// A point whose creep runs do not place it in Flow or Flow & Jam (or that
+// has none): a stress cycle there measures slip, not a flow.
+bool holds_under_sigma(const PointSummary& p);
 bool slip_point(const PointSummary& p);
 
 }  // namespace jamfarm

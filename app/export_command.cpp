@@ -27,19 +27,14 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
     std::cout << "  sigma " << l.sigma << ", mu " << l.mu << ":\n";
     for (Line line : kLines) {
       const LineFit* f = &l.fit(line);
-      // phi_J2 from the fraction of packings that flow, beside the eta fit.
-      if (line == Line::J3) std::cout << "    half the packings flow at: " << to_text(l.j2_flowing) << "\n";
       std::cout << "    " << line_name(line) << ": ";
       // (whether its flows jam at a constant rate, as t_jam assumes)
       const std::string shape =
           f->jam_time_shape && f->jam_time_shape->ok ? "      its flows' jams: " + to_text(*f->jam_time_shape) + "\n" : "";
-      if (!f->ok) {
-        std::cout << "not determined (" << f->reason << ")\n" << shape;
-        continue;
-      }
-      std::cout << phi_text(*f);
-      if (f->method != FitMethod::inflection)
-        std::cout << ", " << info(line).exponent << " " << estimate_text(f->exponent, f->exponent_err, 2)
+      if (!f->ok)
+        std::cout << "not determined (" << f->reason << ")";
+      else if (f->method != FitMethod::inflection)
+        std::cout << phi_text(*f) << ", " << info(line).exponent << " " << estimate_text(f->exponent, f->exponent_err, 2)
                   << " (chi2/dof " << fixed_text(f->chi2_dof, 2) << ", " << f->points << " points"
                   << (f->at_bound ? "; held at the bracket's end " + fixed_text(*f->bound, 4) : std::string())
                   << (extrapolated(*f)
@@ -47,8 +42,10 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
                           : std::string())
                   << ")";
       else
-        std::cout << " (" << to_string(f->method) << ")";
+        std::cout << phi_text(*f) << " (" << to_string(f->method) << ")";
       std::cout << "\n" << shape;
+      // phi_J2 from the fraction of packings that flow, beside the eta fit.
+      if (line == Line::J2) std::cout << "    half the packings flow at: " << to_text(l.j2_flowing) << "\n";
     }
   }
   if (!r.missing.empty()) {

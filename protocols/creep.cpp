@@ -299,14 +299,13 @@ void CreepRun::unload(RunOutcome& out) {
   }
   e_.set_applied_stress({0, 0});
   RestDetector unloaded(spec_.stop, s.grains);
-  Sample smp = take_sample(e_);
   for (double tr = 0; tr < spec_.stop.t_max; tr += s.ds) {
     e_.run(s.sps);
-    smp = sample();
+    const Sample smp = sample();
     if (unloaded.feed(tr, smp.x, smp.K_t)) break;
   }
   out.residual = e_.plate_displacement().x() - s.x0;
-  out.unloaded_Z = smp.Z;
+  out.unloaded_Z = take_sample(e_).Z;
   out.regime = std::abs(*out.residual) > spec_.slip_tolerance ? Regime::slip_then_jam : Regime::jam;
 }
 
