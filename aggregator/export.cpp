@@ -59,13 +59,17 @@ std::string extrapolation_item(const fs::path& file, const std::string& rows) {
   return plot_item(file, "using 1:2 with points pt 6 ps 3 lw 2 lc rgb 'grey40' title 'extrapolated: no phi run beyond it stops'");
 }
 
-// phi_J2 where half the packings flow (flowing_fraction.hpp), beside the
-// eta fit's line: rows of x y low high, bars along `bars` (xerrorbars or
-// yerrorbars).
-std::string half_flowing_item(const fs::path& file, const std::string& rows, const char* bars) {
+// A line's second estimate beside its fit's: phi_J2 where half the
+// packings flow (flowing_fraction.hpp), phi_J3 at the cusp of the jammed
+// packings' pressure (pressure_cusp.hpp). Rows of x y low high, bars along
+// `bars` (xerrorbars or yerrorbars).
+enum class SecondEstimate { half_flowing, pressure_cusp };
+std::string second_estimate_item(const fs::path& file, const std::string& rows, const char* bars, SecondEstimate e) {
   std::ofstream(file) << rows;
-  return plot_item(file, std::string("using 1:2:3:4 with ") + bars +
-                             " pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'");
+  const char* how = e == SecondEstimate::half_flowing
+                        ? " pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'"
+                        : " pt 10 ps 1.6 lw 1.5 lc rgb '#3355aa' title 'phi_J3: the cusp of P (jammed)'";
+  return plot_item(file, std::string("using 1:2:3:4 with ") + bars + how);
 }
 
 std::string tag(double sigma, double mu) { return "sigma" + num(sigma) + "_mu" + num(mu); }
@@ -89,6 +93,18 @@ json flowing_json(const FlowingFraction& f) {
   return {{"ok", true}, {"law", "P_flow = Phi((phi_half - phi) / width)"}, {"phi_half", f.phi_half},
           {"phi_68", {f.phi_lo, f.phi_hi}}, {"width", f.width}, {"points", f.points}, {"runs", f.runs},
           {"flowed", f.flowed}};
+}
+
+json cusp_json(const PressureCusp& c) {
+  json j{{"ok", c.ok}, {"points", c.points}, {"points_above", c.points_above}, {"runs", c.runs}};
+  if (!c.ok) {
+    j["reason"] = c.reason;
+    return j;
+  }
+  j.update({{"law", "P = P_c + s_below (phi - phi_c) below phi_c, P_c + s_above (phi - phi_c) above"},
+            {"phi", c.phi_c}, {"phi_err", c.phi_c_err}, {"P_c", c.P_c}, {"slope_below", c.slope_below},
+            {"slope_above", c.slope_above}, {"F", c.F}, {"bootstrap_ok", c.bootstrap_ok}});
+  return j;
 }
 
 json line_fit_json(const LineFit& f) {
@@ -203,7 +219,7 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std:
   std::ofstream csv(dir / "phase_diagram.csv");
   csv << "sigma,mu,phi_J1,phi_J1_err,alpha,alpha_err,phi_J2,phi_J2_err,gamma,gamma_err,phi_J3,phi_J3_err,beta,"
          "beta_err,phi_J3_method,points_J1,points_J2,points_J3,creep_runs,cycle_runs,phi_J1_err_below,phi_J1_err_above,"
-         "phi_J2_half,phi_J2_half_err_below,phi_J2_half_err_above,flowing_width\n";
+         "phi_J2_half,phi_J2_half_err_below,phi_J2_half_err_above,flowing_width,phi_J3_cusp,phi_J3_cusp_err\n";
   json js = json::array();
   for (const auto& l : lines) {
     csv << num(l.sigma) << ',' << num(l.mu);
@@ -215,7 +231,8 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std:
       else
         csv << ",,,,";
     }
-    csv << ',' << (l.j3.ok ? to_string(l.j3.method) : "") << ',' << l.j1.points << ',' << l.j2.points << ',' << l.j3.points << ','
+    // (quoted: "power law, held at the bracket" has a comma)
+    csv << ",\"" << (l.j3.ok ? to_string(l.j3.method) : "") << "\"," << l.j1.points << ',' << l.j2.points << ',' << l.j3.points << ','
         << l.j1.runs << ',' << l.j3.runs;
     // phi_J1's error is asymmetric (its counts' profile: loose below the
     // lowest jams, tight above); phi_J1_err is the larger side.
@@ -225,8 +242,11 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std:
     // phi_J2 where half the packings flow (flowing_fraction.hpp).
     const FlowingFraction& h = l.j2_flowing;
     if (h.ok) csv << ',' << num(h.phi_half) << ',' << num(h.phi_half - h.phi_lo) << ',' << num(h.phi_hi - h.phi_half) << ','
-                  << num(h.width) << '\n';
-    else csv << ",,,,\n";
+                  << num(h.width);
+    else csv << ",,,,";
+    // phi_J3 at the cusp of the jammed packings' pressure (pressure_cusp.hpp).
+    if (l.j3_cusp.ok) csv << ',' << num(l.j3_cusp.phi_c) << ',' << num(l.j3_cusp.phi_c_err) << '\n';
+    else csv << ",,\n";
     json row{{"sigma", l.sigma}, {"mu", l.mu}};
     if (watch_time) row["watch_time"] = *watch_time;
     for (Line line : kLines) {
@@ -234,6 +254,7 @@ void write_lines(const fs::path& dir, const std::vector<PhaseLines>& lines, std:
       row["laws"][line_name(line)] = info(line).law;
     }
     row["phi_J2_flowing_fraction"] = flowing_json(l.j2_flowing);
+    row["phi_J3_pressure_cusp"] = cusp_json(l.j3_cusp);
     js.push_back(row);
   }
   std::ofstream(dir / "phase_diagram.json") << js.dump(2) << '\n';
@@ -318,7 +339,15 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     if (l.mu == mu && l.j2_flowing.ok)
       half << 1.0 / l.j2_flowing.phi_half << ' ' << l.sigma << ' ' << 1.0 / l.j2_flowing.phi_hi << ' '
            << 1.0 / l.j2_flowing.phi_lo << '\n';
-  if (!half.str().empty()) items.push_back(half_flowing_item(dir / (name + "_half_flowing.dat"), half.str(), "xerrorbars"));
+  if (!half.str().empty())
+    items.push_back(second_estimate_item(dir / (name + "_half_flowing.dat"), half.str(), "xerrorbars", SecondEstimate::half_flowing));
+  std::ostringstream cusp;  // phi_J3 at the cusp of the jammed packings' pressure
+  for (const auto& l : lines)
+    if (l.mu == mu && l.j3_cusp.ok)
+      cusp << 1.0 / l.j3_cusp.phi_c << ' ' << l.sigma << ' ' << 1.0 / (l.j3_cusp.phi_c + l.j3_cusp.phi_c_err) << ' '
+           << 1.0 / (l.j3_cusp.phi_c - l.j3_cusp.phi_c_err) << '\n';
+  if (!cusp.str().empty())
+    items.push_back(second_estimate_item(dir / (name + "_pressure_cusp.dat"), cusp.str(), "xerrorbars", SecondEstimate::pressure_cusp));
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();
@@ -485,7 +514,9 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
   s << "set multiplot layout " << (any_g ? 3 : 2) << ",1 title \"Mechanical properties, sigma = " << l.sigma
     << ", mu = " << l.mu << (any_g ? "" : " (G not measured: no modulus runs)")
     << "\\ncircles flowing, diamonds jammed (" << kOneRunNote
-    << "); lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid\" font ',10'\n"
+    << "); lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid"
+    << (l.j3_cusp.ok ? "\\nphi_J3 from the cusp of P: dash-dot (blue), with the broken line it is read from" : "")
+    << "\" font ',10'\n"
     << "set grid\nunset key\nset xlabel 'phi'\n";
   // The points' phi with a margin (no point on the frame), and the located
   // lines as vertical marks, as in the paper's Fig. 2.
@@ -499,6 +530,14 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
     if (f->ok)
       s << "set arrow " << mark++ << " from " << f->phi_c << ", graph 0 to " << f->phi_c << ", graph 1 nohead dt "
         << dash << " lw 1.5 lc rgb 'gray20'\n";
+  // phi_J3 from the cusp of the jammed packings' pressure, and on P's
+  // panel the broken line it was read from.
+  const PressureCusp& c = l.j3_cusp;
+  if (c.ok) {
+    s << "set arrow " << mark++ << " from " << c.phi_c << ", graph 0 to " << c.phi_c << ", graph 1 nohead dt 4 lw 1.5 lc rgb '#3355aa'\n"
+      << "cusp(x) = " << num(c.P_c) << " + (x < " << num(c.phi_c) << " ? " << num(c.slope_below) << " : " << num(c.slope_above)
+      << ") * (x - " << num(c.phi_c) << ")\n";
+  }
   for (const auto& [col, label] : std::vector<std::pair<int, std::string>>{{2, "Z"}, {4, "P (k_n/D)"}, {6, "G (k_n/D)"}}) {
     if (col == 6 && !any_g) break;
     s << "set ylabel '" << label << "'\nplot ";
@@ -509,6 +548,8 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
         << (k ? "pt 12 ps 1.5" : "pt 6 ps 1.3");
       first = false;
     }
+    if (col == 4 && c.ok && !c.data.phi.empty())
+      s << ", [" << num(c.data.phi.front()) << ":" << num(c.data.phi.back()) << "] cusp(x) lw 1.5 lc rgb '#3355aa'";
     s << "\n";
   }
   s << "unset multiplot\n";
@@ -539,7 +580,15 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
   for (const auto& l : lines)
     if (l.sigma == sigma && l.j2_flowing.ok)
       half << l.mu << ' ' << l.j2_flowing.phi_half << ' ' << l.j2_flowing.phi_lo << ' ' << l.j2_flowing.phi_hi << '\n';
-  if (!half.str().empty()) items.push_back(half_flowing_item(dir / (name + "_half_flowing.dat"), half.str(), "yerrorbars"));
+  if (!half.str().empty())
+    items.push_back(second_estimate_item(dir / (name + "_half_flowing.dat"), half.str(), "yerrorbars", SecondEstimate::half_flowing));
+  std::ostringstream cusp;  // phi_J3 at the cusp of the jammed packings' pressure
+  for (const auto& l : lines)
+    if (l.sigma == sigma && l.j3_cusp.ok)
+      cusp << l.mu << ' ' << l.j3_cusp.phi_c << ' ' << l.j3_cusp.phi_c - l.j3_cusp.phi_c_err << ' '
+           << l.j3_cusp.phi_c + l.j3_cusp.phi_c_err << '\n';
+  if (!cusp.str().empty())
+    items.push_back(second_estimate_item(dir / (name + "_pressure_cusp.dat"), cusp.str(), "yerrorbars", SecondEstimate::pressure_cusp));
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();

@@ -22,22 +22,6 @@ FitData j1_data(const std::vector<PointSummary>& points) {
   return counted_data(std::move(counts));
 }
 
-namespace {
-// The points' means (in order of phi), with the errors the fits give them:
-// the spread between seeds pooled over neighbouring points (pooled_spread.hpp),
-// at least 0.1% of the value.
-FitData fit_data(const std::vector<double>& phi, const std::vector<Estimate>& means) {
-  FitData d;
-  d.phi = phi;
-  const std::vector<double> err = pooled_errors(means);
-  for (std::size_t i = 0; i < means.size(); ++i) {
-    d.y.push_back(means[i].value);
-    d.err.push_back(std::max(err[i], 1e-3 * std::abs(means[i].value)));
-  }
-  return d;
-}
-}  // namespace
-
 FitData j2_data(const std::vector<PointSummary>& points) {
   std::vector<double> phi;
   std::vector<Estimate> eta;
@@ -72,10 +56,6 @@ FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanis
 }
 
 namespace {
-
-// The 95% point of Fisher's F with 2 and d degrees of freedom (closed form:
-// P(F > x) = (1 + 2x/d)^(-d/2)).
-double f_critical_2(double d) { return 0.5 * d * (std::pow(0.05, -2.0 / d) - 1.0); }
 
 // The crossover of Delta L from slip to plasticity (SI, Fig. S4): Delta L
 // falls steeply while the packing slips, then levels off where plastic
@@ -365,6 +345,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j2_flowing = flowing_fraction(pts);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);
+  out.j3_cusp = pressure_cusp(pts);
   // Bootstrap over seeds: resample the runs of each (point, protocol) group
   // (phi_J1: counts drawn from its fit, j1_replica).
   std::map<std::pair<double, std::string>, std::vector<RunRecord>> groups;
@@ -374,7 +355,8 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   // phi_J1's replicas are drawn from its fit (j1_replica), from a stream of
   // their own: the other lines' replicas stay as they were.
   Random j1_rng(mix_seed(o.seed, static_cast<std::uint64_t>(out.sigma * 1e12), static_cast<std::uint64_t>(out.mu * 1e9) + 1));
-  const bool resampled = out.j2.ok || out.j3.ok;  // phi_J1 alone needs no resampling of the runs
+  const bool resampled = out.j2.ok || out.j3.ok || out.j3_cusp.ok;  // phi_J1 alone needs no resampling of the runs
+  std::vector<double> cusps;
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<RunRecord> sample;
     if (resampled)
@@ -382,6 +364,8 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
         for (std::size_t n = 0; n < g.size(); ++n)
           sample.push_back(g[std::min(g.size() - 1, static_cast<std::size_t>(rng.uniform() * static_cast<double>(g.size())))]);
     const std::vector<PointSummary> bp = summarize_points(sample, o.aggregate);
+    if (out.j3_cusp.ok)
+      if (const PressureCusp c = pressure_cusp(bp); c.ok) cusps.push_back(c.phi_c);
     for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {
       if (!f->ok) continue;
       if (f->line == Line::J1) {
@@ -398,6 +382,18 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
       pc[f->line].push_back(r.phi_c);
       ex[f->line].push_back(r.exponent);
       am[f->line].push_back(r.amplitude);
+    }
+  }
+  if (out.j3_cusp.ok) {
+    PressureCusp& c = out.j3_cusp;
+    c.bootstrap_ok = static_cast<int>(cusps.size());
+    spread(cusps, c.phi_c_err);
+    c.phi_c_err = std::max(c.phi_c_err, c.profile_err);  // (pressure_cusp.hpp: the few seeds' spread)
+    if (c.bootstrap_ok < o.bootstrap / 2) {
+      c.ok = false;
+      c.reason = "unstable: the fit of the data puts it at " + fixed_text(c.phi_c, 4) + ", but only " +
+                 std::to_string(c.bootstrap_ok) + " of " + std::to_string(o.bootstrap) +
+                 " bootstrap replicas see a cusp; more seeds needed";
     }
   }
   for (LineFit* f : {&out.j1, &out.j2, &out.j3}) {

@@ -18,6 +18,7 @@
 #include "aggregator/line.hpp"
 #include "aggregator/points.hpp"
 #include "aggregator/power_law_fit.hpp"
+#include "aggregator/pressure_cusp.hpp"
 
 namespace jamfarm {
 
@@ -69,6 +70,9 @@ struct PhaseLines {
   // phi_J2 from the fraction of packings that flow (flowing_fraction.hpp):
   // beside the eta fit, the finite box's window where flows cease.
   FlowingFraction j2_flowing;
+  // phi_J3 from the cusp of the jammed packings' pressure (pressure_cusp.hpp):
+  // beside the Delta L fit, what the structure says, as the SI's Fig. S7.
+  PressureCusp j3_cusp;
   const LineFit& fit(Line l) const { return l == Line::J1 ? j1 : l == Line::J2 ? j2 : j3; }
 };
 

@@ -25,4 +25,15 @@ std::vector<double> pooled_errors(const std::vector<Estimate>& means, int neighb
   return out;
 }
 
+FitData fit_data(const std::vector<double>& phi, const std::vector<Estimate>& means) {
+  FitData d;
+  d.phi = phi;
+  const std::vector<double> err = pooled_errors(means);
+  for (std::size_t i = 0; i < means.size(); ++i) {
+    d.y.push_back(means[i].value);
+    d.err.push_back(std::max(err[i], 1e-3 * std::abs(means[i].value)));
+  }
+  return d;
+}
+
 }  // namespace jamfarm

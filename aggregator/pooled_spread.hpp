@@ -16,10 +16,15 @@
 #include <vector>
 
 #include "aggregator/points.hpp"
+#include "aggregator/power_law_fit.hpp"
 
 namespace jamfarm {
 
 // means: in order of phi; returns one error per mean.
 std::vector<double> pooled_errors(const std::vector<Estimate>& means, int neighbours = 2);
+
+// The points' means (in order of phi) as a fit sees them: each with its
+// pooled error, at least 0.1% of the value.
+FitData fit_data(const std::vector<double>& phi, const std::vector<Estimate>& means);
 
 }  // namespace jamfarm

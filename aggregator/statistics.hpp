@@ -22,4 +22,9 @@ inline MeanStd mean_std(const std::vector<double>& v) {
   return r;
 }
 
+// The 95% point of Fisher's F with 2 and d degrees of freedom (closed form:
+// P(F > x) = (1 + 2x/d)^(-d/2)): whether two more parameters fit
+// significantly better.
+inline double f_critical_2(double d) { return 0.5 * d * (std::pow(0.05, -2.0 / d) - 1.0); }
+
 }  // namespace jamfarm

@@ -46,6 +46,8 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
       std::cout << "\n" << shape;
       // phi_J2 from the fraction of packings that flow, beside the eta fit.
       if (line == Line::J2) std::cout << "    half the packings flow at: " << to_text(l.j2_flowing) << "\n";
+      // phi_J3 from the cusp of the jammed packings' pressure, beside the Delta L fit.
+      if (line == Line::J3) std::cout << "    the jammed packings' pressure has its cusp at: " << to_text(l.j3_cusp) << "\n";
     }
   }
   if (!r.missing.empty()) {

@@ -31,6 +31,7 @@ json line_json(const LineStatus& l) {
     j["note"] = l.note;
   }
   if (!l.flowing_fraction.empty()) j["flowing_fraction"] = l.flowing_fraction;
+  if (!l.pressure_cusp.empty()) j["pressure_cusp"] = l.pressure_cusp;
   return j;
 }
 
@@ -119,6 +120,8 @@ void print_adaptive(const json& a) {
       std::cout << "not located (" << l["note"].get<std::string>() << ")\n";
     if (l.contains("flowing_fraction"))
       std::cout << "      half the packings flow at: " << l["flowing_fraction"].get<std::string>() << "\n";
+    if (l.contains("pressure_cusp"))
+      std::cout << "      the jammed packings' pressure has its cusp at: " << l["pressure_cusp"].get<std::string>() << "\n";
   }
   if (a.contains("running_round")) {
     const int r = a["running_round"];

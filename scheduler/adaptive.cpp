@@ -138,6 +138,7 @@ class TargetPlanner {
       s.exponent_err = f.exponent_err;
       s.chi2_dof = f.chi2_dof;
       if (l == Line::J2) s.flowing_fraction = to_text(lines_.j2_flowing);
+      if (l == Line::J3) s.pressure_cusp = to_text(lines_.j3_cusp);
       if (const auto end = unconfirmed_bracket_end(l)) {
         s.confirmed = false;
         s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(creep_runs_at(*end)) +
@@ -180,7 +181,10 @@ class TargetPlanner {
       plan_j1();
       out_ = interleaved_by_phi(out_);
     });
-    if (wants_unmet(Line::J3)) group([&] { plan_j3(); });
+    if (wants_unmet(Line::J3)) group([&] {
+      plan_j3();
+      plan_j3_cusp();
+    });
     group([&] { plan_modulus(); });
     const std::vector<Proposal> rest = round_robin(groups);
     first.insert(first.end(), rest.begin(), rest.end());
@@ -508,6 +512,42 @@ class TargetPlanner {
       if (slipping.size() >= 2)
         fill(slipping.front(), slipping.back(), 2, prec, why + ": phi between the slipping ones", true);
     }
+  }
+
+  // phi_J3 from the cusp of the jammed packings' pressure
+  // (aggregator/pressure_cusp.hpp), where the data show its break: a new
+  // phi across the break while the gap there is wider than the finest step
+  // (creep runs where only cycles ran), three phi above it for the rise,
+  // and seeds either side while its error exceeds the precision. A new phi
+  // gets its cycles too (Delta L there), after its creep runs: the cusp is
+  // read from those. (Seen: the paper box, whose Delta L
+  // falls exponentially and never vanishes, with P turning up at 0.6665
+  // and jammed creep runs at only 0.67 and 0.68 above it.)
+  void plan_j3_cusp() {
+    const PressureCusp& c = lines_.j3_cusp;
+    if (!(c.ok || c.few_above) || !has_protocol(Protocol::creep)) return;
+    const double prec = t_.precision_of(Line::J3);
+    const std::string why = "J3: the pressure's cusp at " + fmt(c.phi_c) +
+                            (c.ok ? " +- " + fmt(c.phi_c_err) : " (" + std::to_string(c.points_above) + " phi above it)");
+    double below = 0, above = 2;  // the data's phi either side of the break
+    for (double x : c.data.phi) {
+      if (x <= c.phi_c) below = std::max(below, x);
+      else above = std::min(above, x);
+    }
+    if (above > 1) return;
+    const std::size_t first_new = out_.size();
+    const double mid = on_phi_grid(0.5 * (below + above));
+    if (above - below > finest_step(prec) + 1e-9 && mid > below && mid < above && count(mid, "creep") == 0)
+      add(mid, "creep", a_.seeds_min, why + ": across the break");
+    if (c.points_above < kPressureCuspPointsAbove)
+      fill(above, phi_top_, kPressureCuspPointsAbove - c.points_above, prec, why + ": phi above the break", false);
+    if (has_protocol(Protocol::cycle)) {
+      std::vector<Proposal> creep(out_.begin() + static_cast<std::ptrdiff_t>(first_new), out_.end());
+      for (const Proposal& p : creep)
+        if (count(p.phi, "cycle") == 0) add(p.phi, "cycle", a_.seeds_min, p.reason);
+    }
+    if (c.ok && c.phi_c_err > prec)
+      for (double x : {below, above}) add(x, "creep", a_.seeds_min, why + ": more seeds either side");
   }
 
   // Fig. 2's G (and its Z and P): with the modulus protocol in the spec,

@@ -51,6 +51,10 @@ struct LineStatus {
   // phi_J2: where half the packings flow (aggregator/flowing_fraction.hpp),
   // as text, beside the eta fit; not what the target is judged by.
   std::string flowing_fraction;
+  // phi_J3: the cusp of the jammed packings' pressure
+  // (aggregator/pressure_cusp.hpp), as text, beside the Delta L fit; not
+  // what the target is judged by.
+  std::string pressure_cusp;
   bool met() const { return ok && confirmed && error <= precision; }
   std::string estimate() const;  // "0.6381 -0.0051 +0.0003", or "0.6425 +- 0.0003"
 };

@@ -32,6 +32,7 @@ jamfarm_test(test_farm jamfarm_scheduler)
 target_compile_definitions(test_farm PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>" JAMFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_farm jamfarm)
 jamfarm_test(test_aggregator jamfarm_aggregator jamfarm_scheduler)
+jamfarm_test(test_pressure_cusp jamfarm_aggregator)
 jamfarm_test(test_shard jamfarm_scheduler)
 jamfarm_test(test_adaptive jamfarm_scheduler)
 

@@ -56,4 +56,25 @@ inline std::vector<RunRecord> flows_near_j1(Random& rng, double A, double T, dou
   return runs;
 }
 
+// Creep runs of `seeds` seeds at each phi that slip and jam under sigma, with
+// the pressure of a cusp at phi_c: P = 0.008 - 0.05 (phi - phi_c) below it,
+// 0.008 + 0.35 (phi - phi_c) above (the paper box's shape), each run's P
+// off by a relative gaussian scatter of `scatter` (a sum of 12 uniforms).
+inline std::vector<RunRecord> jammed_with_pressure_cusp(const std::vector<double>& phis, int seeds, double phi_c,
+                                                        double scatter, Random& rng) {
+  std::vector<RunRecord> runs;
+  for (double phi : phis)
+    for (long seed = 1; seed <= seeds; ++seed) {
+      RunRecord r = synthetic_run("creep", phi, seed);
+      r.regime = "slip_then_jam";
+      r.t_jam = 5.0;
+      r.Z = 6.0;
+      double g = -6.0;
+      for (int k = 0; k < 12; ++k) g += rng.uniform();
+      r.P = (0.008 + (phi < phi_c ? -0.05 : 0.35) * (phi - phi_c)) * (1 + scatter * g);
+      runs.push_back(r);
+    }
+  return runs;
+}
+
 }  // namespace jamfarm::testing

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -392,6 +393,46 @@ TEST(Adaptive, PhiJ3IsBracketedAboveTheSlippingPhiNotBelowThem) {
   std::string proposed;
   for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.protocol + ": " + p.reason;
   EXPECT_TRUE(bracketed) << "no bracket above the highest slipping phi; proposed:" << proposed << "\n" << plan.stop_text;
+}
+
+// The jammed packings' pressure turns up at 0.664 with only 0.67 and 0.68
+// above it (the paper box after round 17): the next round puts creep runs
+// across the break (0.665, where only cycles ran) and above it (0.675),
+// each phi's creep runs ahead of its cycles, and status shows the cusp.
+TEST(Adaptive, APressureCuspWithTooFewPhiAboveGetsCreepRunsAcrossAndAboveIt) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  Random rng(5);
+  std::vector<RunRecord> runs =
+      testing::jammed_with_pressure_cusp({0.64, 0.645, 0.65, 0.655, 0.66, 0.67, 0.68}, 4, 0.664, 0.005, rng);
+  for (const auto& [phi, slip] : std::vector<std::pair<double, double>>{
+           {0.64, 2.0}, {0.645, 1.2}, {0.65, 0.8}, {0.655, 0.5}, {0.66, 0.2}, {0.665, 0.1}, {0.67, 0.05}, {0.68, 0.02}})
+    for (long seed = 1; seed <= 4; ++seed) {
+      RunRecord r = testing::synthetic_run("cycle", phi, seed);
+      r.regime = "none";
+      r.slip = slip * (1 + 0.05 * (static_cast<double>(seed) - 2.5));
+      runs.push_back(r);
+    }
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  const LineStatus& j3 = plan.lines.at(0);
+  EXPECT_NE(j3.pressure_cusp.find("the pressure turns up at 0.66"), std::string::npos) << j3.pressure_cusp;
+  std::map<std::pair<double, std::string>, int> cusp_runs;  // (phi, protocol) -> runs, in order of proposal
+  std::vector<std::pair<double, std::string>> order;
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) {
+    proposed += "\n" + std::to_string(p.phi) + " " + p.protocol + ": " + p.reason;
+    if (p.reason.rfind("J3: the pressure's cusp at", 0) != 0) continue;
+    if (!cusp_runs[{p.phi, p.protocol}]++) order.push_back({p.phi, p.protocol});
+  }
+  EXPECT_EQ((cusp_runs[{0.665, "creep"}]), 4) << proposed;
+  EXPECT_EQ((cusp_runs[{0.665, "cycle"}]), 0) << proposed;  // it has its cycles
+  EXPECT_EQ((cusp_runs[{0.675, "creep"}]), 4) << proposed;
+  EXPECT_EQ((cusp_runs[{0.675, "cycle"}]), 4) << proposed;
+  const auto at = [&](double phi, const char* protocol) {
+    return std::find(order.begin(), order.end(), std::pair<double, std::string>(phi, protocol)) - order.begin();
+  };
+  EXPECT_LT(at(0.675, "creep"), at(0.675, "cycle")) << proposed;
 }
 
 // A steady flow watched 30 tau whose eta diverges at 0.64 (2% apart between seeds).

@@ -1032,12 +1032,27 @@ TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
   for (const auto& row : js) {
     EXPECT_EQ(row.value("watch_time", 0.0), 1.5);
     EXPECT_TRUE(row.contains("phi_J2_flowing_fraction"));  // beside the eta fit, located or not
+    ASSERT_TRUE(row.contains("phi_J3_pressure_cusp"));     // beside the Delta L fit, located or not
+    EXPECT_TRUE(row["phi_J3_pressure_cusp"]["ok"] || row["phi_J3_pressure_cusp"].contains("reason"));
   }
   std::ifstream csv(dir / "watched" / "phase_diagram.csv");
   std::string header;
   std::getline(csv, header);
-  EXPECT_NE(header.find(",phi_J2_half,phi_J2_half_err_below,phi_J2_half_err_above,flowing_width"), std::string::npos)
+  EXPECT_NE(header.find(",phi_J2_half,phi_J2_half_err_below,phi_J2_half_err_above,flowing_width,phi_J3_cusp,phi_J3_cusp_err"),
+            std::string::npos)
       << header;
+  // Every row has the header's fields (a text field with a comma, such as
+  // "power law, held at the bracket", is quoted).
+  auto fields = [](const std::string& line) {
+    int n = 1;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      n += ch == ',' && !quoted;
+    }
+    return n;
+  };
+  for (std::string row; std::getline(csv, row);) EXPECT_EQ(fields(row), fields(header)) << row;
 }
 
 TEST(Export, EmptyCatalogSaysWhatIsMissing) {
