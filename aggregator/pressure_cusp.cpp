@@ -93,7 +93,7 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
     if (broken_line(d, x1).chi2 < broken_line(d, x2).chi2) b = x2;
     else a = x1;
   }
-  if (const double m = 0.5 * (a + b); broken_line(d, m).chi2 < best) best_phi = m;
+  if (const double mid = 0.5 * (a + b); broken_line(d, mid).chi2 < best) best_phi = mid;
   const BrokenLine fit = broken_line(d, best_phi);
   const double dof = static_cast<double>(d.phi.size()) - 4.0, chi2_line = straight_line_chi2(d);
   out.F = fit.chi2 > 0 ? 0.5 * (chi2_line - fit.chi2) / (fit.chi2 / dof) : 1e300;
@@ -118,16 +118,16 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
   }
   // The profile's 68% interval, chi2 within one (scaled by chi2/dof when
   // the points scatter more than their errors say) of its least: the edges
-  // found by bisection from the least outward, within the scanned range.
+  // found by bisection between the least and each end of the scanned range.
   const double rise = std::max(1.0, fit.chi2 / dof);
   auto edge = [&](double end) {
-    double in = best_phi, out_ = end;
+    double in = best_phi, beyond = end;
     if (broken_line(d, end).chi2 <= fit.chi2 + rise) return end;
     for (int k = 0; k < 40; ++k) {
-      const double m = 0.5 * (in + out_);
-      (broken_line(d, m).chi2 <= fit.chi2 + rise ? in : out_) = m;
+      const double mid = 0.5 * (in + beyond);
+      (broken_line(d, mid).chi2 <= fit.chi2 + rise ? in : beyond) = mid;
     }
-    return 0.5 * (in + out_);
+    return 0.5 * (in + beyond);
   };
   out.profile_err = 0.5 * (edge(hi) - edge(lo));
   for (double x : d.phi) out.points_above += x > best_phi;

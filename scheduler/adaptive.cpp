@@ -517,8 +517,11 @@ class TargetPlanner {
   // phi_J3 from the cusp of the jammed packings' pressure
   // (aggregator/pressure_cusp.hpp), where the data show its break: a new
   // phi across the break while the gap there is wider than the finest step
-  // (creep runs where only cycles ran), three phi above it for the rise,
-  // and seeds either side while its error exceeds the precision. A new phi
+  // (creep runs where only cycles ran) and three phi above it for the rise;
+  // no seeds for its error, which the target is not judged by (seen: the
+  // demo box's cusp, 0.635 +- 0.023, its bootstrap spread by a few noisy
+  // phi above the break, took rounds 5 and 6 for seeds that did not narrow
+  // it). A new phi
   // gets its cycles too (Delta L there), after its creep runs: the cusp is
   // read from those. (Seen: the paper box, whose Delta L
   // falls exponentially and never vanishes, with P turning up at 0.6665
@@ -546,8 +549,6 @@ class TargetPlanner {
       for (const Proposal& p : creep)
         if (count(p.phi, "cycle") == 0) add(p.phi, "cycle", a_.seeds_min, p.reason);
     }
-    if (c.ok && c.phi_c_err > prec)
-      for (double x : {below, above}) add(x, "creep", a_.seeds_min, why + ": more seeds either side");
   }
 
   // Fig. 2's G (and its Z and P): with the modulus protocol in the spec,
