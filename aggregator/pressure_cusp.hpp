@@ -50,6 +50,8 @@ struct PressureCusp {
 // is a line seen, not one drawn through two points.
 inline constexpr int kPressureCuspMinPoints = 5;
 inline constexpr int kPressureCuspPointsAbove = 3;
+// How far above the break a phi must lie to be on the rise: the phi grid.
+inline constexpr double kPressureCuspBreakWidth = 1e-4;
 
 PressureCusp pressure_cusp(const std::vector<PointSummary>& points);
 

@@ -66,6 +66,14 @@ TEST(PressureCusp, NoCuspSaysWhy) {
   EXPECT_NEAR(few.phi_c, 0.664, 0.002) << few.reason;
   EXPECT_NE(few.reason.find("with 2 phi above it where creep runs jammed (the rise needs 3)"), std::string::npos) << few.reason;
 
+  // A phi at the break (within the phi grid) is not on the rise.
+  phis = phis_from(0.64, 0.66, 0.005);
+  phis.insert(phis.end(), {0.664, 0.67, 0.68});
+  const PressureCusp at = pressure_cusp(summarize_points(testing::jammed_with_pressure_cusp(phis, 4, 0.664, 0.002, rng)));
+  EXPECT_NEAR(at.phi_c, 0.664, 0.001) << at.reason;
+  EXPECT_TRUE(at.few_above) << to_text(at);
+  EXPECT_EQ(at.points_above, 2) << to_text(at);
+
   for (RunRecord& r : line) r.P = 0;
   const PressureCusp none = pressure_cusp(summarize_points(line));
   EXPECT_FALSE(none.ok);
