@@ -521,11 +521,11 @@ class TargetPlanner {
   // no seeds for its error, which the target is not judged by (seen: the
   // demo box's cusp, 0.635 +- 0.023, its bootstrap spread by a few noisy
   // phi above the break, took rounds 5 and 6 for seeds that did not narrow
-  // it). A new phi
-  // gets its cycles too (Delta L there), after its creep runs: the cusp is
-  // read from those. (Seen: the paper box, whose Delta L
+  // it). A new phi gets its cycles too (Delta L there), after its creep
+  // runs: the cusp is read from those. (Seen: the paper box, whose Delta L
   // falls exponentially and never vanishes, with P turning up at 0.6665
-  // and jammed creep runs at only 0.67 and 0.68 above it.)
+  // and jammed creep runs at only 0.67 and 0.68 above it.) A phi within
+  // the phi grid of the break is on it, as pressure_cusp counts it.
   void plan_j3_cusp() {
     const PressureCusp& c = lines_.j3_cusp;
     if (!(c.ok || c.few_above) || !has_protocol(Protocol::creep)) return;
@@ -534,7 +534,7 @@ class TargetPlanner {
                             (c.ok ? " +- " + fmt(c.phi_c_err) : " (" + std::to_string(c.points_above) + " phi above it)");
     double below = 0, above = 2;  // the data's phi either side of the break
     for (double x : c.data.phi) {
-      if (x <= c.phi_c) below = std::max(below, x);
+      if (x <= c.phi_c + kPressureCuspBreakWidth) below = std::max(below, x);
       else above = std::min(above, x);
     }
     if (above > 1) return;
