@@ -64,11 +64,32 @@ std::string extrapolation_item(const fs::path& file, const std::string& rows) {
 // packings' pressure (pressure_cusp.hpp). Rows of x y low high, bars along
 // `bars` (xerrorbars or yerrorbars).
 enum class SecondEstimate { half_flowing, pressure_cusp };
-std::string second_estimate_item(const fs::path& file, const std::string& rows, const char* bars, SecondEstimate e) {
+constexpr SecondEstimate kSecondEstimates[] = {SecondEstimate::half_flowing, SecondEstimate::pressure_cusp};
+
+// One line's second estimate at one (sigma, mu), when located: phi and its
+// 68% interval.
+struct Interval {
+  double phi, lo, hi;
+};
+std::optional<Interval> second_estimate(const PhaseLines& l, SecondEstimate e) {
+  if (e == SecondEstimate::half_flowing) {
+    const FlowingFraction& h = l.j2_flowing;
+    return h.ok ? std::optional(Interval{h.phi_half, h.phi_lo, h.phi_hi}) : std::nullopt;
+  }
+  const PressureCusp& c = l.j3_cusp;
+  return c.ok ? std::optional(Interval{c.phi_c, c.phi_c - c.phi_c_err, c.phi_c + c.phi_c_err}) : std::nullopt;
+}
+
+// The plot item of the rows (x y low high) of an estimate, written to
+// name + "_half_flowing.dat" or "_pressure_cusp.dat"; bars along `bars`
+// (xerrorbars or yerrorbars).
+std::string second_estimate_item(const fs::path& dir, const std::string& name, const std::string& rows, const char* bars,
+                                 SecondEstimate e) {
+  const bool half = e == SecondEstimate::half_flowing;
+  const fs::path file = dir / (name + (half ? "_half_flowing.dat" : "_pressure_cusp.dat"));
   std::ofstream(file) << rows;
-  const char* how = e == SecondEstimate::half_flowing
-                        ? " pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'"
-                        : " pt 10 ps 1.6 lw 1.5 lc rgb '#3355aa' title 'phi_J3: the cusp of P (jammed)'";
+  const char* how = half ? " pt 12 ps 1.6 lw 1.5 lc rgb '#555555' title 'phi_J2: half the packings flow'"
+                         : " pt 10 ps 1.6 lw 1.5 lc rgb '#3355aa' title 'phi_J3: the cusp of P (jammed)'";
   return plot_item(file, std::string("using 1:2:3:4 with ") + bars + how);
 }
 
@@ -334,20 +355,13 @@ void plot_phase_diagram(const fs::path& dir, const std::vector<PointSummary>& pt
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3:4 with xerrorlines ") + lstyle[k] + " lw 2 title '" + info(kLines[k]).legend + "'"));
   }
-  std::ostringstream half;  // phi_J2 where half the packings flow: the finite box's window
-  for (const auto& l : lines)
-    if (l.mu == mu && l.j2_flowing.ok)
-      half << 1.0 / l.j2_flowing.phi_half << ' ' << l.sigma << ' ' << 1.0 / l.j2_flowing.phi_hi << ' '
-           << 1.0 / l.j2_flowing.phi_lo << '\n';
-  if (!half.str().empty())
-    items.push_back(second_estimate_item(dir / (name + "_half_flowing.dat"), half.str(), "xerrorbars", SecondEstimate::half_flowing));
-  std::ostringstream cusp;  // phi_J3 at the cusp of the jammed packings' pressure
-  for (const auto& l : lines)
-    if (l.mu == mu && l.j3_cusp.ok)
-      cusp << 1.0 / l.j3_cusp.phi_c << ' ' << l.sigma << ' ' << 1.0 / (l.j3_cusp.phi_c + l.j3_cusp.phi_c_err) << ' '
-           << 1.0 / (l.j3_cusp.phi_c - l.j3_cusp.phi_c_err) << '\n';
-  if (!cusp.str().empty())
-    items.push_back(second_estimate_item(dir / (name + "_pressure_cusp.dat"), cusp.str(), "xerrorbars", SecondEstimate::pressure_cusp));
+  for (SecondEstimate e : kSecondEstimates) {  // x = 1/phi: the interval's ends swap
+    std::ostringstream rows;
+    for (const auto& l : lines)
+      if (const auto i = second_estimate(l, e); l.mu == mu && i)
+        rows << 1.0 / i->phi << ' ' << l.sigma << ' ' << 1.0 / i->hi << ' ' << 1.0 / i->lo << '\n';
+    if (!rows.str().empty()) items.push_back(second_estimate_item(dir, name, rows.str(), "xerrorbars", e));
+  }
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();
@@ -576,19 +590,13 @@ void plot_lines_vs_mu(const fs::path& dir, const std::vector<PhaseLines>& lines,
     std::ofstream(f) << rows.str();
     items.push_back(plot_item(f, std::string("using 1:2:3:4 with yerrorlines ") + style[k]));
   }
-  std::ostringstream half;  // phi_J2 where half the packings flow
-  for (const auto& l : lines)
-    if (l.sigma == sigma && l.j2_flowing.ok)
-      half << l.mu << ' ' << l.j2_flowing.phi_half << ' ' << l.j2_flowing.phi_lo << ' ' << l.j2_flowing.phi_hi << '\n';
-  if (!half.str().empty())
-    items.push_back(second_estimate_item(dir / (name + "_half_flowing.dat"), half.str(), "yerrorbars", SecondEstimate::half_flowing));
-  std::ostringstream cusp;  // phi_J3 at the cusp of the jammed packings' pressure
-  for (const auto& l : lines)
-    if (l.sigma == sigma && l.j3_cusp.ok)
-      cusp << l.mu << ' ' << l.j3_cusp.phi_c << ' ' << l.j3_cusp.phi_c - l.j3_cusp.phi_c_err << ' '
-           << l.j3_cusp.phi_c + l.j3_cusp.phi_c_err << '\n';
-  if (!cusp.str().empty())
-    items.push_back(second_estimate_item(dir / (name + "_pressure_cusp.dat"), cusp.str(), "yerrorbars", SecondEstimate::pressure_cusp));
+  for (SecondEstimate e : kSecondEstimates) {
+    std::ostringstream rows;
+    for (const auto& l : lines)
+      if (const auto i = second_estimate(l, e); l.sigma == sigma && i)
+        rows << l.mu << ' ' << i->phi << ' ' << i->lo << ' ' << i->hi << '\n';
+    if (!rows.str().empty()) items.push_back(second_estimate_item(dir, name, rows.str(), "yerrorbars", e));
+  }
   if (!beyond.str().empty()) items.push_back(extrapolation_item(dir / (name + "_extrapolated.dat"), beyond.str()));
   Gnuplot g(dir, name, r);
   auto& s = g.script();
