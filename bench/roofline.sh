@@ -28,15 +28,22 @@ text = open(f"{work}/limits.txt").read()
 num = lambda pat: float(re.search(pat, text).group(1))
 hz, peak = num(r"clock ([\d.]+) GHz") * 1e9, num(r"peak multiply\+add ([\d.]+) flops/cycle")
 gather, scatter = num(r"gathered double ([\d.]+) cycles"), num(r"scattered update ([\d.]+) cycles")
-# Per scanned pair: x, y, z of both particles, the image shift's three
-# components, both radii gathered; 14 flops. Per contact: v (6), omega (6),
-# radius (2), inverse mass (2), spring (3) gathered, ~122 flops (the law
-# ~110, the gather's effective mass and spin term ~12), force and torque of
-# both particles and the spring scattered (15). Per particle: ~30 flops of
-# integration, streamed.
+# What the engine touches now (the pruned list, engine/pair_scan.cpp):
+# - per scanned pair: the partner's x, y, z gathered (the owner's loaded as a
+#   window of its run of pairs), the stored shift, radii, R_i + R_j and m_eff
+#   loaded in sequence; 14 flops.
+# - per prune, per listed pair: both positions, the shift, both radii and
+#   both inverse masses gathered (13); 16 flops.
+# - per contact: the partner's v and omega and the spring gathered (9; the
+#   owner's as windows), ~122 flops (the law ~110), both forces and torques
+#   and the spring scattered (15).
+# - per particle: ~30 flops of integration, streamed.
+# The bound counts the windows as free and the streamed loads at L1 speed:
+# a lower bound on what any ordering of these accesses costs.
 print("| phi | scanned pairs / grain | listed / grain | contacts / grain | prunes, rebuilds per 1000 steps "
-      "| cycles / particle-step now | irregular-access bound | flop bound | now / bound |")
-print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+      "| cycles / particle-step now: all (forces, lists, integration, rest) | irregular-access bound "
+      "(forces' share) | flop bound | now / bound | forces / their bound |")
+print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for phi in phis:
     b = json.load(open(f"{work}/bench_{phi}.json"))
     per_particle = b["grains"] / b["particles"]
@@ -44,10 +51,16 @@ for phi in phis:
                                  ("scanned_pairs_per_grain", "listed_pairs_per_grain", "contacts_per_grain"))
     prune_rate = b["prunes"] / b["steps"]
     now = hz / b["particle_steps_per_s"]
-    access = (11 * (scanned + prune_rate * listed) + 19 * contacts) * gather + 15 * contacts * scatter
-    flops = (14 * (scanned + prune_rate * listed) + 122 * contacts + 30) / peak
+    steps_particles = b["steps"] * b["particles"]
+    phase = {k: hz * b[k + "_s"] / steps_particles for k in ("forces", "neighbor", "integrate")}
+    rest = now - sum(phase.values())
+    forces_access = (3 * scanned + 9 * contacts) * gather + 15 * contacts * scatter
+    access = forces_access + 13 * prune_rate * listed * gather
+    flops = (14 * scanned + 16 * prune_rate * listed + 122 * contacts + 30) / peak
     bound = max(access, flops)
     print(f"| {phi} | {b['scanned_pairs_per_grain']:.2f} | {b['listed_pairs_per_grain']:.2f} | "
           f"{b['contacts_per_grain']:.2f} | {1000 * prune_rate:.0f}, {1000 * b['rebuilds'] / b['steps']:.1f} | "
-          f"{now:.0f} | {access:.0f} | {flops:.1f} | {now / bound:.1f}x |")
+          f"{now:.0f} ({phase['forces']:.0f}, {phase['neighbor']:.0f}, {phase['integrate']:.0f}, {rest:.0f}) | "
+          f"{access:.0f} ({forces_access:.0f}) | {flops:.1f} | {now / bound:.1f}x | "
+          f"{phase['forces'] / forces_access:.1f}x |")
 PY
