@@ -531,7 +531,8 @@ void plot_structure(const fs::path& dir, const std::vector<PointSummary>& pts, c
     << "); lines: phi_J1 dashed, phi_J2 dotted, phi_J3 solid"
     << (l.j3_cusp.ok ? "\\nphi_J3 from the cusp of P: dash-dot (blue), with the broken line it is read from" : "")
     << "\" font ',10'\n"
-    << "set grid\nunset key\nset xlabel 'phi'\n";
+    << "set grid\nunset key\nset xlabel 'phi'\n"
+    << "set lmargin at screen 0.1\nset rmargin at screen 0.97\n";  // equal panel widths: the marks align
   // The points' phi with a margin (no point on the frame), and the located
   // lines as vertical marks, as in the paper's Fig. 2.
   double lo = 1, hi = 0;
