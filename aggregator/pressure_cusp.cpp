@@ -130,10 +130,7 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
     return 0.5 * (in + beyond);
   };
   out.profile_err = 0.5 * (edge(hi) - edge(lo));
-  // A point within the phi grid (1e-4) of the break sits on it, not on the
-  // rise (seen: 8 x 8 x 8 at 5e-4, the break put 1e-5 below 0.6559, a point
-  // of the plateau, with two phi on the rise beyond it).
-  for (double x : d.phi) out.points_above += x > best_phi + kPressureCuspBreakWidth;
+  for (double x : d.phi) out.points_above += on_the_rise(x, best_phi);
   if (out.points_above < kPressureCuspPointsAbove) {
     out.few_above = true;
     std::snprintf(m, sizeof m,

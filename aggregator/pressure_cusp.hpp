@@ -53,6 +53,11 @@ inline constexpr int kPressureCuspPointsAbove = 3;
 // How far above the break a phi must lie to be on the rise: the phi grid.
 inline constexpr double kPressureCuspBreakWidth = 1e-4;
 
+// Whether phi lies on the rise above a break at phi_c; a phi within the phi
+// grid of the break sits on it (seen: 8 x 8 x 8 at 5e-4, the break put 1e-5
+// below 0.6559, a point of the plateau, with two phi on the rise beyond it).
+inline bool on_the_rise(double phi, double phi_c) { return phi > phi_c + kPressureCuspBreakWidth; }
+
 PressureCusp pressure_cusp(const std::vector<PointSummary>& points);
 
 // "0.6625 +- 0.0021 (dP/dphi -0.05 below, 0.37 above; F = 31 over a straight line, 13 phi)"

@@ -524,8 +524,8 @@ class TargetPlanner {
   // it). A new phi gets its cycles too (Delta L there), after its creep
   // runs: the cusp is read from those. (Seen: the paper box, whose Delta L
   // falls exponentially and never vanishes, with P turning up at 0.6665
-  // and jammed creep runs at only 0.67 and 0.68 above it.) A phi within
-  // the phi grid of the break is on it, as pressure_cusp counts it.
+  // and jammed creep runs at only 0.67 and 0.68 above it.) Either side of
+  // the break as pressure_cusp counts it (on_the_rise).
   void plan_j3_cusp() {
     const PressureCusp& c = lines_.j3_cusp;
     if (!(c.ok || c.few_above) || !has_protocol(Protocol::creep)) return;
@@ -534,8 +534,8 @@ class TargetPlanner {
                             (c.ok ? " +- " + fmt(c.phi_c_err) : " (" + std::to_string(c.points_above) + " phi above it)");
     double below = 0, above = 2;  // the data's phi either side of the break
     for (double x : c.data.phi) {
-      if (x <= c.phi_c + kPressureCuspBreakWidth) below = std::max(below, x);
-      else above = std::min(above, x);
+      if (on_the_rise(x, c.phi_c)) above = std::min(above, x);
+      else below = std::max(below, x);
     }
     if (above > 1) return;
     const std::size_t first_new = out_.size();
