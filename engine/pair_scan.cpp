@@ -122,27 +122,50 @@ __attribute__((target("avx512f,avx512vl"))) inline __m256i times3(__m256i i) {
   return _mm256_add_epi32(i, _mm256_slli_epi32(i, 1));
 }
 
-// x_i - x_j of eight pairs, one component (positions are packed triples).
-__attribute__((target("avx512f,avx512vl"))) inline __m512d difference(__m256i i3, __m256i j3, const double* x) {
-  return _mm512_sub_pd(gather(i3, x), gather(j3, x));
-}
 
 // |d|^2 = (dx dx + dy dy) + dz dz, as Eigen's squaredNorm sums it.
 __attribute__((target("avx512f"))) inline __m512d squared_norm(__m512d dx, __m512d dy, __m512d dz) {
   return _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
 }
 
-// One particle's three components (x, y, z: component d at base[3 i + d])
-// for eight lanes i. Gathered, unless every lane's i lies within the five
-// particles from lane 0's (a pair list or batch grouped by owner mostly
-// does): then two loads of the sixteen doubles from 3 i_0 and a two-source
-// permute per component give the same doubles, without the gathers' cost.
-// `size`: particles in the array (the loads stay inside it).
+// Eight lanes of a particle's three components: d[0] x, d[1] y, d[2] z.
 struct Triple {
   __m512d d[3];
 };
-__attribute__((target("avx512f,avx512vl"))) inline Triple owner_components(__m256i vi, const double* base,
-                                                                             std::size_t size) {
+
+// The three components of the particles idx[0..7] & mask, each particle's
+// triple loaded as one 32-byte row (the fourth double masked off, so the
+// last particle's row stays inside the array) and the eight rows transposed:
+// the same doubles as three gathers, from eight loads instead of twenty-four.
+// (The shuffles' masked forms with a full mask: the plain ones trip GCC 12's
+// maybe-uninitialized warning, as the gathers do.)
+__attribute__((target("avx512f,avx512vl"))) inline Triple rows_transposed(const std::uint32_t* idx,
+                                                                            std::uint32_t mask, const double* base) {
+  __m512d two[4];  // [x y z 0 | x y z 0] of lanes 2p and 2p + 1
+  for (int p = 0; p < 4; ++p) {
+    const __m512d lo = _mm512_maskz_loadu_pd(0x7, base + 3 * std::size_t{idx[2 * p] & mask});
+    const __m256d hi = _mm256_maskz_loadu_pd(0x7, base + 3 * std::size_t{idx[2 * p + 1] & mask});
+    two[p] = _mm512_mask_insertf64x4(lo, 0xff, lo, hi, 1);
+  }
+  const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
+  const __m512d xy_lo = _mm512_permutex2var_pd(two[0], xy, two[1]);  // x0..x3 y0..y3
+  const __m512d xy_hi = _mm512_permutex2var_pd(two[2], xy, two[3]);  // x4..x7 y4..y7
+  const __m512d z_lo = _mm512_permutex2var_pd(two[0], zz, two[1]), z_hi = _mm512_permutex2var_pd(two[2], zz, two[3]);
+  Triple t;
+  t.d[0] = _mm512_mask_shuffle_f64x2(xy_lo, 0xff, xy_lo, xy_hi, 0x44);
+  t.d[1] = _mm512_mask_shuffle_f64x2(xy_lo, 0xff, xy_lo, xy_hi, 0xee);
+  t.d[2] = _mm512_mask_shuffle_f64x2(z_lo, 0xff, z_lo, z_hi, 0x44);
+  return t;
+}
+
+// One particle's three components (x, y, z: component d at base[3 i + d])
+// for the eight lanes i = vi = idx[0..7]. When every lane's i lies within the
+// five particles from lane 0's (a pair list or batch grouped by owner mostly
+// does), two loads of the sixteen doubles from 3 i_0 and a two-source
+// permute per component; else rows_transposed. `size`: particles in the
+// array (the loads stay inside it).
+__attribute__((target("avx512f,avx512vl"))) inline Triple owner_components(__m256i vi, const std::uint32_t* idx,
+                                                                             const double* base, std::size_t size) {
   const std::uint32_t first = static_cast<std::uint32_t>(_mm256_cvtsi256_si32(vi));
   const __m256i rel = _mm256_sub_epi32(vi, _mm256_set1_epi32(static_cast<int>(first)));
   Triple t;
@@ -153,8 +176,7 @@ __attribute__((target("avx512f,avx512vl"))) inline Triple owner_components(__m25
     for (int d = 0; d < 3; ++d)
       t.d[d] = _mm512_permutex2var_pd(lo, _mm512_add_epi64(rel3, _mm512_set1_epi64(d)), hi);
   } else {
-    const __m256i i3 = times3(vi);
-    for (int d = 0; d < 3; ++d) t.d[d] = gather(i3, base + d);
+    t = rows_transposed(idx, ~0u, base);
   }
   return t;
 }
@@ -184,22 +206,24 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(owner + k));
     const __m256i pj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(partner + k));
     const __m256i vj = _mm256_and_si256(pj, index_mask);
-    const __m256i i3 = times3(vi), j3 = times3(vj);
     // d = (x_i - x_j) + shift, as Eigen evaluates it; the shift, the radii and
     // m_eff stored by the prune, else gathered.
     __m512d dx, dy, dz, ri, rj;
     if constexpr (Pruned) {
-      const Triple xi = owner_components(vi, x, s.size);
-      dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], gather(j3, x)), _mm512_loadu_pd(sx + k));
-      dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], gather(j3, x + 1)), _mm512_loadu_pd(sy + k));
-      dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], gather(j3, x + 2)), _mm512_loadu_pd(sz + k));
+      const Triple xi = owner_components(vi, owner + k, x, s.size);
+      const Triple xj = rows_transposed(partner + k, NeighborList::kIndexMask, x);
+      dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], xj.d[0]), _mm512_loadu_pd(sx + k));
+      dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], xj.d[1]), _mm512_loadu_pd(sy + k));
+      dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], xj.d[2]), _mm512_loadu_pd(sz + k));
       ri = _mm512_loadu_pd(pri + k);
       rj = _mm512_loadu_pd(prj + k);
     } else {
       const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
-      dx = _mm512_add_pd(difference(i3, j3, x), gather(s3, sh));
-      dy = _mm512_add_pd(difference(i3, j3, x + 1), gather(s3, sh + 1));
-      dz = _mm512_add_pd(difference(i3, j3, x + 2), gather(s3, sh + 2));
+      const Triple xi = owner_components(vi, owner + k, x, s.size);
+      const Triple xj = rows_transposed(partner + k, NeighborList::kIndexMask, x);
+      dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], xj.d[0]), gather(s3, sh));
+      dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], xj.d[1]), gather(s3, sh + 1));
+      dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], xj.d[2]), gather(s3, sh + 2));
       ri = gather(vi, s.radius);
       rj = gather(vj, s.radius);
     }
@@ -245,12 +269,13 @@ __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s,
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
     const __m256i pj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
     const __m256i vj = _mm256_and_si256(pj, index_mask);
-    const __m256i i3 = times3(vi), j3 = times3(vj);
     const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
     const __m512d sx = gather(s3, sh), sy = gather(s3, sh + 1), sz = gather(s3, sh + 2);
-    const __m512d dx = _mm512_add_pd(difference(i3, j3, x), sx);
-    const __m512d dy = _mm512_add_pd(difference(i3, j3, x + 1), sy);
-    const __m512d dz = _mm512_add_pd(difference(i3, j3, x + 2), sz);
+    const Triple xi = owner_components(vi, s.owner + k, x, s.size);
+    const Triple xj = rows_transposed(s.partner + k, NeighborList::kIndexMask, x);
+    const __m512d dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], xj.d[0]), sx);
+    const __m512d dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], xj.d[1]), sy);
+    const __m512d dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], xj.d[2]), sz);
     const __mmask8 keep = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), cut2, _CMP_LT_OQ);
     const __m512d ri = gather(vi, s.radius), rj = gather(vj, s.radius);
     const __m512d inv_sum = _mm512_add_pd(gather(vi, s.inv_contact_mass), gather(vj, s.inv_contact_mass));
@@ -283,12 +308,24 @@ __attribute__((target("avx512f,avx512vl"))) inline __m512d gather_masked(__mmask
 // Component d of base[i] for the lanes of m: owner_components for a full
 // group of eight, masked gathers for the batch's last, partial one.
 __attribute__((target("avx512f,avx512vl"))) inline Triple owner_components_masked(__mmask8 m, __m256i vi,
+                                                                                    const std::uint32_t* idx,
                                                                                     const double* base,
                                                                                     std::size_t size) {
-  if (m == 0xff) return owner_components(vi, base, size);
+  if (m == 0xff) return owner_components(vi, idx, base, size);
   const __m256i i3 = times3(vi);
   Triple t;
   for (int d = 0; d < 3; ++d) t.d[d] = gather_masked(m, i3, base + d);
+  return t;
+}
+
+// Component d of base[idx[l]] for the lanes of m: rows_transposed for a full
+// group of eight, masked gathers (idx3 = 3 idx) for the batch's last one.
+__attribute__((target("avx512f,avx512vl"))) inline Triple partner_components_masked(__mmask8 m,
+                                                                                      const std::uint32_t* idx,
+                                                                                      __m256i idx3, const double* base) {
+  if (m == 0xff) return rows_transposed(idx, ~0u, base);
+  Triple t;
+  for (int d = 0; d < 3; ++d) t.d[d] = gather_masked(m, idx3, base + d);
   return t;
 }
 
@@ -303,10 +340,11 @@ __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, 
     const __m256i vi = _mm256_maskz_loadu_epi32(m, b.i + c);
     const __m256i vj = _mm256_maskz_loadu_epi32(m, b.j + c);
     const __m256i j3 = times3(vj);
-    const Triple v_i = owner_components_masked(m, vi, vb, size);
+    const Triple v_i = owner_components_masked(m, vi, b.i + c, vb, size);
+    const Triple v_j = partner_components_masked(m, b.j + c, j3, vb);
     for (int d = 0; d < 3; ++d) {
       double* const out = d == 0 ? b.vx : d == 1 ? b.vy : b.vz;
-      _mm512_mask_storeu_pd(out + c, m, _mm512_sub_pd(v_i.d[d], gather_masked(m, j3, vb + d)));
+      _mm512_mask_storeu_pd(out + c, m, _mm512_sub_pd(v_i.d[d], v_j.d[d]));
     }
     if (inv_m) {
       const __m512d inv_sum = _mm512_add_pd(gather_masked(m, vi, inv_m), gather_masked(m, vj, inv_m));
@@ -317,14 +355,14 @@ __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, 
     if (ub) {
       const __m512d ri = _mm512_maskz_loadu_pd(m, b.ri + c), rj = _mm512_maskz_loadu_pd(m, b.rj + c);
       const __m256i k3 = times3(_mm256_maskz_loadu_epi32(m, b.k + c));
-      const Triple w_i = owner_components_masked(m, vi, wb, size);
+      const Triple w_i = owner_components_masked(m, vi, b.i + c, wb, size);
+      const Triple w_j = partner_components_masked(m, b.j + c, j3, wb);
+      const Triple u = partner_components_masked(m, b.k + c, k3, ub);
       for (int d = 0; d < 3; ++d) {
         double* const wout = d == 0 ? b.wx : d == 1 ? b.wy : b.wz;
         double* const uout = d == 0 ? b.ux : d == 1 ? b.uy : b.uz;
-        _mm512_mask_storeu_pd(wout + c, m,
-                              _mm512_add_pd(_mm512_mul_pd(ri, w_i.d[d]),
-                                            _mm512_mul_pd(rj, gather_masked(m, j3, wb + d))));
-        _mm512_mask_storeu_pd(uout + c, m, gather_masked(m, k3, ub + d));
+        _mm512_mask_storeu_pd(wout + c, m, _mm512_add_pd(_mm512_mul_pd(ri, w_i.d[d]), _mm512_mul_pd(rj, w_j.d[d])));
+        _mm512_mask_storeu_pd(uout + c, m, u.d[d]);
       }
     }
   }

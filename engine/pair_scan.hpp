@@ -5,8 +5,9 @@
 // order, to a batch for the contact law; pairs that stopped touching lose
 // their history here. As the pruned list keeps the list's order, both give the
 // same batches, hence the same forces to the last bit.
-// With AVX-512 (chosen at run time) eight pairs at a time: gathered
-// positions, one compare, compressed stores. Both paths do the same IEEE
+// With AVX-512 (chosen at run time) eight pairs at a time: each partner's
+// position loaded as one row of 32 bytes and the eight rows transposed
+// (cheaper than three gathers of eight), one compare, compressed stores. Both paths do the same IEEE
 // operations in the same order, so they select the same pairs and the
 // trajectory does not depend on the CPU.
 #include <cstdint>
@@ -39,7 +40,7 @@ struct PairScan {
   // Null: scan the list (owner, partner above). Else scan this pruned subset;
   // its pair q is list pair slot[q] (which indexes state and u_t).
   const PrunedPairs* pruned = nullptr;
-  // Particles in x; 0 (unknown) gathers every owner's position one by one.
+  // Particles in x; 0 (unknown) loads every owner's position as a row.
   std::size_t size = 0;
 };
 
@@ -63,7 +64,7 @@ void prune_pairs_portable(const PairScan& s, std::uint32_t end, double cutoff, P
 // is null: the scan of a pruned subset gave it), and with friction (u_t not
 // null) the spin term R_i omega_i + R_j omega_j and the stored springs.
 // AVX-512 when available; the same IEEE operations either way. `size`:
-// particles in v and omega (0: unknown, every owner gathered one by one).
+// particles in v and omega (0: unknown, every owner loaded as a row).
 void gather_kinematics(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,
                        const Vec3* u_t, std::size_t size);
 void gather_kinematics_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const double* inv_contact_mass,

@@ -202,7 +202,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     EXPECT_LT(pp.size(), nk / 2);
     PairScan sub = all;
     sub.pruned = &pp;
-    sub.size = np;  // owners in runs of ~17 pairs: the vector path loads them as windows, gathers near the end
+    sub.size = np;  // owners in runs of ~17 pairs: the vector path loads them as windows, as rows near the end
     std::vector<std::uint32_t> picked;
     std::vector<double> dd;
     ContactBatch cb;
@@ -230,8 +230,11 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     v[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
     w[p] = Vec3(rng.uniform(-9, 9), rng.uniform(-9, 9), rng.uniform(-9, 9));
   }
-  // Owners scattered (gathered one by one), and grouped as in a batch from
-  // the list, up to the array's end (loaded as windows, gathered at the end).
+  // Owners scattered (loaded as rows), and grouped as in a batch from the
+  // list, up to the array's end (loaded as windows, as rows at the end);
+  // partners and springs as rows, the arrays' last ones among them (the
+  // rows' masked loads stay inside the arrays), masked gathers in the last,
+  // partial group of eight.
   for (bool grouped : {false, true})
   for (int len : {1, 7, 8, 9, 57, ContactBatch::kCapacity}) {
     ContactBatch p, q;
@@ -240,6 +243,8 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
       p.i[c] = q.i[c] = static_cast<std::uint32_t>(grouped ? np - 1 - (len - 1 - c) * 2 / 5 : (c * 37) % np);
       p.j[c] = q.j[c] = static_cast<std::uint32_t>((c * 91 + 1) % np);
       p.k[c] = q.k[c] = static_cast<std::uint32_t>((c * 13) % nk);
+      if (c % 8 == 3) p.j[c] = q.j[c] = static_cast<std::uint32_t>(np - 1);
+      if (c % 8 == 5) p.k[c] = q.k[c] = static_cast<std::uint32_t>(nk - 1);
       p.ri[c] = q.ri[c] = radius[p.i[c]];
       p.rj[c] = q.rj[c] = radius[p.j[c]];
     }
