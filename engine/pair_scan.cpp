@@ -111,6 +111,14 @@ void gather_portable(ContactBatch& b, const Vec3* v, const Vec3* omega, const do
   }
 }
 
+// Bit b set where byte b of w is not zero: the high bit of each nonzero
+// byte, then the eight collected into the top byte by one multiply.
+inline unsigned nonzero_bytes(std::uint64_t w) {
+  const std::uint64_t low7 = 0x7f7f7f7f7f7f7f7full;
+  const std::uint64_t high = (((w & low7) + low7) | w) & ~low7;
+  return static_cast<unsigned>(((high >> 7) * 0x0102040810204080ull) >> 56);
+}
+
 #if defined(__x86_64__)
 // A full gather into zeros (the unmasked intrinsic trips GCC 12's
 // maybe-uninitialized warning on its undefined source operand).
@@ -245,12 +253,17 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     // Contacts that opened (had a state, no longer touch): rare, scalar.
     const unsigned apart = static_cast<unsigned>(~touch) & 0xffu;
     if constexpr (Pruned) {
-      for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
+      // Which of the eight had a state, read without a branch: a loop over
+      // the untouched lanes alone has a trip count that varies at random
+      // (0 - 8), and its mispredicted exit cost more than the eight loads.
+      unsigned had = 0;
+      for (int l = 0; l < 8; ++l) had |= static_cast<unsigned>(s.state[slot[k + l]] != 0) << l;
+      for (unsigned m = apart & had; m; m &= m - 1) erase_if_opened(s, slot[k + static_cast<std::uint32_t>(__builtin_ctz(m))]);
     } else {
       std::uint64_t st;
       __builtin_memcpy(&st, s.state + k, 8);
-      if (st)
-        for (unsigned m = apart; m; m &= m - 1) erase_if_opened(s, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
+      for (unsigned m = apart & nonzero_bytes(st); m; m &= m - 1)
+        erase_if_opened(s, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
     }
   }
   b.size = c;
@@ -293,9 +306,8 @@ __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s,
     n += static_cast<std::size_t>(__builtin_popcount(keep));
     std::uint64_t st;
     __builtin_memcpy(&st, s.state + k, 8);
-    if (st)
-      for (unsigned m = static_cast<unsigned>(~keep) & 0xffu; m; m &= m - 1)
-        erase_if_opened(s, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
+    for (unsigned m = static_cast<unsigned>(~keep) & nonzero_bytes(st) & 0xffu; m; m &= m - 1)
+      erase_if_opened(s, k + static_cast<std::uint32_t>(__builtin_ctz(m)));
   }
   prune_scalar(s, k, end, cutoff, out, n);
 }
