@@ -145,7 +145,8 @@ struct Triple {
 // triple loaded as one 32-byte row (the fourth double masked off, so the
 // last particle's row stays inside the array) and the eight rows transposed:
 // the same doubles as three gathers, from eight loads instead of twenty-four.
-// (The shuffles' masked forms with a full mask: the plain ones trip GCC 12's
+// Four unpacks within 128-bit lanes and three two-source permutes. (The
+// masked forms with a full mask: the plain ones trip GCC 12's
 // maybe-uninitialized warning, as the gathers do.)
 __attribute__((target("avx512f,avx512vl"))) inline Triple rows_transposed(const std::uint32_t* idx,
                                                                             std::uint32_t mask, const double* base) {
@@ -155,14 +156,16 @@ __attribute__((target("avx512f,avx512vl"))) inline Triple rows_transposed(const 
     const __m256d hi = _mm256_maskz_loadu_pd(0x7, base + 3 * std::size_t{idx[2 * p + 1] & mask});
     two[p] = _mm512_mask_insertf64x4(lo, 0xff, lo, hi, 1);
   }
-  const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13), zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
-  const __m512d xy_lo = _mm512_permutex2var_pd(two[0], xy, two[1]);  // x0..x3 y0..y3
-  const __m512d xy_hi = _mm512_permutex2var_pd(two[2], xy, two[3]);  // x4..x7 y4..y7
-  const __m512d z_lo = _mm512_permutex2var_pd(two[0], zz, two[1]), z_hi = _mm512_permutex2var_pd(two[2], zz, two[3]);
+  // Within 128-bit lanes: [x0 x2 | z0 z2 | x1 x3 | z1 z3] and [y0 y2 | 0 0 | y1 y3 | 0 0], likewise for 4 - 7.
+  const __m512d xz_lo = _mm512_mask_unpacklo_pd(two[0], 0xff, two[0], two[1]);
+  const __m512d y_lo = _mm512_mask_unpackhi_pd(two[0], 0xff, two[0], two[1]);
+  const __m512d xz_hi = _mm512_mask_unpacklo_pd(two[2], 0xff, two[2], two[3]);
+  const __m512d y_hi = _mm512_mask_unpackhi_pd(two[2], 0xff, two[2], two[3]);
+  const __m512i first = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13), second = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
   Triple t;
-  t.d[0] = _mm512_mask_shuffle_f64x2(xy_lo, 0xff, xy_lo, xy_hi, 0x44);
-  t.d[1] = _mm512_mask_shuffle_f64x2(xy_lo, 0xff, xy_lo, xy_hi, 0xee);
-  t.d[2] = _mm512_mask_shuffle_f64x2(z_lo, 0xff, z_lo, z_hi, 0x44);
+  t.d[0] = _mm512_permutex2var_pd(xz_lo, first, xz_hi);
+  t.d[1] = _mm512_permutex2var_pd(y_lo, first, y_hi);
+  t.d[2] = _mm512_permutex2var_pd(xz_lo, second, xz_hi);
   return t;
 }
 
