@@ -1,7 +1,7 @@
 // The machine side of the engine's roofline (bench/README.md, "Roofline"):
 // the core's clock, its peak of double-precision multiplies and adds (the
 // contact law uses no fused multiply-add), and what an irregular access costs,
-// the gathers and scattered updates that the pair passes are made of. Each
+// the gathers, rows and scattered updates that the pair passes are made of. Each
 // figure is timed on arrays the size of the reference scene's, in the caches
 // as the engine's are.
 //
@@ -78,6 +78,30 @@ __attribute__((target("avx512f,avx512vl"), noinline)) double gather_element(cons
   return s / (3.0 * reps * static_cast<double>(idx.size()));
 }
 
+// Rows of random particles, one 32-byte load each with the fourth double
+// masked off, as the scan and the kinematics load a partner's triple now
+// (engine/pair_scan.cpp, rows_transposed; the transpose is counted as work,
+// not access): seconds per row.
+__attribute__((target("avx512f,avx512vl"), noinline)) double row_load(const std::vector<double>& x,
+                                                                     const std::vector<std::uint32_t>& idx,
+                                                                     double& sink) {
+  __m256d acc[8];
+  for (auto& a : acc) a = _mm256_setzero_pd();
+  const int reps = 400;
+  const auto t0 = Clock::now();
+  for (int r = 0; r < reps; ++r)
+    for (std::size_t k = 0; k + 8 <= idx.size(); k += 8)
+      for (int l = 0; l < 8; ++l)
+        acc[l] = _mm256_add_pd(acc[l], _mm256_maskz_loadu_pd(0x7, x.data() + 3 * std::size_t{idx[k + l]}));
+  const double s = since(t0);
+  double lanes[4];
+  for (const auto& a : acc) {
+    _mm256_storeu_pd(lanes, a);
+    for (double v : lanes) sink += v;
+  }
+  return s / (reps * static_cast<double>(idx.size()));
+}
+
 // Scattered read-modify-writes of a triple, as the force scatter does: seconds per element.
 __attribute__((noinline)) double scatter_element(std::vector<double>& f, const std::vector<std::uint32_t>& idx) {
   const int reps = 400;
@@ -110,10 +134,12 @@ int main() {
   const double hz = clock_hz();
   const double flops = peak_flops(sink);
   const double gather = gather_element(x, idx, sink);
+  const double row = row_load(x, idx, sink);
   const double scatter = scatter_element(f, idx);
   std::printf("clock %.2f GHz (dependent adds)\n", hz / 1e9);
   std::printf("peak multiply+add %.1f flops/cycle (%.0f Gflop/s)\n", flops / hz, flops / 1e9);
   std::printf("gathered double %.2f cycles per element (vgatherdpd, 8 lanes, L1/L2)\n", gather * hz);
+  std::printf("particle row %.2f cycles per row (one masked 32-byte load of a random particle's triple)\n", row * hz);
   std::printf("scattered update %.2f cycles per element (scalar read-modify-write)\n", scatter * hz);
   std::printf("(checksum %g %g)\n", sink, f[0]);
 }

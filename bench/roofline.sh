@@ -28,18 +28,21 @@ text = open(f"{work}/limits.txt").read()
 num = lambda pat: float(re.search(pat, text).group(1))
 hz, peak = num(r"clock ([\d.]+) GHz") * 1e9, num(r"peak multiply\+add ([\d.]+) flops/cycle")
 gather, scatter = num(r"gathered double ([\d.]+) cycles"), num(r"scattered update ([\d.]+) cycles")
+row = num(r"particle row ([\d.]+) cycles")
 # What the engine touches now (the pruned list, engine/pair_scan.cpp):
-# - per scanned pair: the partner's x, y, z gathered (the owner's loaded as a
-#   window of its run of pairs), the stored shift, radii, R_i + R_j and m_eff
-#   loaded in sequence; 14 flops.
-# - per prune, per listed pair: both positions, the shift, both radii and
-#   both inverse masses gathered (13); 16 flops.
-# - per contact: the partner's v and omega and the spring gathered (9; the
-#   owner's as windows), ~122 flops (the law ~110), both forces and torques
-#   and the spring scattered (15).
+# - per scanned pair: the partner's x, y, z loaded as one row (the owner's
+#   as a window of its run of pairs), the stored shift, radii, R_i + R_j and
+#   m_eff loaded in sequence; 14 flops.
+# - per prune, per listed pair: the partner's position as a row (the
+#   owner's as a window), the shift, both radii and both inverse masses
+#   gathered (7); 16 flops.
+# - per contact: the partner's v and omega and the spring loaded as rows (3;
+#   the owner's as windows), ~122 flops (the law ~110), both forces and
+#   torques and the spring scattered (15).
 # - per particle: ~30 flops of integration, streamed.
-# The bound counts the windows as free and the streamed loads at L1 speed:
-# a lower bound on what any ordering of these accesses costs.
+# The bound counts the windows as free, the rows' transposes as work and
+# the streamed loads at L1 speed: a lower bound on what any ordering of
+# these accesses costs.
 print("| phi | scanned pairs / grain | listed / grain | contacts / grain | prunes, rebuilds per 1000 steps "
       "| cycles / particle-step now: all (forces, lists, integration, rest) | irregular-access bound "
       "(forces' share) | flop bound | now / bound | forces / their bound |")
@@ -54,8 +57,8 @@ for phi in phis:
     steps_particles = b["steps"] * b["particles"]
     phase = {k: hz * b[k + "_s"] / steps_particles for k in ("forces", "neighbor", "integrate")}
     rest = now - sum(phase.values())
-    forces_access = (3 * scanned + 9 * contacts) * gather + 15 * contacts * scatter
-    access = forces_access + 13 * prune_rate * listed * gather
+    forces_access = (scanned + 3 * contacts) * row + 15 * contacts * scatter
+    access = forces_access + prune_rate * listed * (row + 7 * gather)
     flops = (14 * scanned + 16 * prune_rate * listed + 122 * contacts + 30) / peak
     bound = max(access, flops)
     print(f"| {phi} | {b['scanned_pairs_per_grain']:.2f} | {b['listed_pairs_per_grain']:.2f} | "

@@ -97,6 +97,7 @@ void expect_identical(const Engine& a, const Engine& b) {
 TEST(NeighborList, ThePrunedListGivesTheSameTrajectoryToTheLastBit) {
   EngineOptions whole, pruned, tight;
   whole.prune_skin = 0;  // every listed pair scanned every step
+  pruned.prune_skin = 0.1;
   tight.prune_skin = 0.02;  // a prune every few steps
   Engine a(sheared_packing(), whole), b(sheared_packing(), pruned), c(sheared_packing(), tight);
   for (Engine* e : {&a, &b, &c}) e->set_applied_stress({2e-3, 0});
