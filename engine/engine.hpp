@@ -51,8 +51,7 @@ struct EngineOptions {
   // contact (by the same rule as the list's, list_validity.hpp). The pruned
   // list keeps the list's order, so the forces are the same to the last bit;
   // only the cost changes. 0 (or >= skin): scan the whole list every step.
-  // 0.05: the best of 0.03 - 0.2 on the reference scene (bench/README.md).
-  double prune_skin = 0.05;
+  double prune_skin = 0.1;
 };
 
 class Engine {
