@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "engine/max_chains.hpp"
 #include "engine/vec.hpp"
 
 namespace jamfarm {
@@ -26,17 +27,6 @@ namespace integration_detail {
 inline double squared_distance(const double* a, const double* b) {
   const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
   return (dx * dx + dy * dy) + dz * dz;  // as Eigen's squaredNorm sums it
-}
-
-// max over i < n of value(i) >= 0, as four independent chains.
-template <class Value>
-inline double max_over(std::size_t n, Value value) {
-  double m[4] = {0, 0, 0, 0};
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4)
-    for (std::size_t c = 0; c < 4; ++c) m[c] = std::max(m[c], value(i + c));
-  for (; i < n; ++i) m[0] = std::max(m[0], value(i));
-  return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
 }
 
 // max over i < n of |x_i - x0_i|^2.
@@ -57,7 +47,7 @@ inline double half_kick(Vec3* v_vec, const Vec3* f_vec, const double* inv_mass, 
     for (int d = 0; d < 3; ++d) v[3 * i + d] += s * f[3 * i + d];
   }
   if (!speed) return 0;
-  return integration_detail::max_over(n, [&](std::size_t k) {
+  return max_over(n, [&](std::size_t k) {
     const double* a = v + 3 * k;
     return (a[0] * a[0] + a[1] * a[1]) + a[2] * a[2];
   });

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/max_chains.hpp"
+
 namespace jamfarm {
 
 void ListValidity::reset(const std::vector<Vec3>& x, std::size_t n, std::size_t first_top, const Vec2& plate_x,
@@ -60,12 +62,11 @@ bool ListValidity::shear_bound_exceeded(const std::vector<Vec3>& x, const Vec2& 
   if (!(det > 0)) return true;
   const Vec2 a = (count * s_dz - sz_ * s_d) / det;
   const Vec2 b = (s_d - sz_ * a) / count;
-  double r2 = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
+  double r2 = max_over(n_, [&](std::size_t i) {
     const Vec3 d = x[i] - x0_[i];
     const Vec2 r = d.head<2>() - b - x0_[i].z() * a;
-    r2 = std::max(r2, r.squaredNorm() + d.z() * d.z());
-  }
+    return r.squaredNorm() + d.z() * d.z();
+  });
   // Plate grains: residuals are linear in z, so extreme at the plate's z extent.
   if (nb > 0)
     for (double z : {bottom_zmin_, bottom_zmax_}) r2 = std::max(r2, (b + z * a).squaredNorm());

@@ -104,8 +104,10 @@ void sort_pairs(std::vector<PairRecord>& pairs) {
       std::swap(p.i, p.j);
       p.u_t = -p.u_t;  // the spring of r_j - r_i
     }
-  std::sort(pairs.begin(), pairs.end(),
-            [](const PairRecord& a, const PairRecord& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  const auto before = [](const PairRecord& a, const PairRecord& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; };
+  // The list's own contacts come in this order already (owners ascending,
+  // each one's partners by index): then checking is all that is needed.
+  if (!std::is_sorted(pairs.begin(), pairs.end(), before)) std::sort(pairs.begin(), pairs.end(), before);
 }
 
 }  // namespace jamfarm
