@@ -192,6 +192,27 @@ __attribute__((target("avx512f,avx512vl"))) inline Triple owner_components(__m25
   return t;
 }
 
+// r_ij = (x_i - x_j) + shift of the eight pairs k..k+7 of an owner and a
+// partner array, as Eigen evaluates it: the owners as a window (or rows),
+// the partners as rows.
+__attribute__((target("avx512f,avx512vl"))) inline Triple separations(__m256i vi, const std::uint32_t* owner,
+                                                                        const std::uint32_t* partner,
+                                                                        const double* x, std::size_t size,
+                                                                        const Triple& shift) {
+  const Triple xi = owner_components(vi, owner, x, size);
+  const Triple xj = rows_transposed(partner, NeighborList::kIndexMask, x);
+  Triple d;
+  for (int c = 0; c < 3; ++c) d.d[c] = _mm512_add_pd(_mm512_sub_pd(xi.d[c], xj.d[c]), shift.d[c]);
+  return d;
+}
+
+// The image shifts of eight pairs, gathered from the 27 shifts by the
+// partners' image codes.
+__attribute__((target("avx512f,avx512vl"))) inline Triple image_shifts(__m256i partner, const double* shift) {
+  const __m256i s3 = times3(_mm256_srli_epi32(partner, NeighborList::kImageShift));
+  return {{gather(s3, shift), gather(s3, shift + 1), gather(s3, shift + 2)}};
+}
+
 template <bool Pruned>
 __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const PairScan& s, std::uint32_t k,
                                                                        std::uint32_t end, ContactBatch& b) {
@@ -219,25 +240,12 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     const __m256i vj = _mm256_and_si256(pj, index_mask);
     // d = (x_i - x_j) + shift, as Eigen evaluates it; the shift, the radii and
     // m_eff stored by the prune, else gathered.
-    __m512d dx, dy, dz, ri, rj;
-    if constexpr (Pruned) {
-      const Triple xi = owner_components(vi, owner + k, x, s.size);
-      const Triple xj = rows_transposed(partner + k, NeighborList::kIndexMask, x);
-      dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], xj.d[0]), _mm512_loadu_pd(sx + k));
-      dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], xj.d[1]), _mm512_loadu_pd(sy + k));
-      dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], xj.d[2]), _mm512_loadu_pd(sz + k));
-      ri = _mm512_loadu_pd(pri + k);
-      rj = _mm512_loadu_pd(prj + k);
-    } else {
-      const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
-      const Triple xi = owner_components(vi, owner + k, x, s.size);
-      const Triple xj = rows_transposed(partner + k, NeighborList::kIndexMask, x);
-      dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], xj.d[0]), gather(s3, sh));
-      dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], xj.d[1]), gather(s3, sh + 1));
-      dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], xj.d[2]), gather(s3, sh + 2));
-      ri = gather(vi, s.radius);
-      rj = gather(vj, s.radius);
-    }
+    const Triple shift = Pruned ? Triple{{_mm512_loadu_pd(sx + k), _mm512_loadu_pd(sy + k), _mm512_loadu_pd(sz + k)}}
+                                : image_shifts(pj, sh);
+    const Triple d = separations(vi, owner + k, partner + k, x, s.size, shift);
+    const __m512d dx = d.d[0], dy = d.d[1], dz = d.d[2];
+    const __m512d ri = Pruned ? _mm512_loadu_pd(pri + k) : gather(vi, s.radius);
+    const __m512d rj = Pruned ? _mm512_loadu_pd(prj + k) : gather(vj, s.radius);
     const __m512d rsum = Pruned ? _mm512_loadu_pd(prsum + k) : _mm512_add_pd(ri, rj);
     const __mmask8 touch = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
     const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot + k))
@@ -285,13 +293,9 @@ __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s,
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
     const __m256i pj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.partner + k));
     const __m256i vj = _mm256_and_si256(pj, index_mask);
-    const __m256i s3 = times3(_mm256_srli_epi32(pj, NeighborList::kImageShift));
-    const __m512d sx = gather(s3, sh), sy = gather(s3, sh + 1), sz = gather(s3, sh + 2);
-    const Triple xi = owner_components(vi, s.owner + k, x, s.size);
-    const Triple xj = rows_transposed(s.partner + k, NeighborList::kIndexMask, x);
-    const __m512d dx = _mm512_add_pd(_mm512_sub_pd(xi.d[0], xj.d[0]), sx);
-    const __m512d dy = _mm512_add_pd(_mm512_sub_pd(xi.d[1], xj.d[1]), sy);
-    const __m512d dz = _mm512_add_pd(_mm512_sub_pd(xi.d[2], xj.d[2]), sz);
+    const Triple shift = image_shifts(pj, sh);
+    const Triple d = separations(vi, s.owner + k, s.partner + k, x, s.size, shift);
+    const __m512d dx = d.d[0], dy = d.d[1], dz = d.d[2];
     const __mmask8 keep = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), cut2, _CMP_LT_OQ);
     const __m512d ri = gather(vi, s.radius), rj = gather(vj, s.radius);
     const __m512d inv_sum = _mm512_add_pd(gather(vi, s.inv_contact_mass), gather(vj, s.inv_contact_mass));
@@ -299,9 +303,9 @@ __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s,
     _mm256_mask_compressstoreu_epi32(out.partner.data() + n, keep, pj);
     _mm256_mask_compressstoreu_epi32(out.slot.data() + n, keep,
                                      _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane));
-    _mm512_mask_compressstoreu_pd(out.sx.data() + n, keep, sx);
-    _mm512_mask_compressstoreu_pd(out.sy.data() + n, keep, sy);
-    _mm512_mask_compressstoreu_pd(out.sz.data() + n, keep, sz);
+    _mm512_mask_compressstoreu_pd(out.sx.data() + n, keep, shift.d[0]);
+    _mm512_mask_compressstoreu_pd(out.sy.data() + n, keep, shift.d[1]);
+    _mm512_mask_compressstoreu_pd(out.sz.data() + n, keep, shift.d[2]);
     _mm512_mask_compressstoreu_pd(out.ri.data() + n, keep, ri);
     _mm512_mask_compressstoreu_pd(out.rj.data() + n, keep, rj);
     _mm512_mask_compressstoreu_pd(out.rsum.data() + n, keep, _mm512_add_pd(ri, rj));
@@ -320,28 +324,28 @@ __attribute__((target("avx512f,avx512vl"))) inline __m512d gather_masked(__mmask
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), m, index, base, 8);
 }
 
-// Component d of base[i] for the lanes of m: owner_components for a full
-// group of eight, masked gathers for the batch's last, partial one.
-__attribute__((target("avx512f,avx512vl"))) inline Triple owner_components_masked(__mmask8 m, __m256i vi,
-                                                                                    const std::uint32_t* idx,
-                                                                                    const double* base,
-                                                                                    std::size_t size) {
-  if (m == 0xff) return owner_components(vi, idx, base, size);
-  const __m256i i3 = times3(vi);
+// The three components of base[i] for the lanes of m (i3 = 3 i): the
+// batch's last, partial group of eight.
+__attribute__((target("avx512f,avx512vl"))) inline Triple gathered_components(__mmask8 m, __m256i i3,
+                                                                                const double* base) {
   Triple t;
   for (int d = 0; d < 3; ++d) t.d[d] = gather_masked(m, i3, base + d);
   return t;
 }
 
-// Component d of base[idx[l]] for the lanes of m: rows_transposed for a full
-// group of eight, masked gathers (idx3 = 3 idx) for the batch's last one.
+// The owners' components: owner_components for a full group of eight.
+__attribute__((target("avx512f,avx512vl"))) inline Triple owner_components_masked(__mmask8 m, __m256i vi,
+                                                                                    const std::uint32_t* idx,
+                                                                                    const double* base,
+                                                                                    std::size_t size) {
+  return m == 0xff ? owner_components(vi, idx, base, size) : gathered_components(m, times3(vi), base);
+}
+
+// A partner's (or a spring's, idx3 = 3 idx): rows_transposed for a full group.
 __attribute__((target("avx512f,avx512vl"))) inline Triple partner_components_masked(__mmask8 m,
                                                                                       const std::uint32_t* idx,
                                                                                       __m256i idx3, const double* base) {
-  if (m == 0xff) return rows_transposed(idx, ~0u, base);
-  Triple t;
-  for (int d = 0; d < 3; ++d) t.d[d] = gather_masked(m, idx3, base + d);
-  return t;
+  return m == 0xff ? rows_transposed(idx, ~0u, base) : gathered_components(m, idx3, base);
 }
 
 __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, const Vec3* v, const Vec3* omega,
