@@ -5,6 +5,7 @@ jamfarm_library(jamfarm_engine
   json_reader.cpp
   contact_batch.cpp
   pair_scan.cpp
+  pair_search.cpp
   engine.cpp
   gap_profile.cpp
   model.cpp

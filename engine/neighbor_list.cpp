@@ -4,57 +4,26 @@
 #include <array>
 #include <stdexcept>
 
-
 namespace jamfarm {
 
 void NeighborList::build(const Box& box, const std::vector<Vec3>& x, std::size_t n_mobile, double cutoff,
                          const std::vector<PairRecord>& carry) {
   if (x.size() > kIndexMask) throw std::invalid_argument("neighbour list: too many particles");
   cells_.build(box, x, cutoff);
-  const double cut2 = cutoff * cutoff;
   std::array<Vec3, 27> shift;
   for (int c = 0; c < 27; ++c) shift[c] = image_shift(box, c);
-  std::array<CellList::Neighbor, 14> nb;
+  search_pairs(cells_, x, n_mobile, cutoff, shift, found_);
+  const std::size_t found = found_.size;
+  const std::uint32_t* const owner = found_.owner.data();
+  const std::uint32_t* const partner = found_.partner.data();
 
-  // Every pair of neighbouring particles once (half stencil), plate-plate pairs
-  // skipped; each recorded under its owner: the grain, or the lower grain.
-  // Without branches on the distance: each candidate is written and kept
-  // only if it is in range (about half are, unpredictably).
-  std::size_t found = 0;
-  const int ncell = cells_.nx() * cells_.ny() * cells_.nz();
-  for (int c = 0; c < ncell; ++c) {
-    const int m = cells_.half_neighbors(c, nb);
-    for (const std::uint32_t* pa = cells_.begin(c); pa != cells_.end(c); ++pa) {
-      const std::uint32_t a = *pa;
-      const Vec3 xa = x[a];
-      const bool a_plate = a >= n_mobile;
-      for (int h = 0; h < m; ++h) {
-        const Vec3& s = shift[nb[h].image];
-        const std::uint32_t* pb = h == 0 ? pa + 1 : cells_.begin(nb[h].cell);
-        const std::uint32_t* const pe = cells_.end(nb[h].cell);
-        if (found + static_cast<std::size_t>(pe - pb) > found_.size())
-          found_.resize(std::max(2 * found_.size(), found + static_cast<std::size_t>(pe - pb)) + 1024);
-        const std::uint32_t image = static_cast<std::uint32_t>(nb[h].image) << kImageShift;
-        const std::uint32_t mirror = static_cast<std::uint32_t>(26 - nb[h].image) << kImageShift;
-        for (; pb != pe; ++pb) {
-          const std::uint32_t b = *pb;
-          const bool b_plate = b >= n_mobile;
-          const bool keep = !(a_plate && b_plate) && (xa - x[b] + s).squaredNorm() < cut2;
-          // x_a - x_b + s is the separation; owned by b it is x_b - x_a - s.
-          const bool a_owns = !a_plate && (b_plate || a < b);
-          found_[found] = a_owns ? std::pair{a, b | image} : std::pair{b, a | mirror};
-          found += keep;
-        }
-      }
-    }
-  }
   // Counting sort by owner, then each owner's partners by index.
   start_.assign(n_mobile + 1, 0);
-  for (std::size_t q = 0; q < found; ++q) ++start_[found_[q].first + 1];
+  for (std::size_t q = 0; q < found; ++q) ++start_[owner[q] + 1];
   for (std::size_t i = 0; i < n_mobile; ++i) start_[i + 1] += start_[i];
   partner_.resize(found);
   fill_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t q = 0; q < found; ++q) partner_[fill_[found_[q].first]++] = found_[q].second;
+  for (std::size_t q = 0; q < found; ++q) partner_[fill_[owner[q]]++] = partner[q];
   for (std::size_t i = 0; i < n_mobile; ++i) {
     const std::uint32_t b = start_[i], e = start_[i + 1];
     for (std::uint32_t k = b + 1; k < e; ++k) {  // insertion sort: lists are short

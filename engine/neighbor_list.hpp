@@ -12,6 +12,7 @@
 
 #include "engine/box.hpp"
 #include "engine/cell_list.hpp"
+#include "engine/pair_search.hpp"
 #include "engine/vec.hpp"
 
 namespace jamfarm {
@@ -69,7 +70,7 @@ class NeighborList {
   std::vector<std::uint32_t> start_, partner_;
   std::vector<Vec3> u_t_;
   std::vector<std::uint8_t> state_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> found_;  // scratch of build (its size: the most it held)
+  FoundPairs found_;  // scratch of build
   std::vector<std::uint32_t> fill_;
 };
 

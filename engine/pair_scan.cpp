@@ -2,6 +2,7 @@
 
 #include <type_traits>
 
+#include "engine/cpu_features.hpp"
 #include "engine/neighbor_list.hpp"
 
 #if defined(__x86_64__)
@@ -387,10 +388,6 @@ __attribute__((target("avx512f,avx512vl"))) void gather_avx512(ContactBatch& b, 
   }
 }
 
-bool cpu_has_avx512() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
-}
 #endif
 
 }  // namespace

@@ -1,10 +1,12 @@
 // The neighbour list changes how fast forces are found, never which.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <sstream>
 
 #include "engine/engine.hpp"
 #include "engine/pair_scan.hpp"
+#include "engine/pair_search.hpp"
 #include "engine/preparation.hpp"
 #include "engine/random.hpp"
 #include "test_scenes.hpp"
@@ -256,6 +258,61 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
                             {p.wy, q.wy}, {p.wz, q.wz}, {p.ux, q.ux}, {p.uy, q.uy}, {p.uz, q.uz}})
         ASSERT_EQ(a1[c], a2[c]) << "pair " << c << " of " << len << (grouped ? ", grouped" : "");
   }
+}
+
+TEST(PairSearch, TheVectorPathFindsWhatThePortableOneAndBruteForceFind) {
+  // Random grains and plate grains in a box periodic in x and y, some exactly
+  // at the cutoff to the last bit: both paths find the same pairs in the same
+  // order, and these are every pair (not plate-plate) closer than the cutoff.
+  Random rng(5);
+  const Box box{7.5, 6.5, 5, false};
+  const std::size_t n = 900, n_mobile = 700;
+  const double cutoff = 1.3;
+  std::vector<Vec3> x(n);
+  for (auto& p : x) p = Vec3(rng.uniform(0, box.lx), rng.uniform(0, box.ly), rng.uniform(0, box.lz));
+  for (std::size_t a = 0; a + 1 < n; a += 9) {  // b at exactly the cutoff from a, along x when it stays inside
+    const Vec3 at = x[a] + Vec3(cutoff, 0, 0);
+    if (at.x() < box.lx) x[a + 1] = at;
+  }
+  CellList cells;
+  cells.build(box, x, cutoff);
+  std::array<Vec3, 27> shift;
+  for (int c = 0; c < 27; ++c) shift[c] = image_shift(box, c);
+  FoundPairs portable, vector;
+  search_pairs_portable(cells, x, n_mobile, cutoff, shift, portable);
+  search_pairs(cells, x, n_mobile, cutoff, shift, vector);
+  ASSERT_EQ(portable.size, vector.size);
+  ASSERT_GT(portable.size, 1000u);
+  for (std::size_t q = 0; q < portable.size; ++q) {
+    ASSERT_EQ(portable.owner[q], vector.owner[q]) << "pair " << q;
+    ASSERT_EQ(portable.partner[q], vector.partner[q]) << "pair " << q;
+  }
+
+  std::set<std::pair<std::uint32_t, std::uint32_t>> found, expected;
+  for (std::size_t q = 0; q < portable.size; ++q) {
+    const std::uint32_t i = portable.owner[q], j = portable.partner[q] & NeighborList::kIndexMask;
+    EXPECT_LT(i, n_mobile) << "plate grains own no pair";
+    EXPECT_TRUE(j >= n_mobile || i < j) << "a pair of grains is owned by the lower";
+    const Vec3 d = x[i] - x[j] + shift[portable.partner[q] >> NeighborList::kImageShift];
+    EXPECT_LT(d.norm(), cutoff + 1e-12) << "the image code gives the separation found";
+    EXPECT_TRUE(found.insert({i, j}).second) << "each pair once";
+  }
+  std::size_t borderline = 0;
+  for (std::uint32_t a = 0; a < n; ++a)
+    for (std::uint32_t b = a + 1; b < n; ++b) {
+      if (a >= n_mobile && b >= n_mobile) continue;
+      const double r = box.nearest_image(x[a] - x[b]).norm();
+      if (std::abs(r - cutoff) < 1e-12) {
+        ++borderline;
+        continue;  // either way, by round-off
+      }
+      if (r < cutoff) expected.insert({a, b});
+    }
+  EXPECT_GT(borderline, 20u);
+  for (const auto& p : expected) EXPECT_TRUE(found.count(p)) << p.first << "-" << p.second << " missed";
+  std::size_t extra = 0;
+  for (const auto& p : found) extra += !expected.count(p);
+  EXPECT_LE(extra, borderline);
 }
 
 TEST(NeighborList, HistorySurvivesRebuildsAndSceneRoundTrip) {
