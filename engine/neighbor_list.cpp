@@ -55,28 +55,54 @@ void NeighborList::build(const Box& box, const std::vector<Vec3>& x, std::size_t
 }
 
 std::vector<PairRecord> NeighborList::touching(const std::vector<std::uint32_t>& grain_map) const {
-  std::vector<PairRecord> out;
-  const auto n = static_cast<std::uint32_t>(grain_map.size());
+  // Every listed pair written, kept if it touches: no branch on the state
+  // (a fifth to a third of the pairs touch, unpredictably).
+  std::vector<PairRecord> out(partner_.size());
+  std::size_t n = 0;
+  const auto grains = static_cast<std::uint32_t>(grain_map.size());
   for (std::size_t i = 0; i < owners(); ++i)
     for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
-      if (!state_[k]) continue;
       const std::uint32_t j = partner_[k] & kIndexMask;
-      out.push_back({grain_map[i], j < n ? grain_map[j] : j, u_t_[k], state_[k]});
+      out[n] = {grain_map[i], j < grains ? grain_map[j] : j, u_t_[k], state_[k]};
+      n += state_[k] != 0;
     }
+  out.resize(n);
   sort_pairs(out);
   return out;
 }
 
 void sort_pairs(std::vector<PairRecord>& pairs) {
-  for (auto& p : pairs)
+  std::uint32_t owners = 0;
+  for (auto& p : pairs) {
     if (p.j < p.i) {
       std::swap(p.i, p.j);
       p.u_t = -p.u_t;  // the spring of r_j - r_i
     }
-  const auto before = [](const PairRecord& a, const PairRecord& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; };
-  // The list's own contacts come in this order already (owners ascending,
-  // each one's partners by index): then checking is all that is needed.
-  if (!std::is_sorted(pairs.begin(), pairs.end(), before)) std::sort(pairs.begin(), pairs.end(), before);
+    owners = std::max(owners, p.i + 1);
+  }
+  // A counting sort by owner, then each owner's few partners by insertion:
+  // linear, as the contacts are renumbered and sorted at every spatial sort
+  // of the grains. (Owner indices far beyond the pairs' count, which only a
+  // hand-made scene has, are sorted by comparison instead.)
+  if (owners > 4 * pairs.size() + 1024) {
+    std::sort(pairs.begin(), pairs.end(),
+              [](const PairRecord& a, const PairRecord& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+    return;
+  }
+  std::vector<std::uint32_t> start(std::size_t{owners} + 1, 0);
+  for (const auto& p : pairs) ++start[p.i + 1];
+  for (std::uint32_t i = 0; i < owners; ++i) start[i + 1] += start[i];
+  std::vector<PairRecord> sorted(pairs.size());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (const auto& p : pairs) sorted[fill[p.i]++] = p;
+  for (std::uint32_t i = 0; i < owners; ++i)
+    for (std::uint32_t k = start[i] + 1; k < start[i + 1]; ++k) {
+      const PairRecord v = sorted[k];
+      std::uint32_t q = k;
+      for (; q > start[i] && sorted[q - 1].j > v.j; --q) sorted[q] = sorted[q - 1];
+      sorted[q] = v;
+    }
+  pairs.swap(sorted);
 }
 
 }  // namespace jamfarm
