@@ -168,9 +168,10 @@ void Engine::rebuild_neighbors(const std::vector<PairRecord>* initial_contacts) 
 void Engine::prune_neighbors() {
   std::array<Vec3, 27> shift;
   for (int c = 0; c < 27; ++c) shift[c] = image_shift(box_, c);
-  const PairScan all{p_.x.data(),    p_.radius.data(),           p_.inv_contact_mass.data(),
-                     owner_.data(), neighbors_.raw_partner().data(), shift.data(),
-                     neighbors_.state().data(), model_.mu > 0 ? neighbors_.tangential().data() : nullptr};
+  PairScan all{p_.x.data(),    p_.radius.data(),           p_.inv_contact_mass.data(),
+               owner_.data(), neighbors_.raw_partner().data(), shift.data(),
+               neighbors_.state().data(), model_.mu > 0 ? neighbors_.tangential().data() : nullptr};
+  all.size = p_.x.size();  // the owners' positions, radii and masses as windows
   prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), contact_range_ + options_.prune_skin, pruned_);
   pruned_at_.reset(p_.x, p_.n, p_.first_top, plates_.x, contact_range_);
   prune_requested_ = false;

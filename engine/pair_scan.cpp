@@ -207,11 +207,37 @@ __attribute__((target("avx512f,avx512vl"))) inline Triple separations(__m256i vi
   return d;
 }
 
-// The image shifts of eight pairs, gathered from the 27 shifts by the
-// partners' image codes.
+// The image shifts of eight pairs from the partners' image codes
+// (sx + 1) + 3 (sy + 1) + 9 (sz + 1): each component takes one of three
+// values, -l, 0 or l, which shift[0], shift[13] and shift[26] hold, so the
+// code's digits pick it by a permute (cheaper than gathering 24 doubles).
+// The digits by multiply and shift: c / 9 = (57 c) >> 9 for c < 27, and
+// r / 3 = (11 r) >> 5 for r < 9.
 __attribute__((target("avx512f,avx512vl"))) inline Triple image_shifts(__m256i partner, const double* shift) {
-  const __m256i s3 = times3(_mm256_srli_epi32(partner, NeighborList::kImageShift));
-  return {{gather(s3, shift), gather(s3, shift + 1), gather(s3, shift + 2)}};
+  const __m256i code = _mm256_srli_epi32(partner, NeighborList::kImageShift);
+  const __m256i zd = _mm256_srli_epi32(_mm256_mullo_epi32(code, _mm256_set1_epi32(57)), 9);
+  const __m256i rem = _mm256_sub_epi32(code, _mm256_mullo_epi32(zd, _mm256_set1_epi32(9)));
+  const __m256i yd = _mm256_srli_epi32(_mm256_mullo_epi32(rem, _mm256_set1_epi32(11)), 5);
+  const __m256i xd = _mm256_sub_epi32(rem, _mm256_mullo_epi32(yd, _mm256_set1_epi32(3)));
+  Triple t;
+  const __m256i digit[3] = {xd, yd, zd};
+  for (int d = 0; d < 3; ++d) {
+    const __m512d values = _mm512_setr_pd(shift[d], shift[3 * 13 + d], shift[3 * 26 + d], 0, 0, 0, 0, 0);
+    t.d[d] = _mm512_maskz_permutexvar_pd(0xff, _mm512_maskz_cvtepu32_epi64(0xff, digit[d]), values);
+  }
+  return t;
+}
+
+// base[i] for the eight lanes' i = idx: when every lane lies within the
+// eight values from lane 0's (the owners of a list's consecutive pairs mostly
+// do), one load and a permute; else a gather.
+__attribute__((target("avx512f,avx512vl"))) inline __m512d owner_values(__m256i vi, const double* base,
+                                                                          std::size_t size) {
+  const std::uint32_t first = static_cast<std::uint32_t>(_mm256_cvtsi256_si32(vi));
+  const __m256i rel = _mm256_sub_epi32(vi, _mm256_set1_epi32(static_cast<int>(first)));
+  if (_mm256_cmple_epu32_mask(rel, _mm256_set1_epi32(7)) == 0xff && std::size_t{first} + 8 <= size)
+    return _mm512_maskz_permutexvar_pd(0xff, _mm512_maskz_cvtepu32_epi64(0xff, rel), _mm512_loadu_pd(base + first));
+  return gather(vi, base);
 }
 
 template <bool Pruned>
@@ -298,8 +324,9 @@ __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s,
     const Triple d = separations(vi, s.owner + k, s.partner + k, x, s.size, shift);
     const __m512d dx = d.d[0], dy = d.d[1], dz = d.d[2];
     const __mmask8 keep = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), cut2, _CMP_LT_OQ);
-    const __m512d ri = gather(vi, s.radius), rj = gather(vj, s.radius);
-    const __m512d inv_sum = _mm512_add_pd(gather(vi, s.inv_contact_mass), gather(vj, s.inv_contact_mass));
+    const __m512d ri = owner_values(vi, s.radius, s.size), rj = gather(vj, s.radius);
+    const __m512d inv_sum =
+        _mm512_add_pd(owner_values(vi, s.inv_contact_mass, s.size), gather(vj, s.inv_contact_mass));
     _mm256_mask_compressstoreu_epi32(out.owner.data() + n, keep, vi);
     _mm256_mask_compressstoreu_epi32(out.partner.data() + n, keep, pj);
     _mm256_mask_compressstoreu_epi32(out.slot.data() + n, keep,

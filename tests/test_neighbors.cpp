@@ -150,7 +150,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
   std::vector<double> radius(np);
   for (auto& p : x) p = Vec3(rng.uniform(0, 4), rng.uniform(0, 4), rng.uniform(0, 4));
   for (auto& r : radius) r = rng.uniform(0.45, 0.55);
-  for (int c = 0; c < 27; ++c) shift[c] = Vec3((c % 3 - 1) * 4.0, (c / 3 % 3 - 1) * 4.0, 0);
+  for (int c = 0; c < 27; ++c) shift[c] = Vec3((c % 3 - 1) * 4.0, (c / 3 % 3 - 1) * 4.0, (c / 9 - 1) * 4.0);
   std::vector<std::uint32_t> owner(nk), partner(nk);
   std::vector<std::uint8_t> state(nk);
   std::vector<Vec3> u(nk);
@@ -187,20 +187,31 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
   std::vector<std::uint8_t> st1 = state, st2 = state;
   std::vector<Vec3> u1 = u, u2 = u;
   const auto a = run(true, st1, u1), b = run(false, st2, u2);
-  EXPECT_GT(a.first.size(), 300u);
+  EXPECT_GT(a.first.size(), 250u);
   EXPECT_EQ(a.first, b.first);
   EXPECT_EQ(a.second, b.second);
   EXPECT_EQ(st1, st2);
   EXPECT_EQ(u1, u2);
 
-  // The prune and the scan of a pruned subset.
-  for (bool portable : {true, false}) {
+  // The prune (its owners' data loaded as windows when the particle count is
+  // known, else as rows and gathers) and the scan of a pruned subset.
+  PrunedPairs reference;
+  for (auto [portable, size] : {std::pair{true, std::size_t{0}}, {false, std::size_t{0}}, {false, np}}) {
     std::vector<std::uint8_t> st_whole = state, st_pruned = state;
     std::vector<Vec3> u_whole = u, u_pruned = u;
     const auto whole = run(true, st_whole, u_whole);
-    const PairScan all{x.data(), radius.data(), inv_m.data(), owner.data(), partner.data(), shift.data(), st_pruned.data(), u_pruned.data()};
+    PairScan all{x.data(), radius.data(), inv_m.data(), owner.data(), partner.data(), shift.data(), st_pruned.data(), u_pruned.data()};
+    all.size = size;
     PrunedPairs pp;
     (portable ? prune_pairs_portable : prune_pairs)(all, nk, 1.15, pp);
+    if (portable) reference = pp;
+    for (auto [got, want] : {std::pair{&pp.sx, &reference.sx}, {&pp.sy, &reference.sy}, {&pp.sz, &reference.sz},
+                             {&pp.ri, &reference.ri}, {&pp.rj, &reference.rj}, {&pp.rsum, &reference.rsum},
+                             {&pp.m_eff, &reference.m_eff}})
+      EXPECT_EQ(*got, *want) << "prune, size " << size;
+    EXPECT_EQ(pp.owner, reference.owner);
+    EXPECT_EQ(pp.partner, reference.partner);
+    EXPECT_EQ(pp.slot, reference.slot);
     EXPECT_GT(pp.size(), a.first.size() / 3);
     EXPECT_LT(pp.size(), nk / 2);
     PairScan sub = all;
