@@ -25,6 +25,13 @@
 
 namespace jamfarm {
 
+// The shear bound's max over grains i < n of |r_i|^2, r_i the displacement
+// x_i - x0_i less the profile b + z0_i a (xy) and with its z: with AVX-512
+// where the CPU has it; the reference is the portable loop, and both give
+// the same number (a maximum of the same values).
+double max_residual2(const Vec3* x, const Vec3* x0, std::size_t n, const Vec2& a, const Vec2& b);
+double max_residual2_reference(const Vec3* x, const Vec3* x0, std::size_t n, const Vec2& a, const Vec2& b);
+
 class ListValidity {
  public:
   // The reference moment: particles are grains 0..n-1, then the bottom plate's

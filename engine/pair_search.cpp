@@ -78,6 +78,9 @@ void search_scalar(const CellList& cells, const std::vector<Vec3>& x, std::size_
 }
 
 #if defined(__x86_64__)
+// The same walk over cells and stencils as search_scalar, written out again:
+// shared as a template taking the loop body, the body (a lambda of another
+// target) was not inlined, and the search took ~1.3x as long.
 __attribute__((target("avx512f,avx512vl"))) void search_avx512(const CellList& cells, const std::vector<Vec3>& x,
                                                                 std::size_t n_mobile, double cutoff,
                                                                 const std::array<Vec3, 27>& shift, FoundPairs& out) {

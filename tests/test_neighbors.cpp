@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/engine.hpp"
+#include "engine/list_validity.hpp"
 #include "engine/pair_scan.hpp"
 #include "engine/pair_search.hpp"
 #include "engine/preparation.hpp"
@@ -324,6 +325,30 @@ TEST(PairSearch, TheVectorPathFindsWhatThePortableOneAndBruteForceFind) {
   std::size_t extra = 0;
   for (const auto& p : found) extra += !expected.count(p);
   EXPECT_LE(extra, borderline);
+}
+
+TEST(ListValidity, TheVectorMaximumOfTheResidualsIsThePortableOne) {
+  // The shear bound's largest residual, for every count of grains mod 8.
+  Random rng(3);
+  std::vector<Vec3> x(203), x0(203);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    x0[i] = Vec3(rng.uniform(0, 16), rng.uniform(0, 16), rng.uniform(0, 8));
+    x[i] = x0[i] + Vec3(0.02 * x0[i].z() + rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+  }
+  const Vec2 a(0.02, -0.001), b(0.003, 0.001);
+  EXPECT_EQ(max_residual2(x.data(), x0.data(), 0, a, b), 0.0);
+  for (std::size_t n = 1; n <= x.size(); ++n)
+    ASSERT_EQ(max_residual2(x.data(), x0.data(), n, a, b), max_residual2_reference(x.data(), x0.data(), n, a, b));
+  for (std::size_t n : {8, 21, 203})
+    for (std::size_t g = 0; g < n; ++g)
+      for (int c = 0; c < 3; ++c) {  // the largest at each grain (each lane, the tail) and in each component
+        const Vec3 kept = x[g];
+        x[g] = x0[g] + Vec3::Unit(c);
+        const double got = max_residual2(x.data(), x0.data(), n, a, b);
+        ASSERT_EQ(got, max_residual2_reference(x.data(), x0.data(), n, a, b)) << n << " grains, at " << g << ", " << c;
+        ASSERT_GT(got, 0.5);
+        x[g] = kept;
+      }
 }
 
 TEST(NeighborList, HistorySurvivesRebuildsAndSceneRoundTrip) {
