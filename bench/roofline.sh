@@ -33,9 +33,9 @@ row = num(r"particle row ([\d.]+) cycles")
 # - per scanned pair: the partner's x, y, z loaded as one row (the owner's
 #   as a window of its run of pairs), the stored shift, radii, R_i + R_j and
 #   m_eff loaded in sequence; 14 flops.
-# - per prune, per listed pair: the partner's position as a row (the
-#   owner's as a window), the shift, both radii and both inverse masses
-#   gathered (7); 16 flops.
+# - per prune, per listed pair: the partner's position as a row, its radius
+#   and inverse mass gathered (2; the owner's as windows, the shift from the
+#   image code by a permute); 16 flops.
 # - per contact: the partner's v and omega and the spring loaded as rows (3;
 #   the owner's as windows), ~122 flops (the law ~110), both forces and
 #   torques and the spring scattered (15).
@@ -58,7 +58,7 @@ for phi in phis:
     phase = {k: hz * b[k + "_s"] / steps_particles for k in ("forces", "neighbor", "integrate")}
     rest = now - sum(phase.values())
     forces_access = (scanned + 3 * contacts) * row + 15 * contacts * scatter
-    access = forces_access + prune_rate * listed * (row + 7 * gather)
+    access = forces_access + prune_rate * listed * (row + 2 * gather)
     flops = (14 * scanned + 16 * prune_rate * listed + 122 * contacts + 30) / peak
     bound = max(access, flops)
     print(f"| {phi} | {b['scanned_pairs_per_grain']:.2f} | {b['listed_pairs_per_grain']:.2f} | "
