@@ -31,7 +31,7 @@ gather, scatter = num(r"gathered double ([\d.]+) cycles"), num(r"scattered updat
 row = num(r"particle row ([\d.]+) cycles")
 # What the engine touches now (the pruned list, engine/pair_scan.cpp):
 # - per scanned pair: the partner's x, y, z loaded as one row (the owner's
-#   as a window of its run of pairs), the stored shift, radii, R_i + R_j and
+#   as a window of its run of pairs), the stored shift, radii and
 #   m_eff loaded in sequence; 14 flops.
 # - per prune, per listed pair: the partner's position as a row, its radius
 #   and inverse mass gathered (2; the owner's as windows, the shift from the

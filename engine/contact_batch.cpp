@@ -10,7 +10,7 @@ template <bool Friction>
 #pragma GCC ivdep
   for (int c = 0; c < n; ++c) {
     const ContactOutputs o = touching_contact<Friction>(
-        p, {b.dx[c], b.dy[c], b.dz[c], b.vx[c], b.vy[c], b.vz[c], b.wx[c], b.wy[c], b.wz[c], b.rsum[c], b.m_eff[c]},
+        p, {b.dx[c], b.dy[c], b.dz[c], b.vx[c], b.vy[c], b.vz[c], b.wx[c], b.wy[c], b.wz[c], b.ri[c] + b.rj[c], b.m_eff[c]},
         b.ux[c], b.uy[c], b.uz[c]);
     b.fx[c] = o.fx;
     b.fy[c] = o.fy;

@@ -19,7 +19,7 @@ struct ContactBatch {
   alignas(64) double dx[kCapacity], dy[kCapacity], dz[kCapacity];  // r_i - r_j
   alignas(64) double vx[kCapacity], vy[kCapacity], vz[kCapacity];  // v_i - v_j
   alignas(64) double wx[kCapacity], wy[kCapacity], wz[kCapacity];  // R_i omega_i + R_j omega_j
-  alignas(64) double rsum[kCapacity], ri[kCapacity], rj[kCapacity], m_eff[kCapacity];  // R_i + R_j, R_i, R_j
+  alignas(64) double ri[kCapacity], rj[kCapacity], m_eff[kCapacity];  // R_i, R_j (the law adds them)
   // In and out: the tangential springs.
   alignas(64) double ux[kCapacity], uy[kCapacity], uz[kCapacity];
   // Outputs.

@@ -34,7 +34,7 @@ inline void scan_one(const PairScan& s, std::uint32_t k, ContactBatch& b, int& c
   const Vec3 shift = p ? Vec3(p->sx[k], p->sy[k], p->sz[k]) : s.shift[partner >> NeighborList::kImageShift];
   const Vec3 d = s.x[i] - s.x[j] + shift;
   const double ri = p ? p->ri[k] : s.radius[i], rj = p ? p->rj[k] : s.radius[j];
-  const double rsum = p ? p->rsum[k] : ri + rj;
+  const double rsum = ri + rj;
   const std::uint32_t q = p ? p->slot[k] : k;
   const bool touches = d.squaredNorm() < rsum * rsum;
   b.i[c] = i;
@@ -43,7 +43,6 @@ inline void scan_one(const PairScan& s, std::uint32_t k, ContactBatch& b, int& c
   b.dx[c] = d.x();
   b.dy[c] = d.y();
   b.dz[c] = d.z();
-  b.rsum[c] = rsum;
   b.ri[c] = ri;
   b.rj[c] = rj;
   if (p) b.m_eff[c] = p->m_eff[k];
@@ -62,7 +61,7 @@ std::uint32_t scan_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end,
 // before a prune, the pairs kept after it.
 void resize_pruned(std::size_t n, PrunedPairs& out) {
   for (auto* v : {&out.owner, &out.partner, &out.slot}) v->resize(n);
-  for (auto* v : {&out.sx, &out.sy, &out.sz, &out.rsum, &out.ri, &out.rj, &out.m_eff}) v->resize(n);
+  for (auto* v : {&out.sx, &out.sy, &out.sz, &out.ri, &out.rj, &out.m_eff}) v->resize(n);
 }
 
 // Pairs k..end-1 of the list: keeps those closer than cutoff, with the data
@@ -82,7 +81,6 @@ void prune_scalar(const PairScan& s, std::uint32_t k, std::uint32_t end, double 
       out.sz[n] = shift.z();
       out.ri[n] = s.radius[i];
       out.rj[n] = s.radius[j];
-      out.rsum[n] = s.radius[i] + s.radius[j];
       out.m_eff[n] = 1.0 / (s.inv_contact_mass[i] + s.inv_contact_mass[j]);
       ++n;
     } else {
@@ -256,7 +254,6 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
   const double* const sz = Pruned ? p->sz.data() : nullptr;
   const double* const pri = Pruned ? p->ri.data() : nullptr;
   const double* const prj = Pruned ? p->rj.data() : nullptr;
-  const double* const prsum = Pruned ? p->rsum.data() : nullptr;
   const double* const pm_eff = Pruned ? p->m_eff.data() : nullptr;
   const __m256i index_mask = _mm256_set1_epi32(static_cast<int>(NeighborList::kIndexMask));
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -273,7 +270,7 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     const __m512d dx = d.d[0], dy = d.d[1], dz = d.d[2];
     const __m512d ri = Pruned ? _mm512_loadu_pd(pri + k) : gather(vi, s.radius);
     const __m512d rj = Pruned ? _mm512_loadu_pd(prj + k) : gather(vj, s.radius);
-    const __m512d rsum = Pruned ? _mm512_loadu_pd(prsum + k) : _mm512_add_pd(ri, rj);
+    const __m512d rsum = _mm512_add_pd(ri, rj);
     const __mmask8 touch = _mm512_cmp_pd_mask(squared_norm(dx, dy, dz), _mm512_mul_pd(rsum, rsum), _CMP_LT_OQ);
     const __m256i q = Pruned ? _mm256_loadu_si256(reinterpret_cast<const __m256i*>(slot + k))
                              : _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), lane);
@@ -283,7 +280,6 @@ __attribute__((target("avx512f,avx512vl"))) std::uint32_t scan_avx512(const Pair
     _mm512_mask_compressstoreu_pd(b.dx + c, touch, dx);
     _mm512_mask_compressstoreu_pd(b.dy + c, touch, dy);
     _mm512_mask_compressstoreu_pd(b.dz + c, touch, dz);
-    _mm512_mask_compressstoreu_pd(b.rsum + c, touch, rsum);
     _mm512_mask_compressstoreu_pd(b.ri + c, touch, ri);
     _mm512_mask_compressstoreu_pd(b.rj + c, touch, rj);
     if constexpr (Pruned) _mm512_mask_compressstoreu_pd(b.m_eff + c, touch, _mm512_loadu_pd(pm_eff + k));
@@ -336,7 +332,6 @@ __attribute__((target("avx512f,avx512vl"))) void prune_avx512(const PairScan& s,
     _mm512_mask_compressstoreu_pd(out.sz.data() + n, keep, shift.d[2]);
     _mm512_mask_compressstoreu_pd(out.ri.data() + n, keep, ri);
     _mm512_mask_compressstoreu_pd(out.rj.data() + n, keep, rj);
-    _mm512_mask_compressstoreu_pd(out.rsum.data() + n, keep, _mm512_add_pd(ri, rj));
     _mm512_mask_compressstoreu_pd(out.m_eff.data() + n, keep, _mm512_div_pd(one, inv_sum));
     n += static_cast<std::size_t>(__builtin_popcount(keep));
     std::uint64_t st;

@@ -20,11 +20,11 @@ namespace jamfarm {
 
 // The pruned subset of the list: per pair its owner, partner and slot in the
 // list, and what does not change until the next prune, stored so that each
-// step loads it instead of gathering it: the image shift, R_i + R_j, both
-// radii and the effective mass.
+// step loads it instead of gathering it: the image shift, both radii and
+// the effective mass.
 struct PrunedPairs {
   std::vector<std::uint32_t> owner, partner, slot;
-  std::vector<double> sx, sy, sz, rsum, ri, rj, m_eff;
+  std::vector<double> sx, sy, sz, ri, rj, m_eff;
   std::size_t size() const { return slot.size(); }
 };
 
@@ -46,7 +46,7 @@ struct PairScan {
 
 // Scans pairs from k on, until `end` or until the batch has fewer than
 // kScanReserve free slots; returns where it stopped. Fills the batch's i, j,
-// k (list slot), d, rsum, ri and rj, and m_eff when scanning a pruned subset.
+// k (list slot), d, ri and rj, and m_eff when scanning a pruned subset.
 constexpr int kScanReserve = 8;
 std::uint32_t scan_pairs(const PairScan& s, std::uint32_t k, std::uint32_t end, ContactBatch& b);
 // The portable path alone (the reference the tests hold the vector path to).

@@ -179,7 +179,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
       k = portable ? scan_pairs_portable(s, k, nk, b) : scan_pairs(s, k, nk, b);
       for (int c = 0; c < b.size; ++c) {
         picked.insert(picked.end(), {b.i[c], b.j[c], b.k[c]});
-        d.insert(d.end(), {b.dx[c], b.dy[c], b.dz[c], b.rsum[c], b.ri[c], b.rj[c]});
+        d.insert(d.end(), {b.dx[c], b.dy[c], b.dz[c], b.ri[c], b.rj[c]});
       }
       b.size = 0;
     }
@@ -207,7 +207,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
     (portable ? prune_pairs_portable : prune_pairs)(all, nk, 1.15, pp);
     if (portable) reference = pp;
     for (auto [got, want] : {std::pair{&pp.sx, &reference.sx}, {&pp.sy, &reference.sy}, {&pp.sz, &reference.sz},
-                             {&pp.ri, &reference.ri}, {&pp.rj, &reference.rj}, {&pp.rsum, &reference.rsum},
+                             {&pp.ri, &reference.ri}, {&pp.rj, &reference.rj},
                              {&pp.m_eff, &reference.m_eff}})
       EXPECT_EQ(*got, *want) << "prune, size " << size;
     EXPECT_EQ(pp.owner, reference.owner);
@@ -227,7 +227,7 @@ TEST(PairScan, TheVectorPathsDoWhatThePortableOnesDo) {
       k = portable ? scan_pairs_portable(sub, k, n, cb) : scan_pairs(sub, k, n, cb);
       for (int c = 0; c < cb.size; ++c) {
         picked.insert(picked.end(), {cb.i[c], cb.j[c], cb.k[c]});
-        dd.insert(dd.end(), {cb.dx[c], cb.dy[c], cb.dz[c], cb.rsum[c], cb.ri[c], cb.rj[c]});
+        dd.insert(dd.end(), {cb.dx[c], cb.dy[c], cb.dz[c], cb.ri[c], cb.rj[c]});
         // The effective mass the prune stored, as the gather computes it.
         ASSERT_EQ(cb.m_eff[c], 1.0 / (inv_m[cb.i[c]] + inv_m[cb.j[c]]));
       }
