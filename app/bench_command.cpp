@@ -27,7 +27,7 @@ struct BenchArgs {
   unsigned long seed = 1;
   std::string scene_file, save_scene, series;
   long every = 100;
-  bool json = false, lammps_plate_mass = false, profile = false;
+  bool json = false, lammps_plate_mass = false, profile = false, fixed_prune_skin = false;
 };
 
 // The rate just measured, for `jamfarm plan` (app/user_cache.hpp). A cache
@@ -110,6 +110,7 @@ void run_bench(const BenchArgs& a) {
   EngineOptions opt;
   opt.skin = a.skin;
   opt.prune_skin = a.prune_skin;
+  opt.adapt_prune_skin = !a.fixed_prune_skin;
   Engine e(scene, opt);
   e.set_applied_stress({a.sigma, 0});
   const PhaseTimers before = e.timers();
@@ -131,6 +132,7 @@ void run_bench(const BenchArgs& a) {
                      {"particle_steps_per_s", rate},
                      {"skin", a.skin},
                      {"prune_skin", a.prune_skin},
+                     {"prune_skin_adapted", !a.fixed_prune_skin},
                      {"prunes", t.prunes - before.prunes},
                      {"listed_pairs_per_grain", per_grain(e.neighbor_pairs())},
                      {"scanned_pairs_per_grain", per_grain(e.scanned_pairs())},
@@ -176,6 +178,8 @@ void add_bench_command(CLI::App& app) {
   c->add_option("--prune-skin", a->prune_skin, "skin of the pruned list scanned every step, D (0: the whole list)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c->add_flag("--fixed-prune-skin", a->fixed_prune_skin,
+              "keep the prune skin at --prune-skin (by default it halves while prunes are rare)");
   c->add_option("--scene", a->scene_file, "start from this scene (jamfarm JSON or LAMMPS data file)");
   c->add_option("--save-scene", a->save_scene, "write the starting packing here (JSON)");
   c->add_flag("--lammps-plate-mass", a->lammps_plate_mass,

@@ -15,6 +15,7 @@
 #include "engine/neighbor_list.hpp"
 #include "engine/particles.hpp"
 #include "engine/plate_state.hpp"
+#include "engine/prune_skin.hpp"
 #include "engine/observables.hpp"
 #include "engine/pair_scan.hpp"
 #include "engine/phase_timers.hpp"
@@ -52,6 +53,9 @@ struct EngineOptions {
   // list keeps the list's order, so the forces are the same to the last bit;
   // only the cost changes. 0 (or >= skin): scan the whole list every step.
   double prune_skin = 0.1;
+  // Halve the prune skin while prunes are rare, back to prune_skin when they
+  // are frequent (prune_skin.hpp): the same forces, less work in slow flows.
+  bool adapt_prune_skin = true;
 };
 
 class Engine {
@@ -149,6 +153,7 @@ class Engine {
   // prune. Not in checkpoints: found again on loading (same forces either way).
   PrunedPairs pruned_;
   ListValidity pruned_at_;
+  PruneSkin prune_skin_;
   bool prune_requested_ = true;  // radii or contact masses changed since the last prune
   double contact_range_ = 0;  // largest R_i + R_j
   bool rebuild_requested_ = true;

@@ -8,6 +8,7 @@
 #include "engine/list_validity.hpp"
 #include "engine/pair_scan.hpp"
 #include "engine/pair_search.hpp"
+#include "engine/prune_skin.hpp"
 #include "engine/preparation.hpp"
 #include "engine/random.hpp"
 #include "test_scenes.hpp"
@@ -113,6 +114,37 @@ TEST(NeighborList, ThePrunedListGivesTheSameTrajectoryToTheLastBit) {
   EXPECT_EQ(a.timers().prunes, 0);
   EXPECT_GT(b.timers().prunes, b.timers().rebuilds);
   EXPECT_GT(c.timers().prunes, 3 * b.timers().prunes);
+  expect_identical(a, b);
+  expect_identical(a, c);
+}
+
+TEST(PruneSkin, HalvesWhilePrunesAreRareAndReturnsWhenTheyAreFrequent) {
+  PruneSkin skin(0.1);
+  skin.rule_prunes_at(50);  // 50 steps since the start: not rare
+  EXPECT_EQ(skin.now(), 0.1);
+  skin.rule_prunes_at(50 + PruneSkin::kRare);
+  EXPECT_EQ(skin.now(), 0.05);
+  skin.other_prune_at(200);  // a rebuild's prune says nothing of the motion
+  EXPECT_EQ(skin.now(), 0.05);
+  skin.rule_prunes_at(200 + PruneSkin::kOften);  // at the edge: still rare enough
+  EXPECT_EQ(skin.now(), 0.05);
+  skin.rule_prunes_at(225 + PruneSkin::kOften - 1);
+  EXPECT_EQ(skin.now(), 0.1);
+  PruneSkin fixed(0.1, /*adapt=*/false);
+  fixed.rule_prunes_at(10 * PruneSkin::kRare);
+  EXPECT_EQ(fixed.now(), 0.1);
+}
+
+TEST(NeighborList, TheAdaptivePruneSkinChangesTheWorkNotTheTrajectory) {
+  EngineOptions whole, fixed, adaptive;
+  whole.prune_skin = 0;
+  fixed.adapt_prune_skin = false;
+  Engine a(sheared_packing(), whole), b(sheared_packing(), fixed), c(sheared_packing(), adaptive);
+  for (Engine* e : {&a, &b, &c}) e->set_applied_stress({2e-4, 0});  // a slow creep: prunes are rare
+  for (int s = 0; s < 3000; ++s)
+    for (Engine* e : {&a, &b, &c}) e->step();
+  EXPECT_GT(c.timers().prunes, b.timers().prunes);
+  EXPECT_LT(c.scanned_pairs(), b.scanned_pairs());  // the thinner skin
   expect_identical(a, b);
   expect_identical(a, c);
 }
