@@ -13,8 +13,17 @@ namespace jamfarm {
 
 namespace {
 // The last two characters are the format's version: any change to the
-// fields below (or to EngineOptions) bumps it.
-constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '4'};
+// fields below (or to EngineOptions) bumps it. 05: EngineOptions gained
+// adapt_prune_skin.
+constexpr char kMagic[8] = {'J', 'F', 'C', 'K', 'P', 'T', '0', '5'};
+
+// The structs written whole (io.pod): a change to one changes the format, so
+// their sizes are pinned here, to be updated together with the version above
+// (a checkpoint of the old layout read as the new one is garbage; one of
+// another version is refused, and a run restarts from its packing).
+static_assert(sizeof(EngineOptions) == 48, "EngineOptions changed: bump kMagic's version, then this size");
+static_assert(sizeof(ModelParams) == 56, "ModelParams changed: bump kMagic's version, then this size");
+static_assert(sizeof(Box) == 32, "Box changed: bump kMagic's version, then this size");
 
 }  // namespace
 
