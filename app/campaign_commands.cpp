@@ -211,22 +211,27 @@ void add_campaign_commands(CLI::App& app, const mpi::Session* mpi_session) {
     auto out = std::make_shared<std::string>();
     auto all_series = std::make_shared<bool>(false);
     auto series_points = std::make_shared<int>(kSlimSeriesPoints);
+    auto drop_checkpoints = std::make_shared<bool>(false);
     auto* c = app.add_subcommand("slim", "A small copy of a catalog to commit or send: every outcome kept, the packing "
                                          "scenes (prepared again when needed) and finished tasks' checkpoints dropped "
                                          "except those of runs stopped mid-way, the time series export draws kept "
                                          "(to 6 digits, at most --series-points samples); it resumes and exports the "
                                          "same tables as the original");
     c->add_flag("--all-series", *all_series, "keep every run's time series (to 6 digits)");
+    c->add_flag("--drop-checkpoints", *drop_checkpoints,
+                "drop the checkpoints of runs stopped mid-way too (a smaller copy; resume runs them again from the "
+                "start, to the same outcomes)");
     c->add_option("--series-points", *series_points, "samples kept of each series: every k-th and the last (0: all)")
         ->capture_default_str()
         ->check(CLI::NonNegativeNumber);
     c->add_option("--db", *db, "catalog file (only read; a farm may be writing it)")->required()->check(CLI::ExistingFile);
     c->add_option("--out", *out, "the copy (a new file)")->required();
     c->callback([=] {
-      const SlimReport r = slim_copy(*db, *out, *all_series, *series_points);
+      const SlimReport r = slim_copy(*db, *out, *all_series, *series_points, *drop_checkpoints);
       std::cout << *out << ": " << r.bytes_after / 1024 << " KiB (from " << r.bytes_before / 1024 << " KiB): "
                 << r.packings_dropped << " packing scenes and " << r.checkpoints_dropped
-                << " checkpoints of finished tasks dropped, " << r.series_dropped
+                << (*drop_checkpoints ? " checkpoints dropped, " : " checkpoints of finished tasks dropped, ")
+                << r.series_dropped
                 << " time series that export does not draw dropped, " << r.series_rounded << " kept to 6 digits ("
                 << r.series_decimated << " cut to " << *series_points << " samples)\n";
     });

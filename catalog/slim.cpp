@@ -79,7 +79,8 @@ SELECT id FROM (SELECT t.id, row_number() OVER (PARTITION BY t.sigma, t.mu, o.re
 
 }  // namespace
 
-SlimReport slim_copy(const std::string& source, const std::string& target, bool all_series, int series_points) {
+SlimReport slim_copy(const std::string& source, const std::string& target, bool all_series, int series_points,
+                     bool drop_checkpoints) {
   if (std::filesystem::exists(target))
     throw std::invalid_argument(target + ": exists already; slim writes a new file (remove it, or name another)");
   SlimReport r;
@@ -88,6 +89,11 @@ SlimReport slim_copy(const std::string& source, const std::string& target, bool 
   {
     sql::Db db(target, sql::Db::Mode::read_write);
     sql::Transaction t(db);
+    if (drop_checkpoints) {
+      db.exec("UPDATE tasks SET checkpoint = NULL, checkpoint_time = NULL "
+              "WHERE status IN ('pending', 'running') AND checkpoint IS NOT NULL");
+      r.checkpoints_dropped = db.changes();
+    }
     // The row stays (its grain count prices the finished runs); the scene
     // goes, and is prepared again, to the same bytes, when a task starts on
     // it. Only a run that stopped mid-way (its checkpoint) keeps its scene.
@@ -97,7 +103,7 @@ SlimReport slim_copy(const std::string& source, const std::string& target, bool 
     r.packings_dropped = db.changes();
     db.exec("UPDATE tasks SET checkpoint = NULL, checkpoint_time = NULL "
             "WHERE status IN ('done', 'failed') AND checkpoint IS NOT NULL");
-    r.checkpoints_dropped = db.changes();
+    r.checkpoints_dropped += db.changes();
     if (!all_series) {
       db.exec(std::string("DELETE FROM series WHERE task_id NOT IN (") + kDrawnSeries + ")");
       r.series_dropped = db.changes();

@@ -9,7 +9,10 @@
 // shows: every k-th sample and the last). The copy resumes like the
 // original (a task stopped mid-run keeps its packing and checkpoint; one not
 // started prepares its packing again, to the same bytes) and exports the same
-// phase diagram and figures: the outcomes are untouched.
+// phase diagram and figures: the outcomes are untouched. With
+// drop_checkpoints the runs stopped mid-way lose their checkpoints (and
+// packings) too: the copy is smaller, and resumed it runs them again from
+// the start, to the same outcomes.
 #include <cstdint>
 #include <vector>
 #include <string>
@@ -27,6 +30,6 @@ struct SlimReport {
 // 400 samples draw a run's time course at 0.25 - 1 tau over 100 - 400 tau.
 constexpr int kSlimSeriesPoints = 400;
 SlimReport slim_copy(const std::string& source, const std::string& target, bool all_series = false,
-                     int series_points = kSlimSeriesPoints);
+                     int series_points = kSlimSeriesPoints, bool drop_checkpoints = false);
 
 }  // namespace jamfarm

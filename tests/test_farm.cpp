@@ -101,6 +101,39 @@ TEST(Farm, ASlimCopyOfAStoppedFarmPreparesItsPackingsAgainAndResumesAlike) {
   run_farm(tiny_spec(), ref, 1);
   EXPECT_EQ(outcome_table(slim), outcome_table(ref));
 }
+// With drop_checkpoints a slim copy keeps no checkpoint even of a run stopped
+// mid-way (here one made by hand, its bytes not even a checkpoint): resumed,
+// the copy runs it again from the start and ends like an uninterrupted farm.
+TEST(Farm, ASlimCopyCanDropTheCheckpointsOfRunsStoppedMidWay) {
+  const std::string db = temp_db("slim_drop"), slim = temp_db("slim_drop_copy"), ref = temp_db("slim_drop_ref");
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    std::atomic<bool> stop{false};
+    FarmOptions o;
+    o.threads = 1;
+    o.code_version = "test";
+    o.stop = &stop;
+    o.after_task = [&](int finished) { if (finished == 2) stop = true; };
+    ASSERT_TRUE(run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o).stopped);
+    CatalogSql::db(c).exec("UPDATE tasks SET status = 'running', checkpoint = X'00', checkpoint_time = 1 "
+                           "WHERE id = (SELECT min(id) FROM tasks WHERE status = 'pending')");
+  }
+  const auto checkpoints = [](const std::string& file) {
+    Catalog c(file, Catalog::Access::read_only);
+    sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM tasks WHERE checkpoint IS NOT NULL");
+    q.step();
+    return q.integer(0);
+  };
+  ASSERT_EQ(checkpoints(db), 1);
+  const SlimReport s = slim_copy(db, slim, false, kSlimSeriesPoints, /*drop_checkpoints=*/true);
+  EXPECT_EQ(s.checkpoints_dropped, 1);
+  EXPECT_EQ(s.packings_dropped, 4);  // that run's packing too
+  EXPECT_EQ(checkpoints(slim), 0);
+  EXPECT_EQ(run_farm(tiny_spec(), slim, 2).failed, 0);
+  run_farm(tiny_spec(), ref, 1);
+  EXPECT_EQ(outcome_table(slim), outcome_table(ref));
+}
+
 // A slim copy keeps each drawn series to at most --series-points samples:
 // every k-th and the last, the first and last as they were (to 6 digits);
 // the outcomes untouched.
