@@ -67,23 +67,26 @@ TEST(Farm, ExtendingASpecAddsOnlyTheNewTasks) {
 }
 
 
+// The tiny campaign in `db`, stopped after its first two tasks finished.
+FarmReport run_and_stop_after_two(const std::string& db) {
+  Catalog c(db, Catalog::Access::read_write);
+  std::atomic<bool> stop{false};
+  FarmOptions o;
+  o.threads = 1;
+  o.code_version = "test";
+  o.stop = &stop;
+  o.after_task = [&](int finished) { if (finished == 2) stop = true; };
+  return run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
+}
+
 // A slim copy of a stopped farm keeps no scene for the tasks not started:
 // resumed, it prepares them again, to the same bytes, and ends with the
 // outcomes of an uninterrupted run.
 TEST(Farm, ASlimCopyOfAStoppedFarmPreparesItsPackingsAgainAndResumesAlike) {
   const std::string db = temp_db("slim_stopped"), slim = temp_db("slim_stopped_copy"), ref = temp_db("slim_ref");
-  {
-    Catalog c(db, Catalog::Access::read_write);
-    std::atomic<bool> stop{false};
-    FarmOptions o;
-    o.threads = 1;
-    o.code_version = "test";
-    o.stop = &stop;
-    o.after_task = [&](int finished) { if (finished == 2) stop = true; };
-    const FarmReport r = run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o);
-    ASSERT_TRUE(r.stopped);
-    ASSERT_EQ(r.done, 2);
-  }
+  const FarmReport r = run_and_stop_after_two(db);
+  ASSERT_TRUE(r.stopped);
+  ASSERT_EQ(r.done, 2);
   const auto scenes = [](const std::string& file) {
     Catalog c(file, Catalog::Access::read_only);
     sql::Statement q(CatalogSql::db(c), "SELECT hash, scene FROM packings WHERE scene <> '' ORDER BY hash");
@@ -106,15 +109,9 @@ TEST(Farm, ASlimCopyOfAStoppedFarmPreparesItsPackingsAgainAndResumesAlike) {
 // the copy runs it again from the start and ends like an uninterrupted farm.
 TEST(Farm, ASlimCopyCanDropTheCheckpointsOfRunsStoppedMidWay) {
   const std::string db = temp_db("slim_drop"), slim = temp_db("slim_drop_copy"), ref = temp_db("slim_drop_ref");
+  ASSERT_TRUE(run_and_stop_after_two(db).stopped);
   {
     Catalog c(db, Catalog::Access::read_write);
-    std::atomic<bool> stop{false};
-    FarmOptions o;
-    o.threads = 1;
-    o.code_version = "test";
-    o.stop = &stop;
-    o.after_task = [&](int finished) { if (finished == 2) stop = true; };
-    ASSERT_TRUE(run_campaign(parse_campaign(tiny_spec(), "tiny.json"), c, o).stopped);
     CatalogSql::db(c).exec("UPDATE tasks SET status = 'running', checkpoint = X'00', checkpoint_time = 1 "
                            "WHERE id = (SELECT min(id) FROM tasks WHERE status = 'pending')");
   }
