@@ -12,7 +12,7 @@
 namespace jamfarm {
 
 Engine::Engine(const Scene& s, const EngineOptions& options)
-    : box_(s.box), model_(s.model), options_(options), prune_skin_(options.prune_skin, options.adapt_prune_skin) {
+    : box_(s.box), model_(s.model), options_(options) {
   validate(s);
   if (!(options.skin > 0)) throw std::invalid_argument("engine: skin must be > 0");
   p_.n = s.grains.size();
@@ -176,7 +176,7 @@ void Engine::prune_neighbors() {
                owner_.data(), neighbors_.raw_partner().data(), shift.data(),
                neighbors_.state().data(), model_.mu > 0 ? neighbors_.tangential().data() : nullptr};
   all.size = p_.x.size();  // the owners' positions, radii and masses as windows
-  prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), contact_range_ + prune_skin_.now(), pruned_);
+  prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), contact_range_ + prune_skin_.now(options_.prune_skin), pruned_);
   pruned_at_.reset(p_.x, p_.n, p_.first_top, plates_.x, contact_range_);
   prune_requested_ = false;
   ++timers_.prunes;
@@ -368,12 +368,12 @@ void Engine::step() {
                                             options_.shear_aware_rebuild))
     rebuild_neighbors();
   else if (prune && (prune_requested_ || pruned_at_.exceeded(p_.x, max_disp2_pruned, plates_.x, contact_range_,
-                                                                 prune_skin_.now(), box_.periodic_z,
+                                                                 prune_skin_.now(options_.prune_skin), box_.periodic_z,
                                                                  options_.shear_aware_rebuild))) {
     if (prune_requested_)
       prune_skin_.other_prune_at(step_);
     else
-      prune_skin_.rule_prunes_at(step_);
+      prune_skin_.rule_prunes_at(step_, options_.adapt_prune_skin);
     prune_neighbors();
   }
   compute_forces(/*advance_history=*/true);

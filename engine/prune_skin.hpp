@@ -18,14 +18,17 @@ class PruneSkin {
   // between the two keeps it from switching back and forth).
   static constexpr std::int64_t kRare = 100, kOften = 25;
 
-  explicit PruneSkin(double full = 0, bool adapt = true) : full_(full), now_(full), adapt_(adapt) {}
-  double now() const { return now_; }
+  // The skin in use, of the full one (EngineOptions::prune_skin: read from
+  // the options each time, so that an engine loaded from a checkpoint, whose
+  // options are loaded, has it too).
+  double now(double full) const { return halved_ ? 0.5 * full : full; }
 
-  // The displacement rule asks for a prune at `step`: the skin for it.
-  void rule_prunes_at(std::int64_t step) {
+  // The displacement rule asks for a prune at `step`: the skin for it
+  // (unchanged unless `adapt`).
+  void rule_prunes_at(std::int64_t step, bool adapt) {
     const std::int64_t since = step - last_;
-    if (adapt_ && now_ == full_ && since >= kRare) now_ = 0.5 * full_;
-    else if (adapt_ && now_ != full_ && since < kOften) now_ = full_;
+    if (adapt && !halved_ && since >= kRare) halved_ = true;
+    else if (adapt && halved_ && since < kOften) halved_ = false;
     last_ = step;
   }
   // A prune for another reason (a rebuild, new radii or masses): it says
@@ -33,8 +36,7 @@ class PruneSkin {
   void other_prune_at(std::int64_t step) { last_ = step; }
 
  private:
-  double full_, now_;
-  bool adapt_;
+  bool halved_ = false;
   std::int64_t last_ = 0;
 };
 

@@ -119,20 +119,20 @@ TEST(NeighborList, ThePrunedListGivesTheSameTrajectoryToTheLastBit) {
 }
 
 TEST(PruneSkin, HalvesWhilePrunesAreRareAndReturnsWhenTheyAreFrequent) {
-  PruneSkin skin(0.1);
-  skin.rule_prunes_at(50);  // 50 steps since the start: not rare
-  EXPECT_EQ(skin.now(), 0.1);
-  skin.rule_prunes_at(50 + PruneSkin::kRare);
-  EXPECT_EQ(skin.now(), 0.05);
+  PruneSkin skin;
+  skin.rule_prunes_at(50, true);  // 50 steps since the start: not rare
+  EXPECT_EQ(skin.now(0.1), 0.1);
+  skin.rule_prunes_at(50 + PruneSkin::kRare, true);
+  EXPECT_EQ(skin.now(0.1), 0.05);
   skin.other_prune_at(200);  // a rebuild's prune says nothing of the motion
-  EXPECT_EQ(skin.now(), 0.05);
-  skin.rule_prunes_at(200 + PruneSkin::kOften);  // at the edge: still rare enough
-  EXPECT_EQ(skin.now(), 0.05);
-  skin.rule_prunes_at(225 + PruneSkin::kOften - 1);
-  EXPECT_EQ(skin.now(), 0.1);
-  PruneSkin fixed(0.1, /*adapt=*/false);
-  fixed.rule_prunes_at(10 * PruneSkin::kRare);
-  EXPECT_EQ(fixed.now(), 0.1);
+  EXPECT_EQ(skin.now(0.1), 0.05);
+  skin.rule_prunes_at(200 + PruneSkin::kOften, true);  // at the edge: still rare enough
+  EXPECT_EQ(skin.now(0.1), 0.05);
+  skin.rule_prunes_at(225 + PruneSkin::kOften - 1, true);
+  EXPECT_EQ(skin.now(0.1), 0.1);
+  PruneSkin fixed;
+  fixed.rule_prunes_at(10 * PruneSkin::kRare, /*adapt=*/false);
+  EXPECT_EQ(fixed.now(0.1), 0.1);
 }
 
 TEST(NeighborList, TheAdaptivePruneSkinChangesTheWorkNotTheTrajectory) {
@@ -147,6 +147,23 @@ TEST(NeighborList, TheAdaptivePruneSkinChangesTheWorkNotTheTrajectory) {
   EXPECT_LT(c.scanned_pairs(), b.scanned_pairs());  // the thinner skin
   expect_identical(a, b);
   expect_identical(a, c);
+}
+
+TEST(NeighborList, AnEngineLoadedFromACheckpointPrunesAsRarelyAsTheOriginal) {
+  // Its prune skin comes from its loaded options (once it was left at zero,
+  // and the loaded engine pruned at every step: the same forces, far slower).
+  Engine a(sheared_packing());
+  a.set_applied_stress({2e-4, 0});
+  a.run(200);
+  std::stringstream saved;
+  a.save_checkpoint(saved);
+  Engine b = Engine::load_checkpoint(saved);
+  const long before_a = a.timers().prunes, before_b = b.timers().prunes;
+  a.run(500);
+  b.run(500);
+  EXPECT_LT(a.timers().prunes - before_a, 100);
+  EXPECT_LE(b.timers().prunes - before_b, a.timers().prunes - before_a + 1);
+  expect_identical(a, b);
 }
 
 TEST(NeighborList, ThePrunedListFollowsInflationAndCheckpoints) {
