@@ -11,8 +11,7 @@
 
 namespace jamfarm {
 
-Engine::Engine(const Scene& s, const EngineOptions& options)
-    : box_(s.box), model_(s.model), options_(options) {
+Engine::Engine(const Scene& s, const EngineOptions& options) : box_(s.box), model_(s.model), options_(options) {
   validate(s);
   if (!(options.skin > 0)) throw std::invalid_argument("engine: skin must be > 0");
   p_.n = s.grains.size();
@@ -176,7 +175,8 @@ void Engine::prune_neighbors() {
                owner_.data(), neighbors_.raw_partner().data(), shift.data(),
                neighbors_.state().data(), model_.mu > 0 ? neighbors_.tangential().data() : nullptr};
   all.size = p_.x.size();  // the owners' positions, radii and masses as windows
-  prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), contact_range_ + prune_skin_.now(options_.prune_skin), pruned_);
+  const double cutoff = contact_range_ + prune_skin_.now(options_.prune_skin);
+  prune_pairs(all, static_cast<std::uint32_t>(neighbors_.pairs()), cutoff, pruned_);
   pruned_at_.reset(p_.x, p_.n, p_.first_top, plates_.x, contact_range_);
   prune_requested_ = false;
   ++timers_.prunes;
