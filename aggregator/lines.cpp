@@ -39,13 +39,24 @@ FitData j2_data(const std::vector<PointSummary>& points) {
 bool holds_under_sigma(const PointSummary& p) { return p.region != Region::flow && p.region != Region::flow_and_jam; }
 bool slip_point(const PointSummary& p) { return p.slip && holds_under_sigma(p); }
 
+DeltaLVanishing::DeltaLVanishing(const std::vector<PointSummary>& points, double slip_tolerance) : tol_(slip_tolerance) {
+  for (const auto& p : points)
+    if (slip_point(p) && p.slip->value <= tol_) lowest_ = std::min(lowest_, p.phi);
+}
+
+bool DeltaLVanishing::operator()(const PointSummary& p) const {
+  const Estimate& s = *p.slip;
+  return s.value <= tol_ || (p.phi > lowest_ && s.n >= 2 && s.value - s.error <= tol_);
+}
+
 FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
   std::vector<double> phi;
   std::vector<Estimate> slip;
+  const DeltaLVanishing has_vanished(points, tol);
   vanished = false;
   for (const auto& p : points) {
     if (!slip_point(p)) continue;
-    if (p.slip->value > tol) {
+    if (!has_vanished(p)) {
       phi.push_back(p.phi);
       slip.push_back(*p.slip);
     } else {
@@ -130,9 +141,7 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
 // measured (seen: the demo box, where below the lowest such phi the unloaded
 // packings unjam or keep moving): the line lies at or below that phi.
 std::string j3_vanished_everywhere(const std::vector<PointSummary>& pts, const LineOptions& o) {
-  double lowest = 1;
-  for (const auto& p : pts)
-    if (slip_point(p) && p.slip->value <= o.slip_tolerance) lowest = std::min(lowest, p.phi);
+  const double lowest = DeltaLVanishing(pts, o.slip_tolerance).lowest();
   int unjammed = 0, moving = 0;
   for (const auto& p : pts)
     if (p.phi < lowest && holds_under_sigma(p)) {
@@ -173,10 +182,11 @@ LineFit fit_one(Line line, const std::vector<PointSummary>& pts, const LineOptio
   double max_gap = 0.5;
   if (!d.phi.empty() && line != Line::J1) {
     const double edge = *std::max_element(d.phi.begin(), d.phi.end());
+    const DeltaLVanishing has_vanished(pts, o.slip_tolerance);
     std::optional<double> above;
     for (const auto& p : pts) {
       if (p.phi <= edge) continue;
-      const bool stops = line == Line::J2 ? p.creep_runs > 0 && !p.eta : slip_point(p) && p.slip->value <= o.slip_tolerance;
+      const bool stops = line == Line::J2 ? p.creep_runs > 0 && !p.eta : slip_point(p) && has_vanished(p);
       if (stops && (!above || p.phi < *above)) above = p.phi;
     }
     if (above) {

@@ -106,4 +106,21 @@ FitData j3_data(const std::vector<PointSummary>& points, double slip_tolerance, 
 bool holds_under_sigma(const PointSummary& p);
 bool slip_point(const PointSummary& p);
 
+// Whether Delta L has vanished at a slip_point: its mean over the seeds lies
+// within slip_tolerance, or, above the lowest phi where it does, within one
+// standard error of it (two runs or more). Above where Delta L vanished, a
+// mean at the resolution is no evidence of slip, and counted as slip it
+// would lift phi_J3's bound off the data (seen: the demo box at sigma 1e-3,
+// 0.0103 +- 0.0060 D at 0.68 above 0.0018 D at 0.67, and phi_J3 not located).
+class DeltaLVanishing {
+ public:
+  DeltaLVanishing(const std::vector<PointSummary>& points, double slip_tolerance);
+  bool operator()(const PointSummary& p) const;
+  // The lowest phi where the mean lies within the tolerance (1 where none does).
+  double lowest() const { return lowest_; }
+
+ private:
+  double tol_, lowest_ = 1;
+};
+
 }  // namespace jamfarm

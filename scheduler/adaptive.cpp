@@ -460,9 +460,10 @@ class TargetPlanner {
     const double tol = spec_.protocol_specs.creep.slip_tolerance, prec = t_.precision_of(Line::J3);
     std::vector<double> slipping, vanished, stuck_without_cycle;
     double top_cycle = 0;
+    const DeltaLVanishing has_vanished(points_, tol);
     for (const auto& p : points_) {
       if (slip_point(p)) {
-        (p.slip->value > tol ? slipping : vanished).push_back(p.phi);
+        (has_vanished(p) ? vanished : slipping).push_back(p.phi);
         top_cycle = std::max(top_cycle, p.phi);
       } else if (p.cycle_runs == 0 && jammed_region(p.region)) {
         // (cycle_runs, not slip: a point whose cycles never came to rest has

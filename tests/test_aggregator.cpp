@@ -827,6 +827,50 @@ TEST(Lines, PhiJ3WhereDeltaLVanishedEverywhereItWasMeasuredIsBoundedFromAbove) {
       << l.j3.reason;
 }
 
+// Above the lowest phi where Delta L vanished, a point whose mean over its
+// seeds lies within one standard error of the tolerance has vanished too: it
+// does not lift phi_J3's bound (seen: the demo box at sigma 1e-3, 0.0103 +-
+// 0.0060 D at 0.68 above 0.0018 D at 0.67). One run there, whose error is
+// only a placeholder, and a mean clearly above the tolerance still count as slip.
+TEST(Lines, AMeanAtTheResolutionAboveWhereDeltaLVanishedDoesNotLiftPhiJ3sBound) {
+  auto campaign = [](std::vector<double> top) {
+    std::vector<RunRecord> runs;
+    for (int k = 0; k <= 9; ++k) {
+      const double phi = 0.60 + 0.005 * k;
+      for (long s = 1; s <= 4; ++s) {
+        RunRecord r = testing::synthetic_run("cycle", phi, s);
+        r.slip = 100 * std::pow(0.65 - phi, 1.5) * (1 + 0.05 * (s - 2.5));
+        runs.push_back(r);
+      }
+    }
+    for (long s = 1; s <= 4; ++s) {
+      RunRecord r = testing::synthetic_run("cycle", 0.65, s);
+      r.slip = 0.002;
+      runs.push_back(r);
+    }
+    for (std::size_t s = 0; s < top.size(); ++s) {
+      RunRecord r = testing::synthetic_run("cycle", 0.66, static_cast<long>(s) + 1);
+      r.slip = top[s];
+      runs.push_back(r);
+    }
+    LineOptions o;
+    o.bootstrap = 40;
+    return fit_lines(runs, o).j3;
+  };
+  const LineFit at_resolution = campaign({0.004, 0.008, 0.016, 0.020});  // 0.012 +- 0.0037 D
+  ASSERT_TRUE(at_resolution.ok) << at_resolution.reason;
+  ASSERT_TRUE(at_resolution.bound);
+  EXPECT_EQ(*at_resolution.bound, 0.65);
+  EXPECT_LE(at_resolution.phi_c, 0.65 + 1e-12);
+  EXPECT_EQ(at_resolution.points, 10);
+
+  for (const auto& top : {std::vector<double>{0.012}, std::vector<double>{0.029, 0.030, 0.031, 0.030}}) {
+    const LineFit slips = campaign(top);
+    EXPECT_FALSE(slips.bound && *slips.bound == 0.65) << top.size() << " runs at 0.66";
+    EXPECT_EQ(slips.points, 11) << top.size() << " runs at 0.66";
+  }
+}
+
 TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
   // One jammed run: Z's error is |Z| (a weight for the fits, not a spread);
   // three: the standard error of the mean.
