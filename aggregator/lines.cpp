@@ -389,6 +389,13 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
       LineFit r =
           fit_one(f->line, bp, o, 0, f->method == FitMethod::inflection ? J3Method::inflection : J3Method::power_law);
       if (!r.ok) continue;
+      // A line held at its bracket, whose replica has no bracket of its own
+      // (its top point's seeds drawn so that Delta L no longer vanishes
+      // above it), is there extrapolated beyond the data: no location, as
+      // the same fit of the data would not be one. Counted, its phi_c of
+      // 0.70 - 1.0 had made the error (seen: 0.670 +- 0.057 at mu 0.5, the
+      // 8 x 8 x 8 box, from 10 of 200 replicas; the rest within 0.014).
+      if (f->at_bound && f->bound && !r.bound) continue;
       pc[f->line].push_back(r.phi_c);
       ex[f->line].push_back(r.exponent);
       am[f->line].push_back(r.amplitude);

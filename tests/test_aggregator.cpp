@@ -831,7 +831,9 @@ TEST(Lines, PhiJ3WhereDeltaLVanishedEverywhereItWasMeasuredIsBoundedFromAbove) {
 // seeds lies within one standard error of the tolerance has vanished too: it
 // does not lift phi_J3's bound (seen: the demo box at sigma 1e-3, 0.0103 +-
 // 0.0060 D at 0.68 above 0.0018 D at 0.67). One run there, whose error is
-// only a placeholder, and a mean clearly above the tolerance still count as slip.
+// only a placeholder, and a mean clearly above the tolerance still count as
+// slip. A bootstrap replica that draws the ambiguous point's larger seeds
+// has no bracket, and is not counted as a location.
 TEST(Lines, AMeanAtTheResolutionAboveWhereDeltaLVanishedDoesNotLiftPhiJ3sBound) {
   auto campaign = [](std::vector<double> top) {
     std::vector<RunRecord> runs;
@@ -863,6 +865,11 @@ TEST(Lines, AMeanAtTheResolutionAboveWhereDeltaLVanishedDoesNotLiftPhiJ3sBound) 
   EXPECT_EQ(*at_resolution.bound, 0.65);
   EXPECT_LE(at_resolution.phi_c, 0.65 + 1e-12);
   EXPECT_EQ(at_resolution.points, 10);
+  // Replicas whose draws at 0.66 slip again have no bracket: extrapolations
+  // beyond the data, not locations; the rest give the bracket's half-width.
+  EXPECT_LT(at_resolution.bootstrap_ok, 40);
+  EXPECT_GE(at_resolution.bootstrap_ok, 20);
+  EXPECT_NEAR(at_resolution.phi_c_err, 0.0025, 1e-3);
 
   for (const auto& top : {std::vector<double>{0.012}, std::vector<double>{0.029, 0.030, 0.031, 0.030}}) {
     const LineFit slips = campaign(top);
