@@ -505,14 +505,44 @@ class TargetPlanner {
     // A fit with too large an error, or one unstable over the seeds (the
     // bootstrap's replicas do not converge), wants the same.
     if ((f.ok && f.phi_c_err > prec) || f.unstable) {
+      const std::string why = f.ok ? "J3: error " + fmt(f.phi_c_err) + " > " + fmt(prec) : "J3: " + f.reason;
+      if (f.ok && f.method == FitMethod::power_law_at_bracket && f.bound && !slipping.empty() &&
+          *f.bound - slipping.back() <= prec + 1e-9) {
+        more_cycles_at_the_bracket(slipping.back(), *f.bound, vanished, why);
+        return;
+      }
       // The error is the scatter of Delta L between seeds and the spacing
       // of the points: more cycles at every slipping phi, the highest first,
       // and phi between them where they are more than a quarter precision apart.
-      const std::string why = f.ok ? "J3: error " + fmt(f.phi_c_err) + " > " + fmt(prec) : "J3: " + f.reason;
       for (auto it = slipping.rbegin(); it != slipping.rend(); ++it) add(*it, "cycle", a_.seeds_min, why + ": more cycles");
       if (slipping.size() >= 2)
         fill(slipping.front(), slipping.back(), 2, prec, why + ": phi between the slipping ones", true);
     }
+  }
+
+  // phi_J3 held at its bracket (the highest slipping phi, the lowest
+  // vanished one above it) with an error above its target, the bracket
+  // bisected to the precision (a wider one is bisected first: its half is
+  // the error then): the error is how often the replicas' draws
+  // move the bracket, i.e. turn a point at either end, or the next one
+  // above, from slipping to vanished or back. Cycles there decide them;
+  // cycles further below do not (seen: the demo box at sigma 1e-3, whose
+  // rounds 7 - 12 put ~200 cycles at 0.635 - 0.665 while the error came from
+  // 0.68; 8 x 8 x 8 at mu 1, whose replicas' bracket ends lie anywhere in
+  // 0.6528 - 0.67). The points above the bracket whose mean is above the
+  // tolerance (vanished only within their error) come with them.
+  void more_cycles_at_the_bracket(double edge, double bound, const std::vector<double>& vanished,
+                                  const std::string& why) {
+    std::vector<double> above;
+    for (double x : vanished)
+      if (x > bound) above.push_back(x);
+    std::sort(above.begin(), above.end());
+    const double tol = spec_.protocol_specs.creep.slip_tolerance;
+    std::set<double> at{edge, bound};
+    if (!above.empty()) at.insert(above.front());
+    for (const auto& p : points_)
+      if (p.phi > bound && slip_point(p) && p.slip->value > tol) at.insert(p.phi);
+    for (double x : at) add(x, "cycle", a_.seeds_min, why + ": more cycles at the bracket " + fmt(edge) + " - " + fmt(bound));
   }
 
   // phi_J3 from the cusp of the jammed packings' pressure

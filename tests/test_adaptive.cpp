@@ -579,6 +579,49 @@ TEST(Adaptive, AnUnstablePhiJ3GetsMoreCyclesAtItsSlippingPhi) {
   EXPECT_GE(more_cycles, 4) << plan.stop_text;
 }
 
+// phi_J3 held at its bracket 0.6525 - 0.655 (narrower than the precision)
+// with an error above its target: more cycles go to the bracket's ends, the
+// next vanished phi above them and the points above whose mean is at the
+// resolution (vanished only within its error), not to the slipping phi
+// below (seen: the demo box at sigma 1e-3, ~200 cycles at 0.635 - 0.665
+// that left its error where it was).
+TEST(Adaptive, APhiJ3HeldAtItsBracketGetsItsMoreCyclesAtTheBracket) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");  // precision 0.003
+  auto runs = cycles_with_slip({{0.62, 1.0}, {0.63, 0.5}, {0.64, 0.2}, {0.645, 0.1}, {0.6525, 0.03}});
+  const std::map<double, std::vector<double>> at_the_top = {{0.655, {0.002, 0.006, 0.010, 0.014}},
+                                                            {0.66, {0.001, 0.004, 0.012, 0.015}},
+                                                            {0.67, {0.003, 0.004, 0.004, 0.005}},
+                                                            {0.68, {0.004, 0.008, 0.014, 0.018}}};
+  for (const auto& [phi, slips] : at_the_top)
+    for (std::size_t k = 0; k < slips.size(); ++k) {
+      RunRecord r = testing::synthetic_run("cycle", phi, static_cast<long>(k) + 1);
+      r.regime = "none";
+      r.slip = slips[k];
+      runs.push_back(r);
+    }
+  LineOptions o;
+  o.bootstrap = 60;
+  const PhaseLines lines = fit_lines(runs, o);
+  ASSERT_TRUE(lines.j3.ok) << lines.j3.reason;
+  ASSERT_EQ(lines.j3.method, FitMethod::power_law_at_bracket);
+  ASSERT_TRUE(lines.j3.bound);
+  EXPECT_EQ(*lines.j3.bound, 0.655);
+  ASSERT_GT(lines.j3.phi_c_err, 0.003);  // from the replicas whose bracket moved up
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  std::set<double> more;
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) {
+    proposed += "\n" + std::to_string(p.phi) + " " + p.protocol + ": " + p.reason;
+    if (p.reason.find("more cycles") != std::string::npos) {
+      EXPECT_EQ(p.protocol, "cycle");
+      more.insert(p.phi);
+    }
+  }
+  EXPECT_EQ(more, (std::set<double>{0.6525, 0.655, 0.66, 0.68})) << proposed;
+}
+
 // A round cut short by its cap still serves every Flow & Jam point that
 // phi_J1 wants jams from, not only the lowest (in the paper campaign 0.6413
 // and 0.6419 kept one jam each for rounds 10 - 13 while the highest unjammed
