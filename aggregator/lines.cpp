@@ -40,13 +40,19 @@ bool holds_under_sigma(const PointSummary& p) { return p.region != Region::flow 
 bool slip_point(const PointSummary& p) { return p.slip && holds_under_sigma(p); }
 
 DeltaLVanishing::DeltaLVanishing(const std::vector<PointSummary>& points, double slip_tolerance) : tol_(slip_tolerance) {
+  double lowest_slip = 1;
+  for (const auto& p : points) {
+    if (!slip_point(p)) continue;
+    double& lowest = p.slip->value <= tol_ ? lowest_ : lowest_slip;
+    lowest = std::min(lowest, p.phi);
+  }
   for (const auto& p : points)
-    if (slip_point(p) && p.slip->value <= tol_) lowest_ = std::min(lowest_, p.phi);
+    if (slip_point(p) && p.slip->value <= tol_ && p.phi > lowest_slip) above_slip_ = std::min(above_slip_, p.phi);
 }
 
 bool DeltaLVanishing::operator()(const PointSummary& p) const {
   const Estimate& s = *p.slip;
-  return s.value <= tol_ || (p.phi > lowest_ && s.n >= 2 && s.value - s.error <= tol_);
+  return s.value <= tol_ || (p.phi > above_slip_ && s.n >= 2 && s.value - s.error <= tol_);
 }
 
 FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {

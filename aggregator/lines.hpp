@@ -107,8 +107,10 @@ bool holds_under_sigma(const PointSummary& p);
 bool slip_point(const PointSummary& p);
 
 // Whether Delta L has vanished at a slip_point: its mean over the seeds lies
-// within slip_tolerance, or, above the lowest phi where it does, within one
-// standard error of it (two runs or more). Above where Delta L vanished, a
+// within slip_tolerance, or, above the lowest phi where it does above a
+// slipping one (a vanished point below every slipping phi is one cycle's
+// scatter, not the line), within one standard error of it (two runs or
+// more). Above where Delta L vanished, a
 // mean at the resolution is no evidence of slip, and counted as slip it
 // would lift phi_J3's bound off the data (seen: the demo box at sigma 1e-3,
 // 0.0103 +- 0.0060 D at 0.68 above 0.0018 D at 0.67, and phi_J3 not located).
@@ -120,7 +122,7 @@ class DeltaLVanishing {
   double lowest() const { return lowest_; }
 
  private:
-  double tol_, lowest_ = 1;
+  double tol_, lowest_ = 1, above_slip_ = 1;
 };
 
 }  // namespace jamfarm

@@ -876,6 +876,21 @@ TEST(Lines, AMeanAtTheResolutionAboveWhereDeltaLVanishedDoesNotLiftPhiJ3sBound) 
     EXPECT_FALSE(slips.bound && *slips.bound == 0.65) << top.size() << " runs at 0.66";
     EXPECT_EQ(slips.points, 11) << top.size() << " runs at 0.66";
   }
+
+  // A vanished cycle below every slipping phi is one cycle's scatter, not
+  // the line: a mean at the resolution above it, and below where Delta L
+  // vanishes above the slipping phi, is slip, a point of the fit.
+  std::vector<RunRecord> runs;
+  for (double phi : {0.59, 0.60, 0.61, 0.62, 0.63, 0.64, 0.65})
+    for (long s = 1; s <= 4; ++s) {
+      RunRecord r = testing::synthetic_run("cycle", phi, s);
+      r.slip = phi == 0.59 || phi == 0.65 ? 0.002 : phi == 0.63 ? 0.001 + 0.004 * s : 100 * std::pow(0.65 - phi, 1.5);
+      runs.push_back(r);
+    }
+  const LineFit low_scatter = fit_lines(runs).j3;
+  EXPECT_EQ(low_scatter.points, 5) << low_scatter.reason;  // 0.60 - 0.64, 0.63 (0.011 +- 0.0026 D) among them
+  ASSERT_TRUE(low_scatter.bound);
+  EXPECT_EQ(*low_scatter.bound, 0.65);
 }
 
 TEST(Points, AnEstimateCountsItsRunsAndOneRunHasOnlyAPlaceholderError) {
