@@ -67,6 +67,14 @@ std::optional<json> adaptive_status(Catalog& catalog) {
   return a;
 }
 
+// "from their checkpoints", "from the start: none has a checkpoint", "2 from their checkpoints, 1 from the start"
+std::string stale_restart_text(std::int64_t stale, std::int64_t checkpointed) {
+  if (checkpointed == stale) return "from their checkpoints";
+  if (checkpointed == 0) return "from the start: none has a checkpoint";
+  return std::to_string(checkpointed) + " from their checkpoints, " + std::to_string(stale - checkpointed) +
+         " from the start";
+}
+
 json status_json(const std::string& db) {
   Catalog catalog(db, Catalog::Access::read_only);
   json s{{"catalog", db}, {"campaign", catalog.campaign_name().value_or("")}};
@@ -92,6 +100,13 @@ json status_json(const std::string& db) {
   const auto writer = WriterLock::holder(db);
   s["writer"] = writer ? json(*writer) : json(nullptr);
   s["stale_running"] = writer ? 0 : total["running"];
+  // Which of them resume from a checkpoint (the rest start again: a slim
+  // --drop-checkpoints copy, or a run killed before its first checkpoint).
+  std::int64_t checkpointed = 0;
+  if (!writer)
+    for (const auto& t : catalog.tasks())
+      if (t.status == "running" && catalog.checkpoint(t.id)) ++checkpointed;
+  s["stale_checkpointed"] = checkpointed;
   const Spent spent = catalog.spent();
   s["spent"] = {{"particle_steps", spent.particle_steps}, {"core_hours", spent.core_hours}, {"tasks", spent.tasks}};
   if (auto a = adaptive_status(catalog)) s["adaptive"] = *a;
@@ -159,8 +174,9 @@ void print_status(const json& s) {
     std::cout << "  being written by " << s["writer"].get<std::string>() << "\n";
   else if (s["stale_running"].get<std::int64_t>() > 0)
     std::cout << "  the " << s["stale_running"] << " running tasks are stale: the process that ran them is gone "
-              << "(stopped or killed); jamfarm resume --db " << s["catalog"].get<std::string>()
-              << " runs them again (from their checkpoints)\n";
+              << "(stopped or killed); jamfarm resume --db " << s["catalog"].get<std::string>() << " runs them again ("
+              << stale_restart_text(s["stale_running"].get<std::int64_t>(), s["stale_checkpointed"].get<std::int64_t>())
+              << ")\n";
   if (s.contains("adaptive")) print_adaptive(s["adaptive"]);
   if (!s["failures"].empty()) std::cout << "failures:\n";
   for (const auto& f : s["failures"])

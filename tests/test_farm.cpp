@@ -563,6 +563,8 @@ TEST(Farm, ASecondWriterIsRefusedAndAKilledHolderLeavesNoLock) {
   EXPECT_EQ(after.find("being written by"), std::string::npos) << after;
   if (after.find(" 0 running") == std::string::npos) {
     EXPECT_NE(after.find("running tasks are stale"), std::string::npos) << after;
+    // killed within a second, long before the first checkpoint (every 5 minutes)
+    EXPECT_NE(after.find("runs them again (from the start: none has a checkpoint)"), std::string::npos) << after;
   }
   // The lock went with it: resume runs, and the campaign ends complete.
   ASSERT_EQ(wait_exit(launch("exec " + bin + " resume --db " + db + " --threads 2")), 0);
