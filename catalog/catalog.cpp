@@ -346,10 +346,12 @@ void Catalog::fail(std::int64_t task, const std::string& error, double wall_seco
   u.bind(1, now_utc()).bind(2, error).bind(3, wall_seconds).bind(4, task).run();
 }
 
-void Catalog::store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time) {
+void Catalog::store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time, double wall_seconds) {
   std::lock_guard lock(mutex_);
-  sql::Statement u(db_, "UPDATE tasks SET checkpoint = ?, checkpoint_time = ? WHERE id = ?");
-  u.bind_blob(1, bytes).bind(2, sim_time).bind(3, task).run();
+  sql::Statement u(db_,
+                   "UPDATE tasks SET checkpoint = ?, checkpoint_time = ?, wall_seconds = coalesce(wall_seconds, 0) + ? "
+                   "WHERE id = ?");
+  u.bind_blob(1, bytes).bind(2, sim_time).bind(3, wall_seconds).bind(4, task).run();
 }
 
 std::optional<std::string> Catalog::checkpoint(std::int64_t task) {

@@ -107,7 +107,10 @@ class Catalog {
   void start(std::int64_t task, const std::string& host);
   void finish(std::int64_t task, const nlohmann::json& outcome, const nlohmann::json& series, double wall_seconds);
   void fail(std::int64_t task, const std::string& error, double wall_seconds);
-  void store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time);
+  // wall_seconds: the run's time since its previous checkpoint (or its
+  // start), added to the task's, so that a run stopped and resumed counts
+  // every segment whose work the checkpoint keeps, as its particle-steps do.
+  void store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time, double wall_seconds = 0);
   std::optional<std::string> checkpoint(std::int64_t task);
 
   std::vector<StatusCount> status_counts();

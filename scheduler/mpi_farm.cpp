@@ -15,6 +15,7 @@
 #include <mutex>
 #include <set>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "scheduler/progress.hpp"
@@ -145,7 +146,8 @@ class Coordinator {
           progress.update(report_.done, report_.failed);
           break;
         case kCheckpoint:
-          catalog_.store_checkpoint(m->header["task"].get<std::int64_t>(), m->payload, m->header["time"].get<double>());
+          catalog_.store_checkpoint(m->header["task"].get<std::int64_t>(), m->payload, m->header["time"].get<double>(),
+                                    m->header.value("seconds", 0.0));
           break;
         case kStop: begin_stop(); break;
         case kBye:
@@ -364,7 +366,11 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
     if (w.tag == kDone) return;
     const json& h = w.header;
     const auto t0 = std::chrono::steady_clock::now();
-    auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    double counted = 0;  // seconds already sent with a checkpoint
+    auto uncounted_seconds = [&] {
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return now - std::exchange(counted, now);
+    };
     if (h["kind"] == "packing") {
       json r{{"kind", "packing"}, {"hash", h["hash"]}};
       try {
@@ -389,7 +395,7 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
       TaskResult t = run_task(
           input,
           [&](const std::string& bytes, double time) {
-            channel.post(kCheckpoint, {{"task", input.task.id}, {"time", time}}, bytes);
+            channel.post(kCheckpoint, {{"task", input.task.id}, {"time", time}, {"seconds", uncounted_seconds()}}, bytes);
           },
           &stop);
       r["interrupted"] = t.interrupted;
@@ -399,7 +405,7 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
     } catch (const std::exception& e) {
       r["error"] = e.what();
     }
-    r["seconds"] = seconds();
+    r["seconds"] = uncounted_seconds();
     channel.post(kResult, std::move(r));
   }
 }

@@ -322,6 +322,21 @@ TEST(Checkpoint, OneFromAnotherVersionRestartsTheRunFromItsPacking) {
                std::runtime_error);
 }
 
+// A run stopped and resumed counts the time of every segment its
+// checkpoints keep, as its particle-steps count every step: each checkpoint
+// adds the wall time since the previous one (a resumed creep run of the
+// paper campaign had counted 25 s for its 4e6 steps).
+TEST(Catalog, ACheckpointAddsTheRunsTimeSinceThePreviousOne) {
+  const std::string db = temp_db("checkpoint_time");
+  run_farm(tiny_spec(), db, 1);
+  Catalog c(db, Catalog::Access::read_write);
+  const double before = c.spent().core_hours;
+  const std::int64_t id = c.tasks().front().id;
+  c.store_checkpoint(id, "bytes", 1.0, 36.0);
+  c.store_checkpoint(id, "bytes", 2.0, 72.0);
+  EXPECT_NEAR(c.spent().core_hours - before, 0.03, 1e-12);
+}
+
 // kill -9 the farm at several moments, resume, and compare with an
 // uninterrupted run.
 TEST(Farm, KilledAndResumedEqualsUninterrupted) {
