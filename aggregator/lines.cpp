@@ -55,10 +55,9 @@ bool DeltaLVanishing::operator()(const PointSummary& p) const {
   return s.value <= tol_ || (p.phi > above_slip_ && s.n >= 2 && s.value - s.error <= tol_);
 }
 
-FitData j3_data(const std::vector<PointSummary>& points, double tol, bool& vanished) {
+FitData j3_data(const std::vector<PointSummary>& points, const DeltaLVanishing& has_vanished, bool& vanished) {
   std::vector<double> phi;
   std::vector<Estimate> slip;
-  const DeltaLVanishing has_vanished(points, tol);
   vanished = false;
   for (const auto& p : points) {
     if (!slip_point(p)) continue;
@@ -171,6 +170,7 @@ LineFit fit_one(Line line, const std::vector<PointSummary>& pts, const LineOptio
   LineFit f;
   f.line = line;
   f.method = FitMethod::power_law;
+  const DeltaLVanishing has_vanished(pts, o.slip_tolerance);  // phi_J3's data and bound
   FitData d;
   CriticalSide side = CriticalSide::above_data;
   if (line == Line::J1) {
@@ -180,7 +180,7 @@ LineFit fit_one(Line line, const std::vector<PointSummary>& pts, const LineOptio
     d = j2_data(pts);
   } else {
     bool vanished = false;
-    d = j3_data(pts, o.slip_tolerance, vanished);
+    d = j3_data(pts, has_vanished, vanished);
     if (method == J3Method::from_data) method = vanished ? J3Method::power_law : J3Method::inflection;
   }
   const bool use_inflection = line == Line::J3 && method == J3Method::inflection;
@@ -188,7 +188,6 @@ LineFit fit_one(Line line, const std::vector<PointSummary>& pts, const LineOptio
   double max_gap = 0.5;
   if (!d.phi.empty() && line != Line::J1) {
     const double edge = *std::max_element(d.phi.begin(), d.phi.end());
-    const DeltaLVanishing has_vanished(pts, o.slip_tolerance);
     std::optional<double> above;
     for (const auto& p : pts) {
       if (p.phi <= edge) continue;

@@ -100,7 +100,6 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = 
 // What a line is fitted to, from the point summaries.
 FitData j1_data(const std::vector<PointSummary>& points);
 FitData j2_data(const std::vector<PointSummary>& points);
-FitData j3_data(const std::vector<PointSummary>& points, double slip_tolerance, bool& vanished);
 // A point whose creep runs do not place it in Flow or Flow & Jam (or that
 // has none): a stress cycle there measures slip, not a flow.
 bool holds_under_sigma(const PointSummary& p);
@@ -110,10 +109,10 @@ bool slip_point(const PointSummary& p);
 // within slip_tolerance, or, above the lowest phi where it does above a
 // slipping one (a vanished point below every slipping phi is one cycle's
 // scatter, not the line), within one standard error of it (two runs or
-// more). Above where Delta L vanished, a
-// mean at the resolution is no evidence of slip, and counted as slip it
-// would lift phi_J3's bound off the data (seen: the demo box at sigma 1e-3,
-// 0.0103 +- 0.0060 D at 0.68 above 0.0018 D at 0.67, and phi_J3 not located).
+// more). Above where Delta L vanished, a mean at the resolution is no
+// evidence of slip, and counted as slip it would lift phi_J3's bound off the
+// data (seen: the demo box at sigma 1e-3, 0.0103 +- 0.0060 D at 0.68 above
+// 0.0018 D at 0.67, and phi_J3 not located).
 class DeltaLVanishing {
  public:
   DeltaLVanishing(const std::vector<PointSummary>& points, double slip_tolerance);
@@ -124,5 +123,8 @@ class DeltaLVanishing {
  private:
   double tol_, lowest_ = 1, above_slip_ = 1;
 };
+// Delta L at the points that hold under sigma and where it has not vanished
+// (`vanished`: whether it has anywhere).
+FitData j3_data(const std::vector<PointSummary>& points, const DeltaLVanishing& has_vanished, bool& vanished);
 
 }  // namespace jamfarm

@@ -105,7 +105,7 @@ json status_json(const std::string& db) {
   std::int64_t checkpointed = 0;
   if (!writer)
     for (const auto& t : catalog.tasks())
-      if (t.status == "running" && catalog.checkpoint(t.id)) ++checkpointed;
+      if (t.status == "running" && catalog.has_checkpoint(t.id)) ++checkpointed;
   s["stale_checkpointed"] = checkpointed;
   const Spent spent = catalog.spent();
   s["spent"] = {{"particle_steps", spent.particle_steps}, {"core_hours", spent.core_hours}, {"tasks", spent.tasks}};

@@ -362,6 +362,13 @@ std::optional<std::string> Catalog::checkpoint(std::int64_t task) {
   return q.blob(0);
 }
 
+bool Catalog::has_checkpoint(std::int64_t task) {
+  std::lock_guard lock(mutex_);
+  sql::Statement q(db_, "SELECT 1 FROM tasks WHERE id = ? AND checkpoint IS NOT NULL");
+  q.bind(1, task);
+  return q.step();
+}
+
 std::vector<StatusCount> Catalog::status_counts() {
   std::lock_guard lock(mutex_);
   sql::Statement q(db_, "SELECT sigma, mu, status, count(*) FROM tasks GROUP BY sigma, mu, status ORDER BY sigma, mu");

@@ -112,6 +112,7 @@ class Catalog {
   // every segment whose work the checkpoint keeps, as its particle-steps do.
   void store_checkpoint(std::int64_t task, const std::string& bytes, double sim_time, double wall_seconds = 0);
   std::optional<std::string> checkpoint(std::int64_t task);
+  bool has_checkpoint(std::int64_t task);  // without reading it
 
   std::vector<StatusCount> status_counts();
 

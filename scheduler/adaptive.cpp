@@ -533,13 +533,10 @@ class TargetPlanner {
   // tolerance (vanished only within their error) come with them.
   void more_cycles_at_the_bracket(double edge, double bound, const std::vector<double>& vanished,
                                   const std::string& why) {
-    std::vector<double> above;
-    for (double x : vanished)
-      if (x > bound) above.push_back(x);
-    std::sort(above.begin(), above.end());
     const double tol = spec_.protocol_specs.creep.slip_tolerance;
     std::set<double> at{edge, bound};
-    if (!above.empty()) at.insert(above.front());
+    const auto next = std::upper_bound(vanished.begin(), vanished.end(), bound);  // (in order of phi)
+    if (next != vanished.end()) at.insert(*next);
     for (const auto& p : points_)
       if (p.phi > bound && slip_point(p) && p.slip->value > tol) at.insert(p.phi);
     for (double x : at) add(x, "cycle", a_.seeds_min, why + ": more cycles at the bracket " + fmt(edge) + " - " + fmt(bound));

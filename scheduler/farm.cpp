@@ -5,15 +5,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <set>
-#include <utility>
 
+#include "scheduler/lap_clock.hpp"
 #include "scheduler/progress.hpp"
 #include "scheduler/task_runner.hpp"
 #include "scheduler/tasks.hpp"
@@ -229,12 +228,7 @@ enum class TaskEnd { done, failed, interrupted, catalog_failed };
 // its outcome or its failure stored.
 TaskEnd run_stored_task(const TaskRecord& t, Catalog& catalog, const FarmOptions& o,
                         const std::map<std::string, std::string>& packing_error, CatalogFailure& catalog_failure) {
-  const auto t0 = std::chrono::steady_clock::now();
-  double counted = 0;  // seconds already added to the task's wall time (at its checkpoints)
-  auto uncounted_seconds = [&] {
-    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return now - std::exchange(counted, now);
-  };
+  LapClock clock;
   try {
     catalog.start(t.id, o.host);
     if (auto it = packing_error.find(t.packing_hash); it != packing_error.end())
@@ -243,18 +237,18 @@ TaskEnd run_stored_task(const TaskRecord& t, Catalog& catalog, const FarmOptions
     if (!packing) throw std::runtime_error("its packing " + t.packing_hash + " is not in the catalog");
     const TaskInput input{t, *packing, catalog.checkpoint(t.id)};
     const CheckpointSink sink = [&](const std::string& bytes, double time) {
-      catalog.store_checkpoint(t.id, bytes, time, uncounted_seconds());
+      catalog.store_checkpoint(t.id, bytes, time, clock.lap());
     };
     const TaskResult r = o.executor ? o.executor->run(input, sink, o.stop) : run_task(input, sink, o.stop);
     if (r.interrupted) return TaskEnd::interrupted;
-    catalog.finish(t.id, r.outcome, r.series, uncounted_seconds());
+    catalog.finish(t.id, r.outcome, r.series, clock.lap());
     return TaskEnd::done;
   } catch (const sql::SqliteError& e) {
     catalog_failure.keep(e);  // the catalog itself failed: nothing more can be recorded
     return TaskEnd::catalog_failed;
   } catch (const std::exception& e) {
     try {
-      catalog.fail(t.id, e.what(), uncounted_seconds());
+      catalog.fail(t.id, e.what(), clock.lap());
     } catch (const std::exception& f) {
       // The task stays 'running' (resume retries it); say why it is not marked failed.
       std::cerr << "jamfarm: task " << t.id << " failed (" << e.what() << ") and the catalog could not record it: "

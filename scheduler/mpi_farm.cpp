@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "scheduler/lap_clock.hpp"
 #include "scheduler/progress.hpp"
 #include "scheduler/task_runner.hpp"
 #include "scheduler/tasks.hpp"
@@ -365,12 +366,7 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
     const Message w = channel.ask(host);
     if (w.tag == kDone) return;
     const json& h = w.header;
-    const auto t0 = std::chrono::steady_clock::now();
-    double counted = 0;  // seconds already sent with a checkpoint
-    auto uncounted_seconds = [&] {
-      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      return now - std::exchange(counted, now);
-    };
+    LapClock clock;
     if (h["kind"] == "packing") {
       json r{{"kind", "packing"}, {"hash", h["hash"]}};
       try {
@@ -395,7 +391,7 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
       TaskResult t = run_task(
           input,
           [&](const std::string& bytes, double time) {
-            channel.post(kCheckpoint, {{"task", input.task.id}, {"time", time}, {"seconds", uncounted_seconds()}}, bytes);
+            channel.post(kCheckpoint, {{"task", input.task.id}, {"time", time}, {"seconds", clock.lap()}}, bytes);
           },
           &stop);
       r["interrupted"] = t.interrupted;
@@ -405,7 +401,7 @@ void compute_loop(WorkerChannel& channel, const CampaignSpec& spec, const std::a
     } catch (const std::exception& e) {
       r["error"] = e.what();
     }
-    r["seconds"] = uncounted_seconds();
+    r["seconds"] = clock.lap();
     channel.post(kResult, std::move(r));
   }
 }
