@@ -327,6 +327,11 @@ void widen_j1_to_profile(LineFit& f, const std::vector<PointSummary>& pts) {
 
 }  // namespace
 
+ProfiledLaw j1_profiled_law(const LineFit& j1, const std::vector<PointSummary>& points, double phi_c) {
+  if (j1.data.phi.empty()) return {};
+  return count_profiled_law(j1.data, phi_c, lowest_j1_allowed(j1, points));
+}
+
 std::pair<double, double> error_bar(const LineFit& f) {
   return f.error_below_above ? *f.error_below_above : std::pair(f.phi_c_err, f.phi_c_err);
 }

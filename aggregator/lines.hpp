@@ -100,6 +100,10 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o = 
 // What a line is fitted to, from the point summaries.
 FitData j1_data(const std::vector<PointSummary>& points);
 FitData j2_data(const std::vector<PointSummary>& points);
+// phi_J1's counts held at phi_c (count_profiled_law), the profile's scan
+// reaching down to the lowest phi_J1 the data can locate, as its error's:
+// the law new runs must rule out for the error to narrow to phi_c's side.
+ProfiledLaw j1_profiled_law(const LineFit& j1, const std::vector<PointSummary>& points, double phi_c);
 // A point whose creep runs do not place it in Flow or Flow & Jam (or that
 // has none): a stress cycle there measures slip, not a flow.
 bool holds_under_sigma(const PointSummary& p);

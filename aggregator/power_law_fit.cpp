@@ -152,10 +152,17 @@ bool exponent_resolved(Eigen::NumericalDiff<Residuals>& nd, const Eigen::VectorX
 }
 
 // The least deviance of counts at a fixed phi_c (gap parameter q) over the
-// exponent: a grid from -12 to 1, then golden-section refinement.
-double profile_deviance(const Prepared& d, const Residuals& f, double q, double events) {
+// exponent: a grid from -12 to 1, then golden-section refinement; the law
+// that has it in `law` (a, p, q) when asked.
+double profile_deviance(const Prepared& d, const Residuals& f, double q, double events,
+                        Eigen::VectorXd* law = nullptr) {
   Eigen::VectorXd x(3);
-  auto at = [&](double p) { return deviance_at(d, f, p, q, events, x); };
+  double least = std::numeric_limits<double>::infinity();
+  auto at = [&](double p) {
+    const double v = deviance_at(d, f, p, q, events, x);
+    if (law && v < least) least = v, *law = x;
+    return v;
+  };
   constexpr double kLow = -12, kHigh = 1, kStep = 0.25;
   double best_p = kLow, best = std::numeric_limits<double>::infinity();
   for (double p = kLow; p <= kHigh + 1e-9; p += kStep)
@@ -175,28 +182,41 @@ double profile_deviance(const Prepared& d, const Residuals& f, double q, double 
   return std::min({best, fc, fe});
 }
 
-}  // namespace
-
-ProfileInterval count_profile_interval(const FitData& data, double phi_c, double lowest, double delta) {
-  ProfileInterval out;
-  if (data.counts.empty() || data.phi.empty()) return out;
-  Prepared d;
+// Counts prepared for the profile (phi_c below the data, the gap up to 0.5),
+// those watched at all; false when no event came.
+bool prepare_profile(const FitData& data, Prepared& d, double& events) {
+  if (data.counts.empty() || data.phi.empty()) return false;
   d.sign = 1.0;
   d.edge = *std::min_element(data.phi.begin(), data.phi.end());
   d.max_gap = 0.5;
   for (const Count& c : data.counts)
     if (c.exposure > 0) d.counts.push_back(c);
-  const double events = total_events(d);
-  if (!(phi_c < d.edge) || !(lowest < phi_c) || !(events > 0)) return out;
-  Residuals f(d);
-  // phi_c on a log scale of the gap, from 1e-5 below the edge to `lowest`.
-  constexpr int kSteps = 240;
-  std::vector<double> pcs, devs;
-  for (int k = 0; k <= kSteps; ++k) {
-    const double g = log_spaced(1e-5, d.edge - lowest, k, kSteps);
+  events = total_events(d);
+  return events > 0;
+}
+
+// The profile's scan: phi_c on a log scale of the gap, from 1e-5 below the
+// edge down to `lowest` (falling with k), and the deviance at each.
+constexpr int kProfileSteps = 240;
+void profile_scan(const Prepared& d, const Residuals& f, double events, double lowest, std::vector<double>& pcs,
+                  std::vector<double>& devs) {
+  for (int k = 0; k <= kProfileSteps; ++k) {
+    const double g = log_spaced(1e-5, d.edge - lowest, k, kProfileSteps);
     pcs.push_back(d.edge - g);
     devs.push_back(profile_deviance(d, f, d.q_of(g), events));
   }
+}
+
+}  // namespace
+
+ProfileInterval count_profile_interval(const FitData& data, double phi_c, double lowest, double delta) {
+  ProfileInterval out;
+  Prepared d;
+  double events = 0;
+  if (!prepare_profile(data, d, events) || !(phi_c < d.edge) || !(lowest < phi_c)) return out;
+  Residuals f(d);
+  std::vector<double> pcs, devs;
+  profile_scan(d, f, events, lowest, pcs, devs);
   const double least = std::min(*std::min_element(devs.begin(), devs.end()),
                                 profile_deviance(d, f, d.q_of(d.edge - phi_c), events));
   if (!std::isfinite(least)) return out;
@@ -210,6 +230,27 @@ ProfileInterval count_profile_interval(const FitData& data, double phi_c, double
   std::size_t k = first_below;
   for (; k < n && devs[k] - least <= delta; ++k) out.lo = pcs[k];
   out.ok = true;
+  return out;
+}
+
+ProfiledLaw count_profiled_law(const FitData& data, double phi_c, double lowest) {
+  ProfiledLaw out;
+  Prepared d;
+  double events = 0;
+  if (!prepare_profile(data, d, events) || !(phi_c < d.edge) || !(lowest < d.edge)) return out;
+  Residuals f(d);
+  std::vector<double> pcs, devs;
+  profile_scan(d, f, events, std::min(lowest, phi_c), pcs, devs);
+  Eigen::VectorXd x(3);
+  const double held = profile_deviance(d, f, d.q_of(d.edge - phi_c), events, &x);
+  const double least = std::min(*std::min_element(devs.begin(), devs.end()), held);
+  if (!std::isfinite(held)) return out;
+  out.ok = true;
+  out.law.ok = true;
+  out.law.phi_c = phi_c;
+  out.law.exponent = x[1];
+  out.law.amplitude = std::exp(x[0]);
+  out.excess = held - least;
   return out;
 }
 

@@ -75,4 +75,17 @@ struct ProfileInterval {
 };
 ProfileInterval count_profile_interval(const FitData& data, double phi_c, double lowest, double delta = 1.0);
 
+// The law of counts held at phi_c (below the data), its exponent and
+// amplitude refitted as the profile does, and its deviance above the least
+// over phi_c (the scan down to `lowest`, or to phi_c if that is lower): what
+// new runs must rule out to narrow the profile. A watch of time T at phi
+// where the law expects T / y(phi) events and none come adds 2 T / y(phi)
+// to its deviance (the Poisson deviance of a count of none).
+struct ProfiledLaw {
+  bool ok = false;
+  PowerLaw law;       // y = amplitude |phi - phi_c|^exponent (exponent < 0 for t_jam)
+  double excess = 0;  // its deviance above the least
+};
+ProfiledLaw count_profiled_law(const FitData& data, double phi_c, double lowest);
+
 }  // namespace jamfarm

@@ -89,6 +89,19 @@ std::vector<Proposal> interleaved_by_phi(const std::vector<Proposal>& in) {
   return round_robin(by_phi);
 }
 
+// Two lists merged so that, as far as each lasts, any first n hold
+// round(share n) of `a` (the rest from `b`), each in its own order.
+std::vector<Proposal> in_shares(const std::vector<Proposal>& a, const std::vector<Proposal>& b, double share) {
+  std::vector<Proposal> all;
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    const double due = std::floor(share * static_cast<double>(all.size() + 1) + 0.5);
+    const bool from_a = j == b.size() || (i < a.size() && static_cast<double>(i) < due);
+    all.push_back(from_a ? a[i++] : b[j++]);
+  }
+  return all;
+}
+
 bool has_protocol(const CampaignSpec& spec, Protocol p) {
   return std::find(spec.protocols.begin(), spec.protocols.end(), p) != spec.protocols.end();
 }
@@ -178,8 +191,9 @@ class TargetPlanner {
     // phi_J1's points each need their jams: interleaved, so that the first
     // ones do not take every round (seen in the paper campaign, rounds 10-13).
     if (wants_unmet(Line::J1)) group([&] {
-      plan_j1();
-      out_ = interleaved_by_phi(out_);
+      const auto watch_end = out_.begin() + static_cast<std::ptrdiff_t>(plan_j1());
+      const std::vector<Proposal> watch(out_.begin(), watch_end), rest(watch_end, out_.end());
+      out_ = in_shares(watch, interleaved_by_phi(rest), j1_watch_share());
     });
     if (wants_unmet(Line::J3)) group([&] {
       plan_j3();
@@ -389,8 +403,9 @@ class TargetPlanner {
   }
 
   // phi_J1: t_jam = A (phi - phi_J1)^-alpha over the Flow & Jam points; the
-  // mean jamming time of a point is known to 1 / sqrt(jams).
-  void plan_j1() {
+  // mean jamming time of a point is known to 1 / sqrt(jams). Returns how
+  // many of its proposals lead (the rest are taken one phi at a time).
+  std::size_t plan_j1() {
     std::vector<const PointSummary*> fj;
     double top_flow = a_.phi_min, above = phi_top_;
     for (const auto& p : points_)
@@ -415,7 +430,7 @@ class TargetPlanner {
       for (const PointSummary* p : fj)
         if (p->flow_then_jam < 4)
           add(p->phi, "creep", a_.seeds_min, why + ": jams at phi " + fmt(p->phi), longer(p->phi));
-      return;
+      return 0;
     }
     // Closer to the divergence from above: between the highest flow and the
     // lowest Flow & Jam phi, with longer runs (t_jam grows there). When the
@@ -428,9 +443,10 @@ class TargetPlanner {
     double mid = 0;
     const bool below_unresolved = !f.ok || f.phi_c_err > prec;
     const double step = below_unresolved ? finest_step(prec) : prec;
+    const std::size_t lead = below_unresolved ? watch_the_highest_flow(top_flow) : 0;
     if (new_phi_between(top_flow, lowest_fj, step, mid))
       add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
-    if (below_unresolved && phis_.count(top_flow))
+    if (below_unresolved && lead == 0 && phis_.count(top_flow))
       add(top_flow, "creep", a_.seeds_min,
           "J1: " + (f.ok ? "error " + fmt(f.phi_c_err) + " above the target" : f.reason) +
               ": longer runs at the highest unjammed flow",
@@ -452,6 +468,53 @@ class TargetPlanner {
               std::to_string(wanted) + (censored_mostly ? ", longer runs" : ""),
           censored_mostly ? std::optional<double>(longer(p->phi)) : std::nullopt);
     }
+    return lead;
+  }
+
+  // phi_J1's error below it, above the target, is the steeper laws further
+  // below that fit the counts almost as well (its profile,
+  // aggregator/lines.cpp), and more jams at the Flow & Jam points do not
+  // tell them from the fit: a long flow without a jam at the highest
+  // unjammed phi does. (Seen: the paper box at round 24, fit 0.6360 with
+  // alpha 3.15, the law held at 0.6303 (alpha 8.85) 0.83 above the least;
+  // 16000 tau more at 0.6368 without a jam put it 2.10 above, the same at
+  // 0.6375 or 0.6381 with jams at their rates so far 0.40 and 0.80.) Runs
+  // there, as many as the watch that would rule out the law at phi_J1 - 2 x
+  // target (the profile's best law there) at 95% if no flow jams: its
+  // deviance 4 above the least, each tau of flow adding 2 / t_jam (less as
+  // the law's exponent is refitted: the rule is re-read every round). They
+  // take j1_watch_share of phi_J1's runs in a round. Returns how many were
+  // proposed (0: the rule does not apply, or the watch is done).
+  std::size_t watch_the_highest_flow(double top_flow) {
+    const LineFit& f = lines_.j1;
+    const double prec = t_.precision_of(Line::J1);
+    if (!f.ok || !f.error_below_above || !phis_.count(top_flow)) return 0;
+    const double below = f.error_below_above->first;
+    if (!(below > prec)) return 0;
+    const ProfiledLaw steep = j1_profiled_law(f, points_, f.phi_c - 2 * prec);
+    if (!steep.ok || steep.excess >= 4 || !(top_flow > steep.law.phi_c)) return 0;
+    const double t_jam = evaluate(steep.law, top_flow);
+    const double watch = 0.5 * (4 - steep.excess) * t_jam, each = longer(top_flow);
+    const int runs = std::max(a_.seeds_min, static_cast<int>(std::ceil(watch / each)));
+    const std::size_t before = out_.size();
+    add(top_flow, "creep", runs,
+        "J1: error " + fmt(below) + " below it: at the highest unjammed flow, " + fmt(watch, 2) +
+            " tau of flow without a jam rule out phi_J1 " + fmt(steep.law.phi_c) + " (alpha " +
+            fmt(-steep.law.exponent, 3) + ", t_jam " + fmt(t_jam, 2) + " there) at 95%",
+        each);
+    return out_.size() - before;
+  }
+  // The watch's share of phi_J1's runs in a round: each side's excess over
+  // the target, the lower side's part of both (all of them when the side
+  // above is met: more jams at the points, there for the line's upper side,
+  // would barely narrow the lower).
+  double j1_watch_share() const {
+    const LineFit& f = lines_.j1;
+    if (!f.error_below_above) return 1.0;
+    const double prec = t_.precision_of(Line::J1);
+    const double below = std::max(0.0, f.error_below_above->first - prec);
+    const double above = std::max(0.0, f.error_below_above->second - prec);
+    return below + above > 0 ? below / (below + above) : 1.0;
   }
 
   // phi_J3: Delta L of the stress cycles where the packing does not flow,

@@ -625,24 +625,167 @@ TEST(Adaptive, APhiJ3HeldAtItsBracketGetsItsMoreCyclesAtTheBracket) {
 // A round cut short by its cap still serves every Flow & Jam point that
 // phi_J1 wants jams from, not only the lowest (in the paper campaign 0.6413
 // and 0.6419 kept one jam each for rounds 10 - 13 while the highest unjammed
-// flow and the two lowest Flow & Jam points took every run).
+// flow and the two lowest Flow & Jam points took every run). Here phi_J1's
+// lower side is the larger (0.015 against 0.005), and three quarters of its
+// runs watch the highest unjammed flow (PhiJ1sLongLowSide... below): the
+// rest, 5 of the round's 24, go one to each point.
 TEST(Adaptive, ACappedRoundGivesEveryPhiJ1PointItsRuns) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J1"};
   j["adaptive"]["precision"] = 0.0005;  // unmet: every point wants more jams
-  j["adaptive"]["round_tasks"] = 12;  // half of it to the bracket of Flow | Flow & Jam
+  j["adaptive"]["round_tasks"] = 24;  // 4 to the bracket of Flow | Flow & Jam
   const CampaignSpec spec = parse_campaign(j, "spec.json");
   Random rng(5);
   std::vector<RunRecord> runs = testing::flows_near_j1(rng, 0.05, 30, 0, 2e-3);
   for (auto& r : runs) r.seed -= 100;  // seeds 1 - 8, as the campaign's own
   const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
-  ASSERT_EQ(plan.proposals.size(), 12u) << plan.stop_text;
+  ASSERT_EQ(plan.proposals.size(), 24u) << plan.stop_text;
   std::set<double> served;
   for (const Proposal& p : plan.proposals)
     if (p.reason.find("J1: t_jam at phi") != std::string::npos) served.insert(p.phi);
   std::string proposed;
   for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.reason;
   EXPECT_GE(served.size(), 4u) << "the round's runs went to " << served.size() << " phi:" << proposed;
+}
+
+
+// The paper box's creep runs at 0.60 - 0.645 when round 24 was placed
+// (results/paper-sigma2e-3-mu0.1): at each phi, its flows watched without a
+// jam (how many, each how long), the times its flows jammed, and its runs
+// that slipped and jammed without flowing.
+struct CreepPoint {
+  double phi;
+  int unjammed;
+  double watched;
+  std::vector<double> jams;
+  int slipped = 0;
+};
+std::vector<RunRecord> creep_runs_of(const std::vector<CreepPoint>& points) {
+  std::vector<RunRecord> runs;
+  for (const CreepPoint& p : points) {
+    long seed = 1;
+    for (int k = 0; k < p.unjammed; ++k) {
+      RunRecord r = testing::synthetic_run("creep", p.phi, seed++);
+      r.regime = "flow";
+      r.censored = true;
+      r.t_end = p.watched;
+      runs.push_back(r);
+    }
+    for (double t : p.jams) {
+      RunRecord r = testing::synthetic_run("creep", p.phi, seed++);
+      r.regime = "flow_then_jam";
+      r.t_jam = t;
+      runs.push_back(r);
+    }
+    for (int k = 0; k < p.slipped; ++k) {
+      RunRecord r = testing::synthetic_run("creep", p.phi, seed++);
+      r.regime = "slip_then_jam";
+      r.t_jam = 3.0;
+      runs.push_back(r);
+    }
+  }
+  return runs;
+}
+const std::vector<CreepPoint> kPaperBoxAtRound24{
+    {0.60, 4, 100, {}},
+    {0.61, 4, 100, {}},
+    {0.62, 4, 100, {}},
+    {0.625, 4, 200, {}},
+    {0.63, 4, 100, {}},
+    {0.635, 5, 120, {}},
+    {0.6362, 6, 400, {}},
+    {0.6368, 16, 400, {}},
+    {0.6375, 32, 343.75, {110, 113}, 2},
+    {0.6381, 31, 400, {165}, 8},
+    {0.6387, 29, 341.4, {40, 10, 58, 176, 89, 136, 59, 73}, 3},
+    {0.6394, 4, 200, {}},
+    {0.64, 3, 100, {}, 1},
+    {0.6406, 17, 105.9, {32, 135, 44, 31, 15, 22, 90, 9, 37, 49, 52}, 10},
+    {0.6413, 6, 166.7, {6}, 11},
+    {0.6419, 0, 0, {43, 66}, 9},
+    {0.6425, 0, 0, {}, 4},
+    {0.645, 0, 0, {}, 4}};
+
+// phi_J1's error below it, the larger side and above its target, is the
+// steeper laws further below, which only the highest unjammed flow tells
+// from the fit: runs go there, as many as would rule out the law at phi_J1 -
+// 2 x target if none jams, in a share of the round's phi_J1 runs that is the
+// lower side's part of the two sides' excess over the target (seen: the
+// paper box at round 24, 2 of its 8 phi_J1 runs there, the rest at Flow &
+// Jam points where the two laws expect nearly the same).
+TEST(Adaptive, PhiJ1sLongLowSideGetsItsShareOfTheRoundAtTheHighestUnjammedFlow) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J1"};
+  j["adaptive"]["seeds"] = {{"min", 4}, {"max", 80}};
+  j["adaptive"]["round_tasks"] = 16;
+  j["adaptive"]["t_max_limit"] = 400;
+  j["protocols"]["creep"]["T_max"] = 100;
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  const std::vector<RunRecord> runs = creep_runs_of(kPaperBoxAtRound24);
+  LineOptions o;
+  o.bootstrap = 60;
+  const LineFit j1 = fit_lines(runs, o).j1;
+  ASSERT_TRUE(j1.ok) << j1.reason;
+  const auto [below, above] = error_bar(j1);
+  ASSERT_GT(below, 0.003);
+  ASSERT_GT(above, 0.003);
+  ASSERT_GE(below, above);
+  const double share = (below - 0.003) / (below - 0.003 + above - 0.003);
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  ASSERT_EQ(plan.proposals.size(), 16u) << plan.stop_text;
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.reason;
+  int watched = 0, j1_runs = 0;
+  for (const Proposal& p : plan.proposals) {
+    if (p.reason.rfind("J1", 0) != 0) continue;
+    if (j1_runs++ == 0) {
+      EXPECT_NE(p.reason.find("rule out phi_J1"), std::string::npos) << "the watch first:" << proposed;
+    }
+    if (p.reason.find("rule out phi_J1") == std::string::npos) continue;
+    EXPECT_EQ(p.phi, 0.6368);
+    ASSERT_TRUE(p.creep_t_max.has_value());
+    EXPECT_EQ(*p.creep_t_max, 400.0);
+    ++watched;
+  }
+  EXPECT_NEAR(watched, share * j1_runs, 1.0) << "share " << share << " of " << j1_runs << ":" << proposed;
+  EXPECT_GT(watched, 2);
+  // The law it must rule out: ~3e4 tau of flow at 0.6368 (the paper box's
+  // own estimate, docs/paper-comparison.md: ~34000), more than the round.
+  const std::size_t at = plan.proposals.front().reason.find("rule out");
+  ASSERT_NE(at, std::string::npos);
+  const double watch = std::stod(plan.proposals.front().reason.substr(plan.proposals.front().reason.find("flow, ") + 6));
+  EXPECT_GT(watch, 2e4);
+  EXPECT_LT(watch, 5e4);
+}
+
+// With the side above met, every phi_J1 run of the round is the watch's.
+TEST(Adaptive, PhiJ1sLowSideAloneUnmetGetsAllItsRunsAtTheHighestUnjammedFlow) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J1"};
+  j["adaptive"]["precision"] = 0.005;
+  j["adaptive"]["seeds"] = {{"min", 4}, {"max", 80}};
+  j["adaptive"]["round_tasks"] = 16;
+  j["adaptive"]["t_max_limit"] = 400;
+  j["protocols"]["creep"]["T_max"] = 100;
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  const std::vector<RunRecord> runs = creep_runs_of(kPaperBoxAtRound24);
+  LineOptions o;
+  o.bootstrap = 60;
+  const LineFit j1 = fit_lines(runs, o).j1;
+  const auto [below, above] = error_bar(j1);
+  ASSERT_GT(below, 0.005);
+  ASSERT_LE(above, 0.005);
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.reason;
+  int watched = 0, j1_runs = 0;
+  for (const Proposal& p : plan.proposals)
+    if (p.reason.rfind("J1", 0) == 0) {
+      ++j1_runs;
+      watched += p.reason.find("rule out phi_J1") != std::string::npos && p.phi == 0.6368;
+    }
+  EXPECT_GT(j1_runs, 0) << proposed;
+  EXPECT_EQ(watched, j1_runs) << proposed;
 }
 
 }  // namespace

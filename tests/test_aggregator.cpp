@@ -236,6 +236,39 @@ TEST(PowerLawFit, TheProfileOfFewJamsReachesTheSteeperLawsBelowTheFit) {
   EXPECT_GT(f.phi_c - i95.lo, 4 * (f.phi_c - i68.lo));  // far from a parabola
 }
 
+// A law held at a phi_c below the fit (count_profiled_law): at the fit's own
+// phi_c it is the least, at the 95% interval's lower end 4 above it, and a
+// watch at the highest unjammed flow long enough that it expects one jam
+// there, in which none comes, raises it by up to 2 (the deviance of a count
+// of none where one is expected; its exponent refitted takes some back).
+TEST(PowerLawFit, ALawHeldBelowTheFitIsRuledOutByAWatchWhereItExpectsJams) {
+  std::vector<Count> counts;
+  for (const auto& [phi, k, t] : kCountsThatStoppedHigh) counts.push_back({phi, k, t});
+  const FitData data = counted_data(counts);
+  const PowerLaw f = fit_power_law(data, CriticalSide::below_data);
+  ASSERT_TRUE(f.ok) << f.reason;
+  const ProfileInterval i95 = count_profile_interval(data, f.phi_c, 0.56, 4.0);
+  ASSERT_TRUE(i95.ok);
+  const ProfiledLaw at_fit = count_profiled_law(data, f.phi_c, 0.56);
+  ASSERT_TRUE(at_fit.ok);
+  EXPECT_LT(at_fit.excess, 0.05);
+  EXPECT_NEAR(evaluate(at_fit.law, 0.61), evaluate(f, 0.61), 0.05 * evaluate(f, 0.61));
+  const ProfiledLaw at_lo = count_profiled_law(data, i95.lo, 0.56);
+  ASSERT_TRUE(at_lo.ok);
+  EXPECT_EQ(at_lo.law.phi_c, i95.lo);
+  EXPECT_NEAR(at_lo.excess, 4.0, 0.25);
+  EXPECT_LT(at_lo.law.exponent, f.exponent);  // steeper
+  // One jam expected at the highest unjammed flow, 0.6025, and none seen.
+  std::vector<Count> watched = counts;
+  Count& top = watched[4];
+  ASSERT_EQ(top.phi, 0.6025);
+  top.exposure += evaluate(at_lo.law, top.phi);
+  const ProfiledLaw after = count_profiled_law(counted_data(watched), i95.lo, 0.56);
+  ASSERT_TRUE(after.ok);
+  EXPECT_GT(after.excess, at_lo.excess + 0.5);
+  EXPECT_LT(after.excess, at_lo.excess + 2.0 + 1e-9);
+}
+
 // Counts (phi, jams, time watched) as creep runs: each jam a flow that
 // jammed at the mean time, each point without one a flow watched that long.
 std::vector<RunRecord> runs_of_counts(const std::vector<std::tuple<double, int, double>>& counts) {
