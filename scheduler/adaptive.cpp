@@ -494,8 +494,10 @@ class TargetPlanner {
     const ProfiledLaw steep = j1_profiled_law(f, points_, f.phi_c - 2 * prec);
     if (!steep.ok || steep.excess >= 4 || !(top_flow > steep.law.phi_c)) return 0;
     const double t_jam = evaluate(steep.law, top_flow);
+    if (!std::isfinite(t_jam)) return 0;
     const double watch = 0.5 * (4 - steep.excess) * t_jam, each = longer(top_flow);
-    const int runs = std::max(a_.seeds_min, static_cast<int>(std::ceil(watch / each)));
+    const double wanted = std::ceil(watch / each);  // (add() keeps it within seeds.max)
+    const int runs = wanted >= a_.seeds_max ? a_.seeds_max : std::max(a_.seeds_min, static_cast<int>(wanted));
     const std::size_t before = out_.size();
     add(top_flow, "creep", runs,
         "J1: error " + fmt(below) + " below it: at the highest unjammed flow, " + fmt(watch, 2) +
