@@ -706,21 +706,48 @@ const std::vector<CreepPoint> kPaperBoxAtRound24{
     {0.6425, 0, 0, {}, 4},
     {0.645, 0, 0, {}, 4}};
 
-// phi_J1's error below it, the larger side and above its target, is the
-// steeper laws further below, which only the highest unjammed flow tells
-// from the fit: runs go there, as many as would rule out the law at phi_J1 -
-// 2 x target if none jams, in a share of the round's phi_J1 runs that is the
-// lower side's part of the two sides' excess over the target (seen: the
-// paper box at round 24, 2 of its 8 phi_J1 runs there, the rest at Flow &
-// Jam points where the two laws expect nearly the same).
-TEST(Adaptive, PhiJ1sLongLowSideGetsItsShareOfTheRoundAtTheHighestUnjammedFlow) {
+// The paper campaign's adaptive section for phi_J1 alone, at a precision.
+CampaignSpec paper_box_j1_spec(double precision) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J1"};
+  j["adaptive"]["precision"] = precision;
   j["adaptive"]["seeds"] = {{"min", 4}, {"max", 80}};
   j["adaptive"]["round_tasks"] = 16;
   j["adaptive"]["t_max_limit"] = 400;
   j["protocols"]["creep"]["T_max"] = 100;
-  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  return parse_campaign(j, "spec.json");
+}
+
+// A round's phi_J1 proposals: how many, and how many of them watch 0.6368
+// (the paper box's highest unjammed flow) as the rule says; every one listed.
+struct J1Round {
+  int runs = 0, watched = 0;
+  bool watch_first = false;
+  std::string listed;
+};
+J1Round j1_round(const RoundPlan& plan) {
+  J1Round r;
+  for (const Proposal& p : plan.proposals) {
+    r.listed += "\n" + std::to_string(p.phi) + " " + p.reason;
+    if (p.reason.rfind("J1", 0) != 0) continue;
+    const bool watch = p.reason.find("rule out phi_J1") != std::string::npos;
+    if (r.runs++ == 0) r.watch_first = watch;
+    if (!watch) continue;
+    EXPECT_EQ(p.phi, 0.6368);
+    EXPECT_EQ(p.creep_t_max.value_or(0), 400.0);  // t_max_limit
+    ++r.watched;
+  }
+  return r;
+}
+
+// phi_J1's error below it, above its target, is the steeper laws further
+// below, which a long flow without a jam at the highest unjammed phi tells
+// from the fit: runs go there, as many as would rule out the law at phi_J1 -
+// 2 x target if none jams, in a share of the round's phi_J1 runs that is the
+// lower side's part of the two sides' excess over the target (seen: the
+// paper box at round 24, 2 of its 8 phi_J1 runs there).
+TEST(Adaptive, PhiJ1sLongLowSideGetsItsShareOfTheRoundAtTheHighestUnjammedFlow) {
+  const CampaignSpec spec = paper_box_j1_spec(0.003);
   const std::vector<RunRecord> runs = creep_runs_of(kPaperBoxAtRound24);
   LineOptions o;
   o.bootstrap = 60;
@@ -733,59 +760,31 @@ TEST(Adaptive, PhiJ1sLongLowSideGetsItsShareOfTheRoundAtTheHighestUnjammedFlow) 
   const double share = (below - 0.003) / (below - 0.003 + above - 0.003);
   const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
   ASSERT_EQ(plan.proposals.size(), 16u) << plan.stop_text;
-  std::string proposed;
-  for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.reason;
-  int watched = 0, j1_runs = 0;
-  for (const Proposal& p : plan.proposals) {
-    if (p.reason.rfind("J1", 0) != 0) continue;
-    if (j1_runs++ == 0) {
-      EXPECT_NE(p.reason.find("rule out phi_J1"), std::string::npos) << "the watch first:" << proposed;
-    }
-    if (p.reason.find("rule out phi_J1") == std::string::npos) continue;
-    EXPECT_EQ(p.phi, 0.6368);
-    ASSERT_TRUE(p.creep_t_max.has_value());
-    EXPECT_EQ(*p.creep_t_max, 400.0);
-    ++watched;
-  }
-  EXPECT_NEAR(watched, share * j1_runs, 1.0) << "share " << share << " of " << j1_runs << ":" << proposed;
-  EXPECT_GT(watched, 2);
-  // The law it must rule out: ~3e4 tau of flow at 0.6368 (the paper box's
-  // own estimate, docs/paper-comparison.md: ~34000), more than the round.
-  const std::size_t at = plan.proposals.front().reason.find("rule out");
-  ASSERT_NE(at, std::string::npos);
-  const double watch = std::stod(plan.proposals.front().reason.substr(plan.proposals.front().reason.find("flow, ") + 6));
+  const J1Round r = j1_round(plan);
+  EXPECT_TRUE(r.watch_first) << r.listed;
+  EXPECT_NEAR(r.watched, share * r.runs, 1.0) << "share " << share << " of " << r.runs << ":" << r.listed;
+  EXPECT_GT(r.watched, 2);
+  // The watch: ~3e4 tau of flow at 0.6368 (the paper box's own estimate,
+  // docs/paper-comparison.md: ~34000), more than one round gives.
+  const std::string& why = plan.proposals.front().reason;
+  ASSERT_NE(why.find("flow, "), std::string::npos) << why;
+  const double watch = std::stod(why.substr(why.find("flow, ") + 6));
   EXPECT_GT(watch, 2e4);
   EXPECT_LT(watch, 5e4);
 }
 
 // With the side above met, every phi_J1 run of the round is the watch's.
 TEST(Adaptive, PhiJ1sLowSideAloneUnmetGetsAllItsRunsAtTheHighestUnjammedFlow) {
-  json j = adaptive_spec();
-  j["adaptive"]["lines"] = {"J1"};
-  j["adaptive"]["precision"] = 0.005;
-  j["adaptive"]["seeds"] = {{"min", 4}, {"max", 80}};
-  j["adaptive"]["round_tasks"] = 16;
-  j["adaptive"]["t_max_limit"] = 400;
-  j["protocols"]["creep"]["T_max"] = 100;
-  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  const CampaignSpec spec = paper_box_j1_spec(0.005);
   const std::vector<RunRecord> runs = creep_runs_of(kPaperBoxAtRound24);
   LineOptions o;
   o.bootstrap = 60;
-  const LineFit j1 = fit_lines(runs, o).j1;
-  const auto [below, above] = error_bar(j1);
+  const auto [below, above] = error_bar(fit_lines(runs, o).j1);
   ASSERT_GT(below, 0.005);
   ASSERT_LE(above, 0.005);
-  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
-  std::string proposed;
-  for (const Proposal& p : plan.proposals) proposed += "\n" + std::to_string(p.phi) + " " + p.reason;
-  int watched = 0, j1_runs = 0;
-  for (const Proposal& p : plan.proposals)
-    if (p.reason.rfind("J1", 0) == 0) {
-      ++j1_runs;
-      watched += p.reason.find("rule out phi_J1") != std::string::npos && p.phi == 0.6368;
-    }
-  EXPECT_GT(j1_runs, 0) << proposed;
-  EXPECT_EQ(watched, j1_runs) << proposed;
+  const J1Round r = j1_round(propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60));
+  EXPECT_GT(r.runs, 0) << r.listed;
+  EXPECT_EQ(r.watched, r.runs) << r.listed;
 }
 
 }  // namespace

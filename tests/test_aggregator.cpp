@@ -219,10 +219,14 @@ const std::vector<std::tuple<double, int, double>> kCountsThatStoppedHigh{
     {0.6025, 0, 720.0},    {0.6038, 3, 375.4255}, {0.605, 4, 669.5422}, {0.6075, 2, 245.5961},
     {0.61, 7, 220.1717},   {0.615, 8, 212.9929},  {0.6171, 4, 86.7868}, {0.6175, 4, 71.5413}};
 
-TEST(PowerLawFit, TheProfileOfFewJamsReachesTheSteeperLawsBelowTheFit) {
+std::vector<Count> counts_that_stopped_high() {
   std::vector<Count> counts;
   for (const auto& [phi, k, t] : kCountsThatStoppedHigh) counts.push_back({phi, k, t});
-  const FitData data = counted_data(counts);
+  return counts;
+}
+
+TEST(PowerLawFit, TheProfileOfFewJamsReachesTheSteeperLawsBelowTheFit) {
+  const FitData data = counted_data(counts_that_stopped_high());
   const PowerLaw f = fit_power_law(data, CriticalSide::below_data);
   ASSERT_TRUE(f.ok) << f.reason;
   const ProfileInterval i68 = count_profile_interval(data, f.phi_c, 0.56, 1.0);
@@ -242,8 +246,7 @@ TEST(PowerLawFit, TheProfileOfFewJamsReachesTheSteeperLawsBelowTheFit) {
 // there, in which none comes, raises it by up to 2 (the deviance of a count
 // of none where one is expected; its exponent refitted takes some back).
 TEST(PowerLawFit, ALawHeldBelowTheFitIsRuledOutByAWatchWhereItExpectsJams) {
-  std::vector<Count> counts;
-  for (const auto& [phi, k, t] : kCountsThatStoppedHigh) counts.push_back({phi, k, t});
+  const std::vector<Count> counts = counts_that_stopped_high();
   const FitData data = counted_data(counts);
   const PowerLaw f = fit_power_law(data, CriticalSide::below_data);
   ASSERT_TRUE(f.ok) << f.reason;
