@@ -496,8 +496,7 @@ class TargetPlanner {
     const double t_jam = evaluate(steep.law, top_flow);
     if (!std::isfinite(t_jam)) return 0;
     const double watch = 0.5 * (4 - steep.excess) * t_jam, each = longer(top_flow);
-    const double wanted = std::ceil(watch / each);  // (add() keeps it within seeds.max)
-    const int runs = wanted >= a_.seeds_max ? a_.seeds_max : std::max(a_.seeds_min, static_cast<int>(wanted));
+    const int runs = static_cast<int>(std::clamp(std::ceil(watch / each), double(a_.seeds_min), double(a_.seeds_max)));
     const std::size_t before = out_.size();
     add(top_flow, "creep", runs,
         "J1: error " + fmt(below) + " below it: at the highest unjammed flow, " + fmt(watch, 2) +
