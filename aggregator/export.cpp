@@ -109,6 +109,14 @@ json shape_json(const JamTimeShape& s) {
           {"jams", s.jams}, {"flows", s.flows}, {"points", s.points}};
 }
 
+json divergence_json(const JamRateDivergence& d) {
+  if (!d.ok) return {{"ok", false}, {"reason", d.reason}, {"points", d.points}, {"jams", d.jams}};
+  return {{"ok", true}, {"power_law_deviance", d.power_law_deviance}, {"power_law_found_none", d.power_law_found_none},
+          {"exponential_efold", d.efold},
+          {"exponential_deviance", d.exponential_deviance}, {"deviance_lost", d.deviance_lost},
+          {"p_no_divergence", d.p_no_divergence}, {"points", d.points}, {"jams", d.jams}};
+}
+
 json flowing_json(const FlowingFraction& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}, {"flowed", f.flowed}};
   return {{"ok", true}, {"law", "P_flow = Phi((phi_half - phi) / width)"}, {"phi_half", f.phi_half},
@@ -145,6 +153,7 @@ json line_fit_json(const LineFit& f) {
 json line_json(const LineFit& f) {
   json j = line_fit_json(f);
   if (f.jam_time_shape) j["jam_time_shape"] = shape_json(*f.jam_time_shape);
+  if (f.divergence) j["divergence"] = divergence_json(*f.divergence);
   return j;
 }
 

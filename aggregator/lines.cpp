@@ -362,6 +362,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   out.j1 = fit_one(Line::J1, pts, o, creep, J3Method::from_data);
   reject_extrapolated_j1(out.j1, pts);
   out.j1.jam_time_shape = jam_time_shape(runs, o.aggregate);
+  if (!out.j1.data.phi.empty()) out.j1.divergence = jam_rate_divergence(out.j1.data);
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j2_flowing = flowing_fraction(pts);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "aggregator/flowing_fraction.hpp"
+#include "aggregator/jam_rate_divergence.hpp"
 #include "aggregator/jam_time_shape.hpp"
 #include "aggregator/line.hpp"
 #include "aggregator/points.hpp"
@@ -55,6 +56,10 @@ struct LineFit {
   // phi_J1: whether its flows jam at a constant rate, as its t_jam assumes
   // (jam_time_shape.hpp); set whenever flows jammed, located or not.
   std::optional<JamTimeShape> jam_time_shape;
+  // phi_J1: whether its counts ask for a divergence at all, against a t_jam
+  // that only grows exponentially (jam_rate_divergence.hpp); set whenever
+  // flows jammed, located or not.
+  std::optional<JamRateDivergence> divergence;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
   // The data's fit converged but fewer than half its bootstrap replicas did:

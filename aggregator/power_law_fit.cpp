@@ -344,6 +344,7 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   }
   if (d.gap(x[2]) > 0.49) {
     out.reason = "the fit puts phi_c more than 0.5 away from the data: no divergence seen";
+    out.no_divergence = true;
     return out;
   }
   Eigen::VectorXd r(f.values());
@@ -361,6 +362,7 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
     std::snprintf(b, sizeof b, "the fit puts phi_c on the nearest point itself (exponent %.2g): no divergence seen",
                   std::abs(x[1]));
     out.reason = b;
+    out.no_divergence = true;
     return out;
   }
   out.at_bound = d.gap(x[2]) > 0.98 * d.max_gap;

@@ -51,6 +51,9 @@ struct PowerLaw {
   double chi2_dof = 0;     // goodness of fit
   int points = 0;
   bool at_bound = false;   // phi_c held at edge + max_gap: the data alone put it further
+  // Not ok because the fit ran off to phi_c 0.5 away or onto the nearest
+  // point itself: the data show no divergence (rather than too few points).
+  bool no_divergence = false;
 };
 
 // The points a fit of phi_c, exponent and amplitude needs.

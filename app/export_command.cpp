@@ -31,6 +31,9 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
       // (whether its flows jam at a constant rate, as t_jam assumes)
       const std::string shape =
           f->jam_time_shape && f->jam_time_shape->ok ? "      its flows' jams: " + to_text(*f->jam_time_shape) + "\n" : "";
+      // (and whether its counts ask for a divergence at all)
+      const std::string divergence =
+          f->divergence && f->divergence->ok ? "      its t_jam: " + to_text(*f->divergence) + "\n" : "";
       if (!f->ok)
         std::cout << "not determined (" << f->reason << ")";
       else if (f->method != FitMethod::inflection)
@@ -43,7 +46,7 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
                   << ")";
       else
         std::cout << phi_text(*f) << " (" << to_string(f->method) << ")";
-      std::cout << "\n" << shape;
+      std::cout << "\n" << shape << divergence;
       // phi_J2 from the fraction of packings that flow, beside the eta fit.
       if (line == Line::J2) std::cout << "    half the packings flow at: " << to_text(l.j2_flowing) << "\n";
       // phi_J3 from the cusp of the jammed packings' pressure, beside the Delta L fit.

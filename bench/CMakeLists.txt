@@ -19,3 +19,6 @@ target_link_libraries(jamfarm_protocol_rcp PRIVATE jamfarm_protocols OpenMP::Ope
 add_executable(jamfarm_j1_estimator j1_estimator.cpp)
 target_compile_options(jamfarm_j1_estimator PRIVATE ${JAMFARM_WARNINGS})
 target_link_libraries(jamfarm_j1_estimator PRIVATE jamfarm_aggregator)
+add_executable(jamfarm_j1_divergence j1_divergence.cpp)
+target_compile_options(jamfarm_j1_divergence PRIVATE ${JAMFARM_WARNINGS})
+target_link_libraries(jamfarm_j1_divergence PRIVATE jamfarm_aggregator)

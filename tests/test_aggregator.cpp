@@ -667,6 +667,49 @@ TEST(JamTimeShape, ConstantRateJamsGiveShapeOneAndFallingRatesAShapeBelowIt) {
   EXPECT_NE(none.reason.find("4 flows jammed (the shape needs 5)"), std::string::npos) << none.reason;
 }
 
+// Flows of `seeds` seeds at phi 0.60 - 0.64 (step 0.005), each watched for
+// at most T, jamming after an exponential time of mean t_jam(phi).
+template <class TJam>
+std::vector<RunRecord> flows_with_t_jam(TJam t_jam, int seeds, double T, std::uint64_t seed) {
+  Random rng(seed);
+  std::vector<RunRecord> runs;
+  for (int i = 0; i <= 8; ++i)
+    for (long s = 1; s <= seeds; ++s) runs.push_back(flow_watched_for_jam(0.60 + 0.005 * i, s, t_jam(0.60 + 0.005 * i), T, rng));
+  return runs;
+}
+
+TEST(JamRateDivergence, TellsADivergingTJamFromOneThatOnlyGrowsExponentially) {
+  // t_jam = 0.05 (phi - 0.61)^-1.75, none below: long flows at 0.60 - 0.61
+  // that never jam, where an exponential would have them jam.
+  const auto diverging = [](double phi) { return phi > 0.61 ? 0.05 * std::pow(phi - 0.61, -1.75) : 1e300; };
+  const JamRateDivergence d = fit_lines(flows_with_t_jam(diverging, 16, 2000, 5)).j1.divergence.value();
+  ASSERT_TRUE(d.ok) << d.reason;
+  EXPECT_EQ(d.points, 9);
+  EXPECT_GT(d.deviance_lost, 10) << to_text(d);
+  EXPECT_LT(d.p_no_divergence, 0.01) << to_text(d);
+  EXPECT_EQ(to_text(d).find("not significant"), std::string::npos) << to_text(d);
+  // t_jam = 10 e^{-(phi - 0.64) / 0.005}: no divergence; a power law runs
+  // off to phi_J1 far below (its limit, the exponential), or fits about as
+  // well with a steep exponent (shorter watches).
+  const auto exponential = [](double phi) { return 10 * std::exp(-(phi - 0.64) / 0.005); };
+  for (double T : {2000.0, 300.0}) {
+    const JamRateDivergence e = fit_lines(flows_with_t_jam(exponential, 16, T, 5)).j1.divergence.value();
+    ASSERT_TRUE(e.ok) << e.reason;
+    EXPECT_NEAR(e.efold, 0.005, 0.001) << to_text(e);
+    EXPECT_LT(e.deviance_lost, 3.84) << to_text(e);
+    EXPECT_GT(e.p_no_divergence, 0.05) << to_text(e);
+    if (e.power_law_found_none)
+      EXPECT_NE(to_text(e).find("no divergence: the power law's fit finds none"), std::string::npos) << to_text(e);
+    else
+      EXPECT_NE(to_text(e).find("not significant at 95%"), std::string::npos) << to_text(e);
+  }
+  // Jams at one phi only: said, not tested.
+  const auto one_phi = [](double phi) { return phi > 0.638 ? 5.0 : 1e300; };
+  const JamRateDivergence one = fit_lines(flows_with_t_jam(one_phi, 8, 100, 5)).j1.divergence.value();
+  EXPECT_FALSE(one.ok);
+  EXPECT_NE(one.reason.find("flows jammed at 1 phi (the test needs 2)"), std::string::npos) << one.reason;
+}
+
 // Creep runs whose packings flow with probability Phi((phi_half - phi) /
 // width): `per_phi` seeds at each phi of `phis`, drawn from rng.
 std::vector<RunRecord> packings_that_flow(const std::vector<double>& phis, int per_phi, double phi_half, double width,

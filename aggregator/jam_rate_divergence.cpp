@@ -1,0 +1,114 @@
+#include "aggregator/jam_rate_divergence.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "aggregator/line.hpp"
+
+namespace jamfarm {
+
+namespace {
+
+// One count's Poisson deviance at expectation mu.
+double count_deviance(int k, double mu) {
+  if (k == 0) return 2 * mu;
+  if (!(mu > 0)) return std::numeric_limits<double>::infinity();
+  return 2 * (mu - k + k * std::log(k / mu));
+}
+
+// The power law's: exposure / t_jam(phi) expected, none at or below phi_J1.
+double power_law_deviance(const std::vector<Count>& counts, const PowerLaw& p) {
+  double d = 0;
+  for (const Count& c : counts) d += count_deviance(c.events, c.phi > p.phi_c ? c.exposure / evaluate(p, c.phi) : 0);
+  return d;
+}
+
+struct Exponential {
+  bool ok = false;
+  double b = 0;  // rate = exp(a + b (phi - phi0)): t_jam grows e-fold per 1 / b as phi falls
+  double deviance = 0;
+};
+
+// The rate of most likelihood, a Poisson regression with a log link and the
+// flow time as exposure, by Newton's method (its log-likelihood is concave).
+Exponential fit_exponential(const std::vector<Count>& counts) {
+  Exponential e;
+  double events = 0, exposure = 0, phi0 = 0;
+  for (const Count& c : counts) {
+    events += c.events;
+    exposure += c.exposure;
+    phi0 += c.phi / static_cast<double>(counts.size());
+  }
+  Eigen::Vector2d x(std::log(events / exposure), 0.0);
+  auto expected = [&](const Count& c) { return c.exposure * std::exp(x[0] + x[1] * (c.phi - phi0)); };
+  for (int it = 0; it < 100; ++it) {
+    Eigen::Vector2d gradient = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d hessian = Eigen::Matrix2d::Zero();
+    for (const Count& c : counts) {
+      const Eigen::Vector2d z(1.0, c.phi - phi0);
+      const double mu = expected(c);
+      gradient += (c.events - mu) * z;
+      hessian += mu * z * z.transpose();
+    }
+    const Eigen::Vector2d step = hessian.ldlt().solve(gradient);
+    if (!step.allFinite()) return e;  // every jam at one phi: the rate's slope is unbounded
+    x += step;
+    if (step.norm() < 1e-12 * (1 + x.norm())) break;
+  }
+  for (const Count& c : counts) e.deviance += count_deviance(c.events, expected(c));
+  e.b = x[1];
+  e.ok = std::isfinite(e.deviance) && e.b > 0;
+  return e;
+}
+
+}  // namespace
+
+JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
+  JamRateDivergence d;
+  d.points = static_cast<int>(j1_counts.counts.size());
+  for (const Count& c : j1_counts.counts) d.jams += c.events;
+  if (j1_counts.phi.size() < 2) {
+    d.reason = "flows jammed at " + std::to_string(j1_counts.phi.size()) + " phi (the test needs 2)";
+    return d;
+  }
+  const PowerLaw p = fit_power_law(j1_counts, CriticalSide::below_data);
+  if (!p.ok && !p.no_divergence) {
+    d.reason = "no power law of t_jam: " + p.reason;
+    return d;
+  }
+  const Exponential e = fit_exponential(j1_counts.counts);
+  if (!e.ok) {
+    d.reason = "no exponential t_jam that grows as phi falls fits the counts";
+    return d;
+  }
+  d.exponential_deviance = e.deviance;
+  d.efold = 1 / e.b;
+  // A power law whose fit finds no divergence (phi_J1 run off far below, or
+  // a flat t_jam) has the exponential as its best: nothing is lost.
+  d.power_law_found_none = !p.ok;
+  d.power_law_deviance = p.ok ? power_law_deviance(j1_counts.counts, p) : e.deviance;
+  d.deviance_lost = e.deviance - d.power_law_deviance;
+  d.p_no_divergence = std::erfc(std::sqrt(std::max(0.0, d.deviance_lost) / 2));
+  d.ok = true;
+  return d;
+}
+
+std::string to_text(const JamRateDivergence& d) {
+  if (!d.ok) return "no divergence test: " + d.reason;
+  std::ostringstream os;
+  if (d.power_law_found_none) {
+    os << "no divergence: the power law's fit finds none, an exponential t_jam fits (e-fold per "
+       << fixed_text(d.efold, 4) << " in phi)";
+    return os.str();
+  }
+  os << "divergence over an exponential t_jam (e-fold per " << fixed_text(d.efold, 4) << " in phi): deviance "
+     << fixed_text(std::max(0.0, d.deviance_lost), 2) << " lower, p "
+     << (d.p_no_divergence < 1e-3 ? "< 0.001" : "= " + fixed_text(d.p_no_divergence, d.p_no_divergence < 0.01 ? 3 : 2))
+     << (d.p_no_divergence < 0.05 ? "" : " (not significant at 95%)");
+  return os.str();
+}
+
+}  // namespace jamfarm
