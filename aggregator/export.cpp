@@ -112,7 +112,7 @@ json shape_json(const JamTimeShape& s) {
 json divergence_json(const JamRateDivergence& d) {
   if (!d.ok) return {{"ok", false}, {"reason", d.reason}, {"points", d.points}, {"jams", d.jams}};
   return {{"ok", true}, {"power_law_deviance", d.power_law_deviance}, {"power_law_found_none", d.power_law_found_none},
-          {"exponential_efold", d.efold},
+          {"exponential_efold", d.efold}, {"exponential_phi_ref", d.phi_ref}, {"exponential_t_jam_ref", d.t_jam_ref},
           {"exponential_deviance", d.exponential_deviance}, {"deviance_lost", d.deviance_lost},
           {"p_no_divergence", d.p_no_divergence}, {"points", d.points}, {"jams", d.jams}};
 }
@@ -460,6 +460,22 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
       s << "set samples 400\n";
       items.push_back(std::string("[") + (above ? num(fit->phi_c + 1e-4) : "") + ":" +
                       (above ? "" : num(fit->phi_c - 1e-4)) + "] f(x) lw 2 title 'fit'");
+    }
+    // (and the t_jam that never diverges it was tested against)
+    // (drawn over the phi watched, up to 100 x the largest t_jam or bound
+    // measured: it grows without end below them)
+    if (line == Line::J1 && fit->divergence && fit->divergence->ok && !fit->data.counts.empty()) {
+      const JamRateDivergence& e = *fit->divergence;
+      double lowest = fit->data.counts.front().phi, highest = lowest, largest = 0;
+      for (const Count& c : fit->data.counts) {
+        lowest = std::min(lowest, c.phi);
+        highest = std::max(highest, c.phi);
+        largest = std::max(largest, c.events > 0 ? c.exposure / c.events : c.exposure);
+      }
+      const double from = std::max(lowest, e.phi_ref - e.efold * std::log(100 * largest / e.t_jam_ref));
+      s << "e(x) = " << e.t_jam_ref << " * exp(-(x - " << e.phi_ref << ") / " << e.efold << ")\n";
+      items.push_back("[" + num(from) + ":" + num(highest) + "] e(x) lw 2 dt 2 lc rgb 'gray30' title 'exponential, no divergence (p = " +
+                      fixed(e.p_no_divergence, 2) + ")'");
     }
     s << "plot ";
     for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");

@@ -28,7 +28,7 @@ double power_law_deviance(const std::vector<Count>& counts, const PowerLaw& p) {
 
 struct Exponential {
   bool ok = false;
-  double b = 0;  // rate = exp(a + b (phi - phi0)): t_jam grows e-fold per 1 / b as phi falls
+  double a = 0, b = 0, phi0 = 0;  // rate = exp(a + b (phi - phi0)): t_jam grows e-fold per 1 / b as phi falls
   double deviance = 0;
 };
 
@@ -42,6 +42,7 @@ Exponential fit_exponential(const std::vector<Count>& counts) {
     exposure += c.exposure;
     phi0 += c.phi / static_cast<double>(counts.size());
   }
+  e.phi0 = phi0;
   Eigen::Vector2d x(std::log(events / exposure), 0.0);
   auto expected = [&](const Count& c) { return c.exposure * std::exp(x[0] + x[1] * (c.phi - phi0)); };
   for (int it = 0; it < 100; ++it) {
@@ -59,6 +60,7 @@ Exponential fit_exponential(const std::vector<Count>& counts) {
     if (step.norm() < 1e-12 * (1 + x.norm())) break;
   }
   for (const Count& c : counts) e.deviance += count_deviance(c.events, expected(c));
+  e.a = x[0];
   e.b = x[1];
   e.ok = std::isfinite(e.deviance) && e.b > 0;
   return e;
@@ -86,6 +88,8 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
   }
   d.exponential_deviance = e.deviance;
   d.efold = 1 / e.b;
+  d.phi_ref = e.phi0;
+  d.t_jam_ref = std::exp(-e.a);
   // A power law whose fit finds no divergence (phi_J1 run off far below, or
   // a flat t_jam) has the exponential as its best: nothing is lost.
   d.power_law_found_none = !p.ok;

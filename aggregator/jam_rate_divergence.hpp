@@ -22,7 +22,8 @@ struct JamRateDivergence {
   int points = 0, jams = 0;           // phi watched, flows that jammed
   double power_law_deviance = 0;      // at the power law's maximum likelihood
   bool power_law_found_none = false;  // its fit ran off to no divergence (PowerLaw::no_divergence): p = 1
-  double efold = 0;                   // the exponential's: phi per e-fold of t_jam
+  double efold = 0;                   // the exponential's: phi per e-fold of t_jam,
+  double phi_ref = 0, t_jam_ref = 0;  // t_jam = t_jam_ref exp(-(phi - phi_ref) / efold)
   double exponential_deviance = 0;
   double deviance_lost = 0;           // exponential - power law (>= 0 up to the fits' reach)
   double p_no_divergence = 1;         // P(chi^2_1 > deviance_lost)
