@@ -461,9 +461,9 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
       items.push_back(std::string("[") + (above ? num(fit->phi_c + 1e-4) : "") + ":" +
                       (above ? "" : num(fit->phi_c - 1e-4)) + "] f(x) lw 2 title 'fit'");
     }
-    // (and the t_jam that never diverges it was tested against)
-    // (drawn over the phi watched, up to 100 x the largest t_jam or bound
-    // measured: it grows without end below them)
+    // And the t_jam that never diverges it was tested against, drawn over the
+    // phi watched up to 100 x the largest t_jam or bound measured (it grows
+    // without end below them).
     if (line == Line::J1 && fit->divergence && fit->divergence->ok && !fit->data.counts.empty()) {
       const JamRateDivergence& e = *fit->divergence;
       double lowest = fit->data.counts.front().phi, highest = lowest, largest = 0;
