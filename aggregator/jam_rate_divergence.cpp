@@ -19,13 +19,6 @@ double count_deviance(int k, double mu) {
   return 2 * (mu - k + k * std::log(k / mu));
 }
 
-// The power law's: exposure / t_jam(phi) expected, none at or below phi_J1.
-double power_law_deviance(const std::vector<Count>& counts, const PowerLaw& p) {
-  double d = 0;
-  for (const Count& c : counts) d += count_deviance(c.events, c.phi > p.phi_c ? c.exposure / evaluate(p, c.phi) : 0);
-  return d;
-}
-
 struct Exponential {
   bool ok = false;
   double a = 0, b = 0, phi0 = 0;  // rate = exp(a + b (phi - phi0)): t_jam grows e-fold per 1 / b as phi falls
@@ -76,7 +69,8 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
     d.reason = "flows jammed at " + std::to_string(j1_counts.phi.size()) + " phi (the test needs 2)";
     return d;
   }
-  const PowerLaw p = fit_power_law(j1_counts, CriticalSide::below_data);
+  d.law = fit_power_law(j1_counts, CriticalSide::below_data);
+  const PowerLaw& p = d.law;
   if (!p.ok && !p.no_divergence) {
     d.reason = "no power law of t_jam: " + p.reason;
     return d;
@@ -93,7 +87,7 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
   // A power law whose fit finds no divergence (phi_J1 run off far below, or
   // a flat t_jam) has the exponential as its best: nothing is lost.
   d.power_law_found_none = !p.ok;
-  d.power_law_deviance = p.ok ? power_law_deviance(j1_counts.counts, p) : e.deviance;
+  d.power_law_deviance = p.ok ? p.deviance : e.deviance;
   d.deviance_lost = e.deviance - d.power_law_deviance;
   d.p_no_divergence = std::erfc(std::sqrt(std::max(0.0, d.deviance_lost) / 2));
   d.ok = true;

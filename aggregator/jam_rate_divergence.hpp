@@ -20,6 +20,7 @@ struct JamRateDivergence {
   bool ok = false;
   std::string reason;                 // when not ok
   int points = 0, jams = 0;           // phi watched, flows that jammed
+  PowerLaw law;                       // the power law of t_jam it is tested against (maximum likelihood)
   double power_law_deviance = 0;      // at the power law's maximum likelihood
   bool power_law_found_none = false;  // its fit ran off to no divergence (PowerLaw::no_divergence): p = 1
   double efold = 0;                   // the exponential's: phi per e-fold of t_jam,

@@ -371,6 +371,7 @@ PowerLaw fit_power_law(const FitData& data, CriticalSide side, double max_gap) {
   out.exponent = x[1];
   out.phi_c = d.phi_c(x[2]);
   out.chi2_dof = chi2_dof;
+  out.deviance = r.squaredNorm();
   return out;
 }
 

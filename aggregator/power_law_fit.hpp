@@ -49,6 +49,7 @@ struct PowerLaw {
   std::string reason;      // why not, when !ok
   double phi_c = 0, exponent = 0, amplitude = 0;
   double chi2_dof = 0;     // goodness of fit
+  double deviance = 0;     // the weighted squares it minimised (of counts: their Poisson deviance)
   int points = 0;
   bool at_bound = false;   // phi_c held at edge + max_gap: the data alone put it further
   // Not ok because the fit ran off to phi_c 0.5 away or onto the nearest

@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
         std::printf(" %s | | | |\n", t.reason.c_str());
         continue;
       }
-      const PowerLaw p = fit_power_law(d, CriticalSide::below_data);
+      const PowerLaw& p = t.law;
       if (p.ok)
         std::printf(" %.4f, %.2f |", p.phi_c, -p.exponent);
       else
