@@ -5,7 +5,7 @@
 // particle-steps and core-hours of both and their phi_J +- error
 // (bench/README.md). The grids share one catalog: a denser grid adds only
 // its new runs, and each grid's lines are fitted on its own runs alone.
-//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R]
+//   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R] [--grid STEPxSEEDSxT ...]
 // --synthetic: the stand-in engine with known lines of the tests (seconds);
 // --universes K: K realizations of its noise (OUTDIR/universe-k each), and
 // the median, least and largest ratio over them: one draw is one draw;
@@ -17,6 +17,10 @@
 // error bars: the cheapest grid as precise as the adaptive campaign.
 // --max-ratio: give up once a grid costs R times the adaptive campaign and is
 // still not as good (the ratio is then a lower bound; default 8).
+// --grid STEPxSEEDSxT (repeatable): only these of the candidate grids, in
+// cost order (a grid as good bounds the ratio from above; one not as good
+// bounds nothing): where the whole ladder costs more core-hours than a
+// session has, a likely grid tells whether the goal can hold at all.
 #include <omp.h>
 
 #include <algorithm>
@@ -86,6 +90,9 @@ struct Grid {
   int seeds;
   double t_max;
   double size;  // runs x run length: the order they are tried in
+  bool is(const Grid& o) const {
+    return std::abs(step - o.step) < 1e-9 && seeds == o.seeds && std::abs(t_max - o.t_max) < 1e-9;
+  }
 };
 
 // Uniform grids, cheapest first: step in {4, 2, 1, 1/2} x the finest
@@ -147,8 +154,10 @@ void print_header(const AdaptiveTarget& target, const std::vector<std::string>& 
     if (target.wants(l)) std::printf(" --- |");
 }
 
+// every_cheaper_tried: false under --grid, whose ratio is then an upper
+// bound if a grid was as good, and no bound if none was.
 void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
-                 const std::optional<Grid>& winner) {
+                 const std::optional<Grid>& winner, bool every_cheaper_tried) {
   print_header(target, {"campaign", "runs", "particle-steps", "core-hours"}, "");
   auto row = [&](const std::string& name, const Result& r) {
     std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
@@ -162,8 +171,11 @@ void print_table(const AdaptiveTarget& target, const Result& adaptive, const Res
   else
     std::snprintf(name, sizeof name, "densest grid tried (not as good)");
   row(name, grid);
+  const char* bound = winner ? (every_cheaper_tried ? "" : " (an upper bound: the cheaper grids were not all tried)")
+                             : (every_cheaper_tried ? " (a lower bound: no grid tried was as good)"
+                                                    : " (no bound: only the grids named by --grid were tried)");
   std::printf("\n\nparticle-steps, grid / adaptive: %.2f%s\n", grid.cost.particle_steps / adaptive.cost.particle_steps,
-              winner ? "" : " (a lower bound: no grid tried was as good)");
+              bound);
 }
 
 // One comparison: the adaptive campaign, then the grids (candidate_grids),
@@ -179,7 +191,7 @@ struct Comparison {
 };
 
 Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const std::string& out, const FarmOptions& o,
-                   double max_ratio, bool every_grid) {
+                   double max_ratio, bool every_grid, const std::vector<Grid>& picked) {
   std::filesystem::create_directories(out);
   const AdaptiveSpec& a = *spec.adaptive;
   const AdaptiveTarget& target = a.targets.front();
@@ -193,6 +205,7 @@ Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const
   }
   // (b) Uniform grids: the first as good as the adaptive campaign wins.
   for (const Grid& g : candidate_grids(spec)) {
+    if (!picked.empty() && std::none_of(picked.begin(), picked.end(), [&](const Grid& p) { return p.is(g); })) continue;
     // One catalog per run length (a task's T_max is part of its identity).
     const std::string gdb = out + "/grid-T" + std::to_string(static_cast<int>(g.t_max)) + ".db";
     json j = spec.canonical;
@@ -303,13 +316,14 @@ void print_true_errors(const AdaptiveTarget& target, const TrueError& adaptive,
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R]\n";
+    std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R] [--grid STEPxSEEDSxT ...]\n";
     return 2;
   }
   const std::string spec_file = argv[1], out = argv[2];
   bool synthetic = false, by_true_error = false;
   int threads = 0, universes = 1, first_universe = 0;
   double max_ratio = 8;
+  std::vector<Grid> picked;
   for (int k = 3; k < argc; ++k) {
     if (!std::strcmp(argv[k], "--synthetic")) synthetic = true;
     if (!std::strcmp(argv[k], "--threads") && k + 1 < argc) threads = std::atoi(argv[++k]);
@@ -317,6 +331,14 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[k], "--universes") && k + 1 < argc) universes = std::max(1, std::atoi(argv[++k]));
     if (!std::strcmp(argv[k], "--first-universe") && k + 1 < argc) first_universe = std::max(0, std::atoi(argv[++k]));
     if (!std::strcmp(argv[k], "--true-error")) by_true_error = true;
+    if (!std::strcmp(argv[k], "--grid") && k + 1 < argc) {
+      Grid g{0, 0, 0, 0};
+      if (std::sscanf(argv[++k], "%lfx%dx%lf", &g.step, &g.seeds, &g.t_max) != 3) {
+        std::cerr << "--grid " << argv[k] << ": expected STEPxSEEDSxT, e.g. 0.003x8x60\n";
+        return 2;
+      }
+      picked.push_back(g);
+    }
   }
   if (by_true_error && !synthetic) {
     std::cerr << "--true-error needs the synthetic engine's known lines: it needs --synthetic\n";
@@ -331,6 +353,14 @@ int main(int argc, char** argv) {
     std::cerr << "the spec must be adaptive, at one (sigma, mu)\n";
     return 2;
   }
+  const std::vector<Grid> candidates = candidate_grids(spec);
+  for (const Grid& p : picked)
+    if (std::none_of(candidates.begin(), candidates.end(), [&](const Grid& g) { return g.is(p); })) {
+      std::cerr << "--grid " << p.step << "x" << p.seeds << "x" << p.t_max << ": not one of the spec's candidate grids:";
+      for (const Grid& g : candidates) std::cerr << " " << g.step << "x" << g.seeds << "x" << g.t_max;
+      std::cerr << "\n";
+      return 2;
+    }
   const AdaptiveTarget& target = spec.adaptive->targets.front();
   std::vector<double> ratios;
   int lower_bounds = 0;
@@ -361,8 +391,8 @@ int main(int argc, char** argv) {
     if (synthetic) o.executor = &fake;
     const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(lines.universe) : out;
     if (universes > 1) std::printf("### universe %d\n\n", static_cast<int>(lines.universe));
-    const Comparison c = compare(spec, spec_file, dir, o, max_ratio, by_true_error);
-    print_table(target, c.adaptive, c.grid, c.winner);
+    const Comparison c = compare(spec, spec_file, dir, o, max_ratio, by_true_error, picked);
+    print_table(target, c.adaptive, c.grid, c.winner, picked.empty());
     if (by_true_error) std::printf("\ntruth: phi_J1 %.4f, phi_J2 %.4f, phi_J3 %.4f\n", lines.j1, lines.j2, lines.j3);
     adaptive_results.push_back(c.adaptive);
     for (const auto& [g, r] : c.grids) {
