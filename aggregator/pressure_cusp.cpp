@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "aggregator/line.hpp"
 #include "aggregator/pooled_spread.hpp"
@@ -33,6 +34,21 @@ BrokenLine broken_line(const FitData& d, double phi_c) {
   }
   const Eigen::Vector3d c = A.colPivHouseholderQr().solve(b);
   return {(A * c - b).squaredNorm(), c[0], c[1], c[2]};
+}
+
+// A break is a cusp only where P turns up there: the rise above it is
+// steeper than whatever P does below (on the plateau P is the shear
+// stress's, flat or slowly falling; above, the packing's own compression).
+// The scan keeps to such breaks, so that scatter along a long plateau
+// cannot put the break where P merely stops falling (seen: 8 x 8 x 8 at
+// 5e-4, a break at 0.619 with dP/dphi -0.195 below and 0.008 above, the
+// rise at 0.6587 - 0.67 left to the straight part).
+bool turns_up(const BrokenLine& f) { return f.above > 0 && f.above > std::abs(f.below); }
+
+// chi2 of the broken line at phi_c, infinite where P does not turn up.
+double cusp_chi2(const FitData& d, double phi_c) {
+  const BrokenLine f = broken_line(d, phi_c);
+  return turns_up(f) ? f.chi2 : std::numeric_limits<double>::infinity();
 }
 
 double straight_line_chi2(const FitData& d) {
@@ -81,19 +97,30 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
   for (double& e : d.err) e = std::max(e, 1e-3 * largest);
   // phi_c scanned between the second and the second-last phi (two points,
   // the break's own included, on each side), 400 steps, then refined by
-  // golden section around the best step.
+  // golden section around the best step; only breaks where P turns up.
   const double lo = d.phi[1], hi = d.phi[d.phi.size() - 2], step = (hi - lo) / 400;
-  double best_phi = lo, best = broken_line(d, lo).chi2;
+  double best_phi = lo, best = cusp_chi2(d, lo);
   for (int i = 1; i <= 400; ++i)
-    if (const double c = broken_line(d, lo + i * step).chi2; c < best) best = c, best_phi = lo + i * step;
+    if (const double c = cusp_chi2(d, lo + i * step); c < best) best = c, best_phi = lo + i * step;
+  char m[240];
+  if (!std::isfinite(best)) {
+    double any_phi = lo, any = broken_line(d, lo).chi2;
+    for (int i = 1; i <= 400; ++i)
+      if (const double c = broken_line(d, lo + i * step).chi2; c < any) any = c, any_phi = lo + i * step;
+    const BrokenLine f = broken_line(d, any_phi);
+    std::snprintf(m, sizeof m, "no cusp: P turns up at no break (the best broken line: dP/dphi %.3g below, %.3g above)",
+                  f.below, f.above);
+    out.reason = m;
+    return out;
+  }
   double a = std::max(lo, best_phi - step), b = std::min(hi, best_phi + step);
   const double g = 0.5 * (std::sqrt(5.0) - 1);
   for (int k = 0; k < 40; ++k) {
     const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-    if (broken_line(d, x1).chi2 < broken_line(d, x2).chi2) b = x2;
+    if (cusp_chi2(d, x1) < cusp_chi2(d, x2)) b = x2;
     else a = x1;
   }
-  if (const double mid = 0.5 * (a + b); broken_line(d, mid).chi2 < best) best_phi = mid;
+  if (const double mid = 0.5 * (a + b); cusp_chi2(d, mid) < best) best_phi = mid;
   const BrokenLine fit = broken_line(d, best_phi);
   const double dof = static_cast<double>(d.phi.size()) - 4.0, chi2_line = straight_line_chi2(d);
   out.F = fit.chi2 > 0 ? 0.5 * (chi2_line - fit.chi2) / (fit.chi2 / dof) : 1e300;
@@ -101,18 +128,11 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
   out.P_c = fit.P_c;
   out.slope_below = fit.below;
   out.slope_above = fit.above;
-  char m[240];
   if (!(out.F > f_critical_2(dof))) {
     std::snprintf(m, sizeof m,
                   "no cusp: a broken line improves on a straight one by F = %.2g < %.3g (95%%) over the %d phi where "
                   "creep runs jammed",
                   out.F, f_critical_2(dof), out.points);
-    out.reason = m;
-    return out;
-  }
-  if (!(fit.above > 0 && fit.above > fit.below)) {
-    std::snprintf(m, sizeof m, "no cusp: P does not turn up at the break (dP/dphi %.3g below, %.3g above)", fit.below,
-                  fit.above);
     out.reason = m;
     return out;
   }
@@ -122,10 +142,10 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
   const double rise = std::max(1.0, fit.chi2 / dof);
   auto edge = [&](double end) {
     double in = best_phi, beyond = end;
-    if (broken_line(d, end).chi2 <= fit.chi2 + rise) return end;
+    if (cusp_chi2(d, end) <= fit.chi2 + rise) return end;
     for (int k = 0; k < 40; ++k) {
       const double mid = 0.5 * (in + beyond);
-      (broken_line(d, mid).chi2 <= fit.chi2 + rise ? in : beyond) = mid;
+      (cusp_chi2(d, mid) <= fit.chi2 + rise ? in : beyond) = mid;
     }
     return 0.5 * (in + beyond);
   };

@@ -12,9 +12,11 @@
 // A broken line is fitted to the points' mean P of the creep runs that
 // jammed (weights: the seeds' pooled spread, as every fit): P = P_c +
 // s_below (phi - phi_c) below phi_c, P_c + s_above (phi - phi_c) above, phi_c
-// scanned. It is a cusp only where the broken line describes the data
-// significantly better than one straight line (F test, 95%) and P turns up:
-// s_above > 0 and above s_below.
+// scanned over the breaks where P turns up (s_above > 0 and steeper than
+// abs(s_below): the plateau's P is the shear stress's, the rise the
+// packing's compression). It is a cusp only where that broken line
+// describes the data significantly better than one straight line (F test,
+// 95%).
 #include <string>
 #include <vector>
 

@@ -82,5 +82,53 @@ TEST(PressureCusp, NoCuspSaysWhy) {
   EXPECT_NE(pressure_cusp(summarize_points(line)).reason.find("too few phi where creep runs jammed: 2"), std::string::npos);
 }
 
+// A break where P only stops falling is not a cusp. The points are the
+// stress campaign's at 5e-4 (results/lines-vs-sigma-8x8x8/, 8 x 8 x 8 D:
+// each phi's mean P of the jammed runs, its error, the runs): a plateau
+// whose tightly measured points scatter, and the rise at 0.6587 - 0.67.
+// Unconstrained, the best broken line put the break at 0.619, dP/dphi
+// -0.195 below and 0.008 above, and it was reported as the cusp (0.6190
+// +- 0.0167); the break is found now where P turns up, 0.6531 - 0.6587.
+TEST(PressureCusp, ABreakWherePOnlyStopsFallingIsNotACusp) {
+  const double table[][4] = {
+      {0.6173, 0.0024806422, 0.0024806422, 1}, {0.618, 0.0024520908, 0.0024520908, 1},
+      {0.6187, 0.0021569717, 2.2855192e-05, 2}, {0.6194, 0.0021835745, 0.000120843, 2},
+      {0.6201, 0.0020031319, 0.00019544343, 2}, {0.6222, 0.0021796001, 2.5844004e-05, 2},
+      {0.625, 0.0022419128, 6.15508e-05, 6},     {0.6292, 0.0022323112, 0.00012640477, 2},
+      {0.6308, 0.0023352601, 6.7319169e-05, 4},  {0.6324, 0.0022611324, 4.9626239e-05, 2},
+      {0.6356, 0.0022563292, 0.00010750505, 2},  {0.6419, 0.0020382799, 1.5135778e-05, 2},
+      {0.6475, 0.0021672336, 0.00026493382, 4},  {0.6531, 0.0020527958, 0.0020527958, 1},
+      {0.6559, 0.0019430671, 2.9963032e-05, 2},  {0.6587, 0.0048615917, 0.0016835375, 2},
+      {0.67, 0.0072658151, 0.0012139585, 4}};
+  std::vector<PointSummary> points;
+  for (const auto& row : table) {
+    PointSummary p;
+    p.phi = row[0];
+    p.sigma = 5e-4;
+    p.mu = 0.1;
+    p.P_jammed = Estimate{row[1], row[2], static_cast<int>(row[3])};
+    points.push_back(p);
+  }
+  const PressureCusp c = pressure_cusp(points);
+  EXPECT_TRUE(c.ok || c.few_above) << c.reason;
+  EXPECT_GT(c.phi_c, 0.6531) << to_text(c);
+  EXPECT_LT(c.phi_c, 0.6587) << to_text(c);
+  EXPECT_GT(c.slope_above, 0.2) << to_text(c);  // the packings' compression: 0.25 - 0.37 in every catalog
+  EXPECT_LT(std::abs(c.slope_below), 0.05) << to_text(c);
+
+  // And a pressure that only falls, then levels off, has no cusp at all.
+  std::vector<PointSummary> falling;
+  for (int k = 0; k < 8; ++k) {
+    PointSummary p;
+    p.phi = 0.62 + 0.005 * k;
+    p.P_jammed = Estimate{0.002 + (k < 3 ? 0.0004 * (3 - k) : 0.0), 2e-5, 4};
+    falling.push_back(p);
+  }
+  const PressureCusp none = pressure_cusp(falling);
+  EXPECT_FALSE(none.ok);
+  EXPECT_FALSE(none.few_above);
+  EXPECT_NE(none.reason.find("no cusp"), std::string::npos) << none.reason;
+}
+
 }  // namespace
 }  // namespace jamfarm
