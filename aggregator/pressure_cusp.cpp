@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <tuple>
+#include <utility>
 
 #include "aggregator/line.hpp"
 #include "aggregator/pooled_spread.hpp"
@@ -49,6 +51,16 @@ bool turns_up(const BrokenLine& f) { return f.above > 0 && f.above > std::abs(f.
 double cusp_chi2(const FitData& d, double phi_c) {
   const BrokenLine f = broken_line(d, phi_c);
   return turns_up(f) ? f.chi2 : std::numeric_limits<double>::infinity();
+}
+
+// The phi_c of least chi2_of(phi_c) over [lo, hi] in 400 steps, and that chi2.
+template <class Chi2>
+std::pair<double, double> scan(double lo, double hi, Chi2 chi2_of) {
+  const double step = (hi - lo) / 400;
+  double best_phi = lo, best = chi2_of(lo);
+  for (int i = 1; i <= 400; ++i)
+    if (const double c = chi2_of(lo + i * step); c < best) best = c, best_phi = lo + i * step;
+  return {best_phi, best};
 }
 
 double straight_line_chi2(const FitData& d) {
@@ -99,15 +111,11 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
   // the break's own included, on each side), 400 steps, then refined by
   // golden section around the best step; only breaks where P turns up.
   const double lo = d.phi[1], hi = d.phi[d.phi.size() - 2], step = (hi - lo) / 400;
-  double best_phi = lo, best = cusp_chi2(d, lo);
-  for (int i = 1; i <= 400; ++i)
-    if (const double c = cusp_chi2(d, lo + i * step); c < best) best = c, best_phi = lo + i * step;
+  double best_phi = lo, best = 0;
+  std::tie(best_phi, best) = scan(lo, hi, [&](double x) { return cusp_chi2(d, x); });
   char m[240];
   if (!std::isfinite(best)) {
-    double any_phi = lo, any = broken_line(d, lo).chi2;
-    for (int i = 1; i <= 400; ++i)
-      if (const double c = broken_line(d, lo + i * step).chi2; c < any) any = c, any_phi = lo + i * step;
-    const BrokenLine f = broken_line(d, any_phi);
+    const BrokenLine f = broken_line(d, scan(lo, hi, [&](double x) { return broken_line(d, x).chi2; }).first);
     std::snprintf(m, sizeof m, "no cusp: P turns up at no break (the best broken line: dP/dphi %.3g below, %.3g above)",
                   f.below, f.above);
     out.reason = m;
