@@ -4,7 +4,10 @@
 // error bars as small as the adaptive campaign's on every line; prints the
 // particle-steps and core-hours of both and their phi_J +- error
 // (bench/README.md). The grids share one catalog: a denser grid adds only
-// its new runs, and each grid's lines are fitted on its own runs alone.
+// its new runs, and each grid's lines are fitted on its own runs alone. A
+// grid whose creep runs all have longer twins in OUTDIR (the same runs with
+// a longer T_max), jamming at too few phi for phi_J1, is not run: it cannot
+// locate phi_J1 (jam_points_at_most).
 //   build/bench/jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R] [--grid STEPxSEEDSxT ...]
 // --synthetic: the stand-in engine with known lines of the tests (seconds);
 // --universes K: K realizations of its noise (OUTDIR/universe-k each), and
@@ -31,6 +34,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -38,9 +42,12 @@
 #include <vector>
 
 #include "aggregator/lines.hpp"
+#include "aggregator/power_law_fit.hpp"
 #include "aggregator/runs.hpp"
 #include "aggregator/statistics.hpp"
+#include "catalog/writer_lock.hpp"
 #include "scheduler/farm.hpp"
+#include "scheduler/tasks.hpp"
 #include "tests/synthetic_executor.hpp"
 
 using namespace jamfarm;
@@ -119,6 +126,82 @@ std::vector<Grid> candidate_grids(const CampaignSpec& spec) {
   return grids;
 }
 
+// A grid's campaign: the spec without its adaptive section, over the phi
+// range on the grid's step, with its seeds and creep runs of its T_max.
+CampaignSpec grid_spec(const CampaignSpec& spec, const std::string& spec_file, const Grid& g) {
+  const AdaptiveSpec& a = *spec.adaptive;
+  json j = spec.canonical;
+  j.erase("adaptive");
+  j["axes"]["phi"] = {{"from", a.phi_min}, {"to", a.phi_max}, {"step", g.step}};
+  j["axes"]["seeds"] = g.seeds;
+  j["protocols"]["creep"]["T_max"] = g.t_max;
+  return parse_campaign(j, spec_file + " (grid)", SpecOrigin::stored);
+}
+
+// The creep runs already in OUTDIR's grid catalogs (grid-T<T_max>.db), by
+// (phi on the 1e-4 grid, seed): each one's T_max, and whether its flow
+// jammed or it tells nothing (failed other than unpackable, ran away).
+struct TwinRun {
+  double t_max;
+  bool may_have_jammed;
+};
+using TwinRuns = std::map<std::pair<long, long>, std::vector<TwinRun>>;
+
+long phi_key(double phi) { return std::lround(phi * 1e4); }
+
+TwinRuns read_twin_runs(const std::string& out) {
+  TwinRuns twins;
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    const std::string name = entry.path().filename().string();
+    int t = 0;
+    if (std::sscanf(name.c_str(), "grid-T%d.db", &t) != 1 || name != "grid-T" + std::to_string(t) + ".db") continue;
+    Catalog db(entry.path().string(), Catalog::Access::read_only);
+    std::map<std::int64_t, std::string> regime;
+    for (const RunRecord& r : read_runs(db)) regime[r.task] = r.regime;
+    for (const TaskRecord& task : db.tasks()) {
+      if (task.protocol != "creep" || (task.status != "done" && task.status != "failed")) continue;
+      // (A packing that cannot be prepared fails every run from it, whatever
+      // its T_max: no run, no jam.)
+      if (failed_unpackable(task)) {
+        twins[{phi_key(task.phi), static_cast<long>(task.seed)}].push_back({static_cast<double>(t), false});
+        continue;
+      }
+      const auto it = regime.find(task.id);
+      const bool may = task.status == "failed" || it == regime.end() || it->second == "flow_then_jam" ||
+                       it->second == "runaway";
+      twins[{phi_key(task.phi), static_cast<long>(task.seed)}].push_back({static_cast<double>(t), may});
+    }
+  }
+  return twins;
+}
+
+// At most how many phi of a grid can have a flow that jams, from runs
+// already made; none when one of its runs has no twin as long. A creep run
+// of T_max T is the first T of the same run with a longer T_max (their
+// tasks differ in T_max alone; in the 8 x 8 x 8 catalogs every jam before T
+// is the same jam at the same time: bench/README.md), so a grid's flows jam
+// at no phi where none of their twins did. Grids dominate each other (finer
+// step, more seeds, longer runs: a superset of the runs, each longer), and
+// one that found fewer than kPowerLawMinPoints such phi leaves every grid
+// it dominates unable to locate phi_J1: those need not be run.
+std::optional<int> jam_points_at_most(const CampaignSpec& gs, const Grid& g, const TwinRuns& twins) {
+  int points = 0;
+  for (double phi : gs.phi) {
+    bool may = false;
+    for (long seed = 1; seed <= g.seeds; ++seed) {
+      const auto it = twins.find({phi_key(phi), seed});
+      if (it == twins.end()) return std::nullopt;
+      const TwinRun* shortest = nullptr;  // of those as long: the fewest jams after T_max counted
+      for (const TwinRun& t : it->second)
+        if (t.t_max >= g.t_max && (!shortest || t.t_max < shortest->t_max)) shortest = &t;
+      if (!shortest) return std::nullopt;
+      may = may || shortest->may_have_jammed;
+    }
+    points += may;
+  }
+  return points;
+}
+
 // The lines a grid does not locate as well as the adaptive campaign (to at
 // most its error, or its target when it did better), each with why; empty
 // when the grid is as good on every targeted line.
@@ -157,7 +240,7 @@ void print_header(const AdaptiveTarget& target, const std::vector<std::string>& 
 // every_cheaper_tried: false under --grid, whose ratio is then an upper
 // bound if a grid was as good, and no bound if none was.
 void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
-                 const std::optional<Grid>& winner, bool every_cheaper_tried) {
+                 const std::optional<Grid>& winner, bool every_cheaper_tried, int ruled_out) {
   print_header(target, {"campaign", "runs", "particle-steps", "core-hours"}, "");
   auto row = [&](const std::string& name, const Result& r) {
     std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
@@ -176,6 +259,9 @@ void print_table(const AdaptiveTarget& target, const Result& adaptive, const Res
                                                     : " (no bound: only the grids named by --grid were tried)");
   std::printf("\n\nparticle-steps, grid / adaptive: %.2f%s\n", grid.cost.particle_steps / adaptive.cost.particle_steps,
               bound);
+  if (ruled_out > 0)
+    std::printf("(%d grids not run: the runs already made with their T_max or longer jam at too few phi for phi_J1)\n",
+                ruled_out);
 }
 
 // One comparison: the adaptive campaign, then the grids (candidate_grids),
@@ -187,34 +273,44 @@ struct Comparison {
   Result adaptive, grid;
   std::optional<Grid> winner;
   std::vector<std::pair<Grid, Result>> grids;
+  int skipped = 0;  // grids not run: their runs' longer twins rule out phi_J1
   double ratio() const { return grid.cost.particle_steps / adaptive.cost.particle_steps; }
 };
 
 Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const std::string& out, const FarmOptions& o,
                    double max_ratio, bool every_grid, const std::vector<Grid>& picked) {
   std::filesystem::create_directories(out);
-  const AdaptiveSpec& a = *spec.adaptive;
-  const AdaptiveTarget& target = a.targets.front();
+  const AdaptiveTarget& target = spec.adaptive->targets.front();
   Comparison c;
   // (a) The adaptive campaign.
   {
+    const WriterLock lock(out + "/adaptive.db");  // a second bench on OUTDIR is refused, as a second `jamfarm run` is
     Catalog db(out + "/adaptive.db", Catalog::Access::read_write);
     const FarmReport r = run_campaign(spec, db, o);
     std::cerr << "adaptive: " << r.rounds << " rounds, " << r.adaptive_stop << "\n";
     c.adaptive = evaluate(db, [](const RunRecord&) { return true; });
   }
   // (b) Uniform grids: the first as good as the adaptive campaign wins.
+  // Grids ruled out by their runs' longer twins are not run (jam_points_at_most):
+  // not for the synthetic engine, which draws each task afresh (its runs are
+  // not prefixes of each other), nor when every grid is judged over universes.
+  const bool rule_out = !o.executor && !every_grid && target.wants(Line::J1);
+  const TwinRuns twins = rule_out ? read_twin_runs(out) : TwinRuns{};
   for (const Grid& g : candidate_grids(spec)) {
     if (!picked.empty() && std::none_of(picked.begin(), picked.end(), [&](const Grid& p) { return p.is(g); })) continue;
+    const CampaignSpec gs = grid_spec(spec, spec_file, g);
+    if (const auto jam_points = rule_out ? jam_points_at_most(gs, g, twins) : std::nullopt;
+        jam_points && *jam_points < kPowerLawMinPoints) {
+      std::cerr << "grid step " << g.step << " x " << g.seeds << " seeds x T " << g.t_max
+                << ": not run, not as good: phi_J1 not located (its flows can jam at " << *jam_points
+                << " phi at most, by the runs already made with its T_max or longer; a fit needs " << kPowerLawMinPoints << ")\n";
+      ++c.skipped;
+      continue;
+    }
     // One catalog per run length (a task's T_max is part of its identity).
     const std::string gdb = out + "/grid-T" + std::to_string(static_cast<int>(g.t_max)) + ".db";
-    json j = spec.canonical;
-    j.erase("adaptive");
-    j["axes"]["phi"] = {{"from", a.phi_min}, {"to", a.phi_max}, {"step", g.step}};
-    j["axes"]["seeds"] = g.seeds;
-    j["protocols"]["creep"]["T_max"] = g.t_max;
-    const CampaignSpec gs = parse_campaign(j, spec_file + " (grid)", SpecOrigin::stored);
     const std::set<double> phis(gs.phi.begin(), gs.phi.end());
+    const WriterLock lock(gdb);
     Catalog db(gdb, Catalog::Access::read_write);
     run_campaign(gs, db, o);
     const Result r = evaluate(db, [&](const RunRecord& x) { return phis.count(x.phi) && x.seed <= g.seeds; });
@@ -312,9 +408,7 @@ void print_true_errors(const AdaptiveTarget& target, const TrueError& adaptive,
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 3) {
     std::cerr << "usage: jamfarm_adaptive_vs_grid SPEC OUTDIR [--synthetic [--universes K [--first-universe F]] [--true-error]] [--threads N] [--max-ratio R] [--grid STEPxSEEDSxT ...]\n";
     return 2;
@@ -392,7 +486,7 @@ int main(int argc, char** argv) {
     const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(lines.universe) : out;
     if (universes > 1) std::printf("### universe %d\n\n", static_cast<int>(lines.universe));
     const Comparison c = compare(spec, spec_file, dir, o, max_ratio, by_true_error, picked);
-    print_table(target, c.adaptive, c.grid, c.winner, picked.empty());
+    print_table(target, c.adaptive, c.grid, c.winner, picked.empty(), c.skipped);
     if (by_true_error) std::printf("\ntruth: phi_J1 %.4f, phi_J2 %.4f, phi_J3 %.4f\n", lines.j1, lines.j2, lines.j3);
     adaptive_results.push_back(c.adaptive);
     for (const auto& [g, r] : c.grids) {
@@ -436,4 +530,16 @@ int main(int argc, char** argv) {
     print_true_errors(target, true_error(adaptive_results, truths), designs, universes);
   }
   return 0;
+}
+
+}  // namespace
+
+// A refused lock, a bad spec or a failed catalog write: said, not a terminate.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "jamfarm_adaptive_vs_grid: " << e.what() << "\n";
+    return 1;
+  }
 }

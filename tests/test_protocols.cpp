@@ -85,6 +85,24 @@ TEST(Creep, StoppingEarlyGivesTheOutcomeOfRunningToTmax) {
   EXPECT_LT(early.steps, full.steps / 2);
 }
 
+TEST(Creep, AShorterWatchIsTheStartOfALongerOne) {
+  // T_max only says when to stop: a jam before it is the same jam, at the
+  // same time, in a run watched twice as long (the adaptive-vs-grid bench
+  // rules out grids by the longer twins of their runs on this).
+  CreepSpec shorter = creep(2e-4, 8);
+  shorter.stop.watch_for_jam = true;
+  CreepSpec longer = shorter;
+  longer.stop.t_max = 16;
+  const RunOutcome a = run_creep(packing(0.68, 0.3), shorter);
+  const RunOutcome b = run_creep(packing(0.68, 0.3), longer);
+  ASSERT_TRUE(a.t_jam && b.t_jam);
+  EXPECT_LT(*a.t_jam, 8);
+  EXPECT_EQ(a.regime, b.regime);
+  EXPECT_EQ(*a.t_jam, *b.t_jam);
+  EXPECT_EQ(*a.displacement, *b.displacement);
+  EXPECT_EQ(a.steps, b.steps);
+}
+
 TEST(Creep, RunCutAtTmaxIsCensored) {
   CreepSpec s = creep(2e-3, 2.0);
   s.stop.watch_for_jam = true;
