@@ -162,13 +162,9 @@ TwinRuns read_twin_runs(const std::string& out) {
       if (task.protocol != "creep" || (task.status != "done" && task.status != "failed")) continue;
       // (A packing that cannot be prepared fails every run from it, whatever
       // its T_max: no run, no jam.)
-      if (failed_unpackable(task)) {
-        twins[{phi_key(task.phi), static_cast<long>(task.seed)}].push_back({static_cast<double>(t), false});
-        continue;
-      }
       const auto it = regime.find(task.id);
-      const bool may = task.status == "failed" || it == regime.end() || it->second == "flow_then_jam" ||
-                       it->second == "runaway";
+      const bool may = !failed_unpackable(task) && (task.status == "failed" || it == regime.end() ||
+                                                    it->second == "flow_then_jam" || it->second == "runaway");
       twins[{phi_key(task.phi), static_cast<long>(task.seed)}].push_back({static_cast<double>(t), may});
     }
   }
