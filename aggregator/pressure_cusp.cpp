@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <tuple>
 #include <utility>
 
 #include "aggregator/line.hpp"
@@ -53,12 +52,14 @@ double cusp_chi2(const FitData& d, double phi_c) {
   return turns_up(f) ? f.chi2 : std::numeric_limits<double>::infinity();
 }
 
-// The phi_c of least chi2_of(phi_c) over [lo, hi] in 400 steps, and that chi2.
+constexpr int kScanSteps = 400;
+
+// The phi_c of least chi2_of(phi_c) over [lo, hi] in kScanSteps steps, and that chi2.
 template <class Chi2>
 std::pair<double, double> scan(double lo, double hi, Chi2 chi2_of) {
-  const double step = (hi - lo) / 400;
+  const double step = (hi - lo) / kScanSteps;
   double best_phi = lo, best = chi2_of(lo);
-  for (int i = 1; i <= 400; ++i)
+  for (int i = 1; i <= kScanSteps; ++i)
     if (const double c = chi2_of(lo + i * step); c < best) best = c, best_phi = lo + i * step;
   return {best_phi, best};
 }
@@ -110,9 +111,8 @@ PressureCusp pressure_cusp(const std::vector<PointSummary>& points) {
   // phi_c scanned between the second and the second-last phi (two points,
   // the break's own included, on each side), 400 steps, then refined by
   // golden section around the best step; only breaks where P turns up.
-  const double lo = d.phi[1], hi = d.phi[d.phi.size() - 2], step = (hi - lo) / 400;
-  double best_phi = lo, best = 0;
-  std::tie(best_phi, best) = scan(lo, hi, [&](double x) { return cusp_chi2(d, x); });
+  const double lo = d.phi[1], hi = d.phi[d.phi.size() - 2], step = (hi - lo) / kScanSteps;
+  auto [best_phi, best] = scan(lo, hi, [&](double x) { return cusp_chi2(d, x); });
   char m[240];
   if (!std::isfinite(best)) {
     const BrokenLine f = broken_line(d, scan(lo, hi, [&](double x) { return broken_line(d, x).chi2; }).first);

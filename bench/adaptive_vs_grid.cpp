@@ -138,7 +138,13 @@ CampaignSpec grid_spec(const CampaignSpec& spec, const std::string& spec_file, c
   return parse_campaign(j, spec_file + " (grid)", SpecOrigin::stored);
 }
 
-// The creep runs already in OUTDIR's grid catalogs (grid-T<T_max>.db), by
+// The grids' catalog of one run length in OUTDIR (a task's T_max is part of
+// its identity, so each run length has its own).
+std::string grid_catalog(const std::string& out, double t_max) {
+  return out + "/grid-T" + std::to_string(static_cast<int>(t_max)) + ".db";
+}
+
+// The creep runs already in OUTDIR's grid catalogs (grid_catalog), by
 // (phi on the 1e-4 grid, seed): each one's T_max, and whether its flow
 // jammed or it tells nothing (failed other than unpackable, ran away).
 struct TwinRun {
@@ -149,13 +155,14 @@ using TwinRuns = std::map<std::pair<long, long>, std::vector<TwinRun>>;
 
 long phi_key(double phi) { return std::lround(phi * 1e4); }
 
-TwinRuns read_twin_runs(const std::string& out) {
+TwinRuns read_twin_runs(const std::string& out, const std::vector<Grid>& grids) {
   TwinRuns twins;
-  for (const auto& entry : std::filesystem::directory_iterator(out)) {
-    const std::string name = entry.path().filename().string();
-    int t = 0;
-    if (std::sscanf(name.c_str(), "grid-T%d.db", &t) != 1 || name != "grid-T" + std::to_string(t) + ".db") continue;
-    Catalog db(entry.path().string(), Catalog::Access::read_only);
+  std::set<double> run_lengths;
+  for (const Grid& g : grids) run_lengths.insert(g.t_max);
+  for (const double t : run_lengths) {
+    const std::string path = grid_catalog(out, t);
+    if (!std::filesystem::exists(path)) continue;
+    Catalog db(path, Catalog::Access::read_only);
     std::map<std::int64_t, std::string> regime;
     for (const RunRecord& r : read_runs(db)) regime[r.task] = r.regime;
     for (const TaskRecord& task : db.tasks()) {
@@ -165,7 +172,7 @@ TwinRuns read_twin_runs(const std::string& out) {
       const auto it = regime.find(task.id);
       const bool may = !failed_unpackable(task) && (task.status == "failed" || it == regime.end() ||
                                                     it->second == "flow_then_jam" || it->second == "runaway");
-      twins[{phi_key(task.phi), static_cast<long>(task.seed)}].push_back({static_cast<double>(t), may});
+      twins[{phi_key(task.phi), static_cast<long>(task.seed)}].push_back({t, may});
     }
   }
   return twins;
@@ -269,7 +276,7 @@ struct Comparison {
   Result adaptive, grid;
   std::optional<Grid> winner;
   std::vector<std::pair<Grid, Result>> grids;
-  int skipped = 0;  // grids not run: their runs' longer twins rule out phi_J1
+  int skipped = 0;  // grids not run: their runs' twins as long or longer rule out phi_J1
   double ratio() const { return grid.cost.particle_steps / adaptive.cost.particle_steps; }
 };
 
@@ -291,8 +298,9 @@ Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const
   // not for the synthetic engine, which draws each task afresh (its runs are
   // not prefixes of each other), nor when every grid is judged over universes.
   const bool rule_out = !o.executor && !every_grid && target.wants(Line::J1);
-  const TwinRuns twins = rule_out ? read_twin_runs(out) : TwinRuns{};
-  for (const Grid& g : candidate_grids(spec)) {
+  const std::vector<Grid> grids = candidate_grids(spec);
+  const TwinRuns twins = rule_out ? read_twin_runs(out, grids) : TwinRuns{};
+  for (const Grid& g : grids) {
     if (!picked.empty() && std::none_of(picked.begin(), picked.end(), [&](const Grid& p) { return p.is(g); })) continue;
     const CampaignSpec gs = grid_spec(spec, spec_file, g);
     if (const auto jam_points = rule_out ? jam_points_at_most(gs, g, twins) : std::nullopt;
@@ -303,8 +311,7 @@ Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const
       ++c.skipped;
       continue;
     }
-    // One catalog per run length (a task's T_max is part of its identity).
-    const std::string gdb = out + "/grid-T" + std::to_string(static_cast<int>(g.t_max)) + ".db";
+    const std::string gdb = grid_catalog(out, g.t_max);
     const std::set<double> phis(gs.phi.begin(), gs.phi.end());
     const WriterLock lock(gdb);
     Catalog db(gdb, Catalog::Access::read_write);
