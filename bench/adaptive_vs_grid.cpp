@@ -19,7 +19,10 @@
 // lines fall from the truth over the universes (rms), not by their own
 // error bars: the cheapest grid as precise as the adaptive campaign.
 // --max-ratio: give up once a grid costs R times the adaptive campaign and is
-// still not as good (the ratio is then a lower bound; default 8).
+// still not as good (the ratio is then a lower bound; default 8). With the
+// real engine a grid whose cost, estimated from the runs already made, is
+// past R is not run (estimated_cost): the ladder does not pay for one grid
+// beyond R to learn that it is.
 // --grid STEPxSEEDSxT (repeatable): only these of the candidate grids, in
 // cost order (a grid as good bounds the ratio from above; one not as good
 // bounds nothing): where the whole ladder costs more core-hours than a
@@ -205,6 +208,49 @@ std::optional<int> jam_points_at_most(const CampaignSpec& gs, const Grid& g, con
   return points;
 }
 
+// What a grid would cost, before it runs: each of its runs already in its
+// catalog at its measured cost, each other one at the mean cost of the
+// catalog's runs of its protocol at its phi (a creep run's cost depends on
+// phi, where jams end it early, far more than on the seed), or at any phi
+// when none has run there. Only the real engine's grids are estimated: they
+// cost core-hours, and the ladder otherwise learns that a grid was past
+// --max-ratio only after running it.
+struct CostEstimate {
+  double particle_steps = 0;
+  int measured = 0, estimated = 0;  // runs
+};
+
+CostEstimate estimated_cost(const CampaignSpec& gs, const Grid& g, const std::string& gdb) {
+  CostEstimate e;
+  if (!std::filesystem::exists(gdb)) return e;
+  Catalog db(gdb, Catalog::Access::read_only);
+  using Key = std::tuple<std::string, long, long>;  // protocol, phi on the 1e-4 grid, seed
+  std::map<Key, double> cost;
+  std::map<std::pair<std::string, long>, std::pair<double, int>> at_phi;  // sum, runs
+  std::map<std::string, std::pair<double, int>> anywhere;
+  for (const FinishedRun& f : db.finished_runs()) {
+    cost[{f.protocol, phi_key(f.phi), static_cast<long>(f.seed)}] = f.particle_steps;
+    auto& p = at_phi[{f.protocol, phi_key(f.phi)}];
+    auto& a = anywhere[f.protocol];
+    p.first += f.particle_steps, ++p.second;
+    a.first += f.particle_steps, ++a.second;
+  }
+  for (double phi : gs.phi)
+    for (long seed = 1; seed <= g.seeds; ++seed)
+      for (Protocol protocol : gs.protocols) {
+        const std::string name = to_string(protocol);
+        if (const auto it = cost.find({name, phi_key(phi), seed}); it != cost.end()) {
+          e.particle_steps += it->second, ++e.measured;
+          continue;
+        }
+        const auto p = at_phi.find({name, phi_key(phi)});
+        const auto& [sum, runs] = p != at_phi.end() ? p->second : anywhere[name];
+        if (runs > 0) e.particle_steps += sum / runs;
+        ++e.estimated;
+      }
+  return e;
+}
+
 // The lines a grid does not locate as well as the adaptive campaign (to at
 // most its error, or its target when it did better), each with why; empty
 // when the grid is as good on every targeted line.
@@ -241,9 +287,12 @@ void print_header(const AdaptiveTarget& target, const std::vector<std::string>& 
 }
 
 // every_cheaper_tried: false under --grid, whose ratio is then an upper
-// bound if a grid was as good, and no bound if none was.
+// bound if a grid was as good, and no bound if none was. too_costly: grids
+// not run because their estimated cost is past max_ratio; when none was as
+// good, the ratio is then at least max_ratio (as far as the estimates hold).
 void print_table(const AdaptiveTarget& target, const Result& adaptive, const Result& grid,
-                 const std::optional<Grid>& winner, bool every_cheaper_tried, int ruled_out) {
+                 const std::optional<Grid>& winner, bool every_cheaper_tried, int ruled_out, int too_costly,
+                 double max_ratio) {
   print_header(target, {"campaign", "runs", "particle-steps", "core-hours"}, "");
   auto row = [&](const std::string& name, const Result& r) {
     std::printf("\n| %s | %d | %.3g | %.3g |", name.c_str(), r.cost.runs, r.cost.particle_steps, r.cost.core_hours);
@@ -256,19 +305,26 @@ void print_table(const AdaptiveTarget& target, const Result& adaptive, const Res
     std::snprintf(name, sizeof name, "grid, step %g, %d seeds, T_max %g", winner->step, winner->seeds, winner->t_max);
   else
     std::snprintf(name, sizeof name, "densest grid tried (not as good)");
-  row(name, grid);
+  if (grid.cost.runs > 0) row(name, grid);
   const char* bound = winner ? (every_cheaper_tried ? "" : " (an upper bound: the cheaper grids were not all tried)")
                              : (every_cheaper_tried ? " (a lower bound: no grid tried was as good)"
                                                     : " (no bound: only the grids named by --grid were tried)");
-  std::printf("\n\nparticle-steps, grid / adaptive: %.2f%s\n", grid.cost.particle_steps / adaptive.cost.particle_steps,
-              bound);
+  const double ratio = grid.cost.particle_steps / adaptive.cost.particle_steps;
+  if (!winner && every_cheaper_tried && too_costly > 0 && ratio < max_ratio)
+    std::printf("\n\nparticle-steps, grid / adaptive: > %.2f (a lower bound: no grid tried was as good, and the others"
+                " are ruled out or estimated to cost more)\n", max_ratio);
+  else
+    std::printf("\n\nparticle-steps, grid / adaptive: %.2f%s\n", ratio, bound);
   if (ruled_out > 0)
     std::printf("(%d grids not run: the runs already made with their T_max or longer jam at too few phi for phi_J1)\n",
                 ruled_out);
+  if (too_costly > 0)
+    std::printf("(%d grids not run: their cost, estimated from the runs already made, is past --max-ratio)\n", too_costly);
 }
 
 // One comparison: the adaptive campaign, then the grids (candidate_grids),
-// cheapest first, until one is as good or costs max_ratio x as much.
+// cheapest first, until one is as good or costs max_ratio x as much (or is
+// estimated to: that one is not run, and the cheaper ones after it still are).
 // every_grid: go on past the first grid as good, up to max_ratio x the
 // adaptive campaign's cost, keeping each grid's result (the true-error
 // comparison judges designs over universes, not one draw's error bars).
@@ -276,7 +332,8 @@ struct Comparison {
   Result adaptive, grid;
   std::optional<Grid> winner;
   std::vector<std::pair<Grid, Result>> grids;
-  int skipped = 0;  // grids not run: their runs' twins as long or longer rule out phi_J1
+  int skipped = 0;     // grids not run: their runs' twins as long or longer rule out phi_J1
+  int too_costly = 0;  // grids not run: estimated past max_ratio (estimated_cost)
   double ratio() const { return grid.cost.particle_steps / adaptive.cost.particle_steps; }
 };
 
@@ -312,6 +369,17 @@ Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const
       continue;
     }
     const std::string gdb = grid_catalog(out, g.t_max);
+    if (!o.executor) {
+      const CostEstimate e = estimated_cost(gs, g, gdb);
+      const double ratio = e.particle_steps / c.adaptive.cost.particle_steps;
+      if (ratio > max_ratio) {
+        std::cerr << "grid step " << g.step << " x " << g.seeds << " seeds x T " << g.t_max << ": not run, costs about "
+                  << ratio << "x the adaptive campaign, past --max-ratio " << max_ratio << " (" << e.particle_steps
+                  << " particle-steps: " << e.measured << " runs measured, " << e.estimated << " estimated)\n";
+        ++c.too_costly;
+        continue;
+      }
+    }
     const std::set<double> phis(gs.phi.begin(), gs.phi.end());
     const WriterLock lock(gdb);
     Catalog db(gdb, Catalog::Access::read_write);
@@ -489,7 +557,7 @@ int run(int argc, char** argv) {
     const std::string dir = universes > 1 ? out + "/universe-" + std::to_string(lines.universe) : out;
     if (universes > 1) std::printf("### universe %d\n\n", static_cast<int>(lines.universe));
     const Comparison c = compare(spec, spec_file, dir, o, max_ratio, by_true_error, picked);
-    print_table(target, c.adaptive, c.grid, c.winner, picked.empty(), c.skipped);
+    print_table(target, c.adaptive, c.grid, c.winner, picked.empty(), c.skipped, c.too_costly, max_ratio);
     if (by_true_error) std::printf("\ntruth: phi_J1 %.4f, phi_J2 %.4f, phi_J3 %.4f\n", lines.j1, lines.j2, lines.j3);
     adaptive_results.push_back(c.adaptive);
     for (const auto& [g, r] : c.grids) {
