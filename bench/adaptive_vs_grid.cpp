@@ -212,9 +212,7 @@ std::optional<int> jam_points_at_most(const CampaignSpec& gs, const Grid& g, con
 // catalog at its measured cost, each other one at the mean cost of the
 // catalog's runs of its protocol at its phi (a creep run's cost depends on
 // phi, where jams end it early, far more than on the seed), or at any phi
-// when none has run there. Only the real engine's grids are estimated: they
-// cost core-hours, and the ladder otherwise learns that a grid was past
-// --max-ratio only after running it.
+// when none has run there.
 struct CostEstimate {
   double particle_steps = 0;
   int measured = 0, estimated = 0;  // runs
@@ -369,6 +367,9 @@ Comparison compare(const CampaignSpec& spec, const std::string& spec_file, const
       continue;
     }
     const std::string gdb = grid_catalog(out, g.t_max);
+    // Only the real engine's grids are estimated: they cost core-hours, and
+    // the ladder would otherwise learn that a grid was past max_ratio only
+    // after running it (the synthetic grids cost seconds).
     if (!o.executor) {
       const CostEstimate e = estimated_cost(gs, g, gdb);
       const double ratio = e.particle_steps / c.adaptive.cost.particle_steps;
