@@ -419,6 +419,7 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
     c.phi_c_err = std::max(c.phi_c_err, c.profile_err);  // (pressure_cusp.hpp: the few seeds' spread)
     if (c.bootstrap_ok < o.bootstrap / 2) {
       c.ok = false;
+      c.unstable = true;
       c.reason = "unstable: the fit of the data puts it at " + fixed_text(c.phi_c, 4) + ", but only " +
                  std::to_string(c.bootstrap_ok) + " of " + std::to_string(o.bootstrap) +
                  " bootstrap replicas see a cusp; more seeds needed";

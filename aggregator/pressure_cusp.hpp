@@ -42,6 +42,10 @@ struct PressureCusp {
   // it (the rise is not shown to be a line): not located, and where runs
   // above it would settle it (the adaptive rounds place them).
   bool few_above = false;
+  // The break found in the data, but seen by fewer than half the bootstrap's
+  // replicas (fit_lines): the phi at the break scatter over their few seeds,
+  // and more seeds there settle it (the adaptive rounds place them).
+  bool unstable = false;
   int points = 0, points_above = 0, runs = 0;
   int bootstrap_ok = 0;
   FitData data;                     // phi, mean P, its error (for the plots)

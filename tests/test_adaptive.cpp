@@ -435,6 +435,47 @@ TEST(Adaptive, APressureCuspWithTooFewPhiAboveGetsCreepRunsAcrossAndAboveIt) {
   EXPECT_LT(at(0.675, "creep"), at(0.675, "cycle")) << proposed;
 }
 
+// An unstable cusp (the data show the break, fewer than half the bootstrap's
+// replicas do): the jammed creep runs of the 8 x 8 x 8 stress campaign at
+// 1e-3, as measured (their P, kn/D, by phi and seed; those that flowed,
+// then jammed, among them), whose break at 0.6552 42 of 200 replicas saw. The next round gives seeds.min more creep runs to
+// the last phi before the break and to the first three on its rise.
+TEST(Adaptive, AnUnstablePressureCuspGetsSeedsEitherSideOfItsBreak) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  j["adaptive"]["round_tasks"] = 500;  // every proposal, uncut
+  const CampaignSpec spec = parse_campaign(j, "spec.json");
+  const std::vector<std::pair<double, std::vector<double>>> measured{
+      {0.6194, {0.00437}}, {0.6201, {0.00393}}, {0.6208, {0.00403}}, {0.6222, {0.00462}},
+      {0.625, {0.00473, 0.00416}}, {0.6266, {0.00429, 0.00422}}, {0.6294, {0.00438, 0.00397}},
+      {0.6322, {0.00430, 0.00419, 0.00426, 0.00421}}, {0.635, {0.00428, 0.00478, 0.00373, 0.00407}},
+      {0.6377, {0.00436, 0.00376}},                   {0.6419, {0.00382, 0.00404}},
+      {0.6475, {0.00365, 0.00412, 0.00374, 0.00365}}, {0.6531, {0.00324, 0.00370}},
+      {0.6559, {0.00360, 0.00354}},                   {0.6587, {0.00660, 0.00350, 0.00512}},
+      {0.67, {0.00696, 0.00973, 0.00838, 0.00426}}};
+  std::vector<RunRecord> runs;
+  for (const auto& [phi, P] : measured)
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      RunRecord r = testing::synthetic_run("creep", phi, static_cast<long>(k) + 1);
+      r.regime = "slip_then_jam";
+      r.t_jam = 5.0;
+      r.Z = 6.0;
+      r.P = P[k];
+      runs.push_back(r);
+    }
+  const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 200);
+  const LineStatus& j3 = plan.lines.at(0);
+  ASSERT_NE(j3.pressure_cusp.find("unstable"), std::string::npos) << j3.pressure_cusp;
+  std::map<double, int> seeds;  // phi -> creep runs placed for the unstable break
+  std::string proposed;
+  for (const Proposal& p : plan.proposals) {
+    proposed += "\n" + std::to_string(p.phi) + " " + p.protocol + ": " + p.reason;
+    if (p.protocol == "creep" && p.reason.find("more seeds either side of the break") != std::string::npos) ++seeds[p.phi];
+  }
+  EXPECT_EQ(seeds.size(), 4u) << proposed;
+  for (double phi : {0.6531, 0.6559, 0.6587, 0.67}) EXPECT_EQ(seeds[phi], 4) << phi << proposed;
+}
+
 // A steady flow watched 30 tau whose eta diverges at 0.64 (2% apart between seeds).
 RunRecord steady_flow(double phi, long seed) {
   RunRecord r = testing::synthetic_run("creep", phi, seed);
