@@ -615,10 +615,11 @@ class TargetPlanner {
   // phi above the break, took rounds 5 and 6 for seeds that did not narrow
   // it). Seeds only where the break is unstable (fewer than half the
   // bootstrap's replicas see it): at the last phi before it and the first
-  // three on its rise, whose few seeds scatter (seen: 8 x 8 x 8 at 1e-3, the break at 0.6552 seen by
-  // 42 of 200 replicas, the 3 runs at 0.6587 giving P 0.0051 +- 0.0009
-  // kn/D, and nothing placed for it in five rounds). A new phi gets its cycles too
-  // (Delta L there), after its creep runs: the cusp is read from those.
+  // three on its rise, whose few seeds scatter (seen: 8 x 8 x 8 at 1e-3,
+  // the break at 0.6552 seen by 42 of 200 replicas, the 3 runs at 0.6587
+  // giving P 0.0051 +- 0.0009 kn/D, and nothing placed for it in five
+  // rounds). A new phi gets its cycles too (Delta L there), after its
+  // creep runs: the cusp is read from those.
   // (Seen: the paper box, whose Delta L falls exponentially and never
   // vanishes, with P turning up at 0.6665 and jammed creep runs at only
   // 0.67 and 0.68 above it.) Either side of the break as pressure_cusp
