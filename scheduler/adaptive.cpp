@@ -619,11 +619,10 @@ class TargetPlanner {
   // the break at 0.6552 seen by 42 of 200 replicas, the 3 runs at 0.6587
   // giving P 0.0051 +- 0.0009 kn/D, and nothing placed for it in five
   // rounds). A new phi gets its cycles too (Delta L there), after its
-  // creep runs: the cusp is read from those.
-  // (Seen: the paper box, whose Delta L falls exponentially and never
-  // vanishes, with P turning up at 0.6665 and jammed creep runs at only
-  // 0.67 and 0.68 above it.) Either side of the break as pressure_cusp
-  // counts it (on_the_rise).
+  // creep runs: the cusp is read from those. (Seen: the paper box, whose
+  // Delta L falls exponentially and never vanishes, with P turning up at
+  // 0.6665 and jammed creep runs at only 0.67 and 0.68 above it.) Either
+  // side of the break as pressure_cusp counts it (on_the_rise).
   void plan_j3_cusp() {
     const PressureCusp& c = lines_.j3_cusp;
     if (!(c.ok || c.few_above || c.unstable) || !has_protocol(Protocol::creep)) return;
@@ -632,19 +631,19 @@ class TargetPlanner {
         "J3: the pressure's cusp at " + fmt(c.phi_c) +
         (c.ok ? " +- " + fmt(c.phi_c_err)
               : c.unstable ? " (unstable over the seeds)" : " (" + std::to_string(c.points_above) + " phi above it)");
-    double below = 0, above = 2;  // the data's phi either side of the break
+    double below = 0;  // the data's highest phi before the break
+    std::vector<double> rise;  // and its phi on the rise, in order
     for (double x : c.data.phi) {
-      if (on_the_rise(x, c.phi_c)) above = std::min(above, x);
+      if (on_the_rise(x, c.phi_c)) rise.push_back(x);
       else below = std::max(below, x);
     }
-    if (above > 1) return;
-    if (c.unstable) {  // the highest phi below the break and the first kPressureCuspPointsAbove on its rise
-      std::vector<double> at{below};
-      for (double x : c.data.phi)
-        if (on_the_rise(x, c.phi_c)) at.push_back(x);
-      std::sort(at.begin() + 1, at.end());
-      at.resize(std::min<std::size_t>(at.size(), 1 + kPressureCuspPointsAbove));
-      for (double x : at) add(x, "creep", a_.seeds_min, why + ": more seeds either side of the break");
+    if (rise.empty()) return;
+    std::sort(rise.begin(), rise.end());
+    const double above = rise.front();
+    if (c.unstable) {
+      add(below, "creep", a_.seeds_min, why + ": more seeds either side of the break");
+      for (std::size_t k = 0; k < std::min<std::size_t>(rise.size(), kPressureCuspPointsAbove); ++k)
+        add(rise[k], "creep", a_.seeds_min, why + ": more seeds either side of the break");
     }
     const std::size_t first_new = out_.size();
     const double mid = on_phi_grid(0.5 * (below + above));

@@ -438,8 +438,9 @@ TEST(Adaptive, APressureCuspWithTooFewPhiAboveGetsCreepRunsAcrossAndAboveIt) {
 // An unstable cusp (the data show the break, fewer than half the bootstrap's
 // replicas do): the jammed creep runs of the 8 x 8 x 8 stress campaign at
 // 1e-3, as measured (their P, kn/D, by phi and seed; those that flowed,
-// then jammed, among them), whose break at 0.6552 42 of 200 replicas saw. The next round gives seeds.min more creep runs to
-// the last phi before the break and to the first three on its rise.
+// then jammed, among them), whose break at 0.6552 42 of 200 replicas saw.
+// The next round gives seeds.min more creep runs to the last phi before the
+// break and to the first three on its rise.
 TEST(Adaptive, AnUnstablePressureCuspGetsSeedsEitherSideOfItsBreak) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J3"};
