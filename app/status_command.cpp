@@ -32,6 +32,7 @@ json line_json(const LineStatus& l) {
   }
   if (!l.flowing_fraction.empty()) j["flowing_fraction"] = l.flowing_fraction;
   if (!l.pressure_cusp.empty()) j["pressure_cusp"] = l.pressure_cusp;
+  if (!l.out_of_reach.empty()) j["out_of_reach"] = l.out_of_reach;
   return j;
 }
 
@@ -137,6 +138,8 @@ void print_adaptive(const json& a) {
       std::cout << "      half the packings flow at: " << l["flowing_fraction"].get<std::string>() << "\n";
     if (l.contains("pressure_cusp"))
       std::cout << "      the jammed packings' pressure has its cusp at: " << l["pressure_cusp"].get<std::string>() << "\n";
+    if (l.contains("out_of_reach"))
+      std::cout << "      out of the spec's reach: " << l["out_of_reach"].get<std::string>() << "\n";
   }
   if (a.contains("running_round")) {
     const int r = a["running_round"];

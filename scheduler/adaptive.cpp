@@ -35,7 +35,7 @@ json RoundPlan::summary() const {
     l.push_back({{"sigma", s.sigma}, {"mu", s.mu}, {"line", line_name(s.line)}, {"ok", s.ok}, {"note", s.note},
                  {"phi_c", s.phi_c}, {"error", s.error}, {"error_below", s.error_below},
                  {"error_above", s.error_above}, {"precision", s.precision}, {"confirmed", s.confirmed},
-                 {"met", s.met()},
+                 {"met", s.met()}, {"out_of_reach", s.out_of_reach},
                  {"exponent", s.exponent}, {"exponent_err", s.exponent_err}, {"chi2_dof", s.chi2_dof}});
   return {{"round", round}, {"lines", l}, {"proposals", proposals.size()}, {"stop", to_string(stop)},
           {"stop_text", stop_text}};
@@ -152,6 +152,7 @@ class TargetPlanner {
       s.chi2_dof = f.chi2_dof;
       if (l == Line::J2) s.flowing_fraction = to_text(lines_.j2_flowing);
       if (l == Line::J3) s.pressure_cusp = to_text(lines_.j3_cusp);
+      if (l == Line::J1 && wants_unmet(l)) s.out_of_reach = j1_watch_out_of_reach();
       if (const auto end = unconfirmed_bracket_end(l)) {
         s.confirmed = false;
         s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(creep_runs_at(*end)) +
@@ -402,19 +403,29 @@ class TargetPlanner {
               (f.ok ? " (error " + fmt(f.phi_c_err) + " > " + fmt(prec) + ")" : std::string(" (") + f.reason + ")"));
   }
 
+  // phi_J1's points: Flow & Jam, with a mean jamming time.
+  static bool is_j1_point(const PointSummary& p) { return p.region == Region::flow_and_jam && p.t_jam.has_value(); }
+  // The highest phi below phi_J1's points whose flows have not jammed (a
+  // Flow point, or one where only packings that never flowed jammed).
+  double highest_unjammed_flow() const {
+    double lowest_fj = a_.phi_max, top_flow = a_.phi_min;
+    for (const auto& p : points_)
+      if (is_j1_point(p)) lowest_fj = std::min(lowest_fj, p.phi);
+    for (const auto& p : points_)
+      if (p.flow > 0 && !p.t_jam && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
+    return top_flow;
+  }
+
   // phi_J1: t_jam = A (phi - phi_J1)^-alpha over the Flow & Jam points; the
   // mean jamming time of a point is known to 1 / sqrt(jams). Returns how
   // many of its proposals lead (the rest are taken one phi at a time).
   std::size_t plan_j1() {
     std::vector<const PointSummary*> fj;
-    double top_flow = a_.phi_min, above = phi_top_;
     for (const auto& p : points_)
-      if (p.region == Region::flow_and_jam && p.t_jam) fj.push_back(&p);
+      if (is_j1_point(p)) fj.push_back(&p);
     const double lowest_fj = fj.empty() ? a_.phi_max : fj.front()->phi;
-    // The highest phi below them whose flows have not jammed (a Flow point,
-    // or one where only packings that never flowed jammed).
-    for (const auto& p : points_)
-      if (p.flow > 0 && !p.t_jam && p.phi < lowest_fj) top_flow = std::max(top_flow, p.phi);
+    const double top_flow = highest_unjammed_flow();
+    double above = phi_top_;
     for (const auto& p : points_)
       if (jammed_region(p.region) && p.phi > top_flow) above = std::min(above, p.phi);
     const double prec = t_.precision_of(Line::J1);
@@ -443,7 +454,7 @@ class TargetPlanner {
     double mid = 0;
     const bool below_unresolved = !f.ok || f.phi_c_err > prec;
     const double step = below_unresolved ? finest_step(prec) : prec;
-    const std::size_t lead = below_unresolved ? watch_the_highest_flow(top_flow) : 0;
+    const std::size_t lead = below_unresolved ? watch_the_highest_flow() : 0;
     if (new_phi_between(top_flow, lowest_fj, step, mid))
       add_point(mid, "J1: Flow & Jam closer to the divergence", false, longer(lowest_fj));
     if (below_unresolved && lead == 0 && phis_.count(top_flow))
@@ -478,32 +489,62 @@ class TargetPlanner {
   // unjammed phi does. (Seen: the paper box at round 24, fit 0.6360 with
   // alpha 3.15, the law held at 0.6303 (alpha 8.85) 0.83 above the least;
   // 16000 tau more at 0.6368 without a jam put it 2.10 above, the same at
-  // 0.6375 or 0.6381 with jams at their rates so far 0.40 and 0.80.) Runs
-  // there, as many as the watch that would rule out the law at phi_J1 - 2 x
-  // target (the profile's best law there) at 95% if no flow jams: its
-  // deviance 4 above the least, each tau of flow adding 2 / t_jam (less as
-  // the law's exponent is refitted: the rule is re-read every round). They
-  // take j1_watch_share of phi_J1's runs in a round. Returns how many were
-  // proposed (0: the rule does not apply, or the watch is done).
-  std::size_t watch_the_highest_flow(double top_flow) {
+  // 0.6375 or 0.6381 with jams at their rates so far 0.40 and 0.80.) The
+  // watch that would rule out the law at phi_J1 - 2 x target (the profile's
+  // best law there) at 95% if no flow jams: its deviance 4 above the least,
+  // each tau of flow adding 2 / t_jam (less as the law's exponent is
+  // refitted: the rule is re-read every round). None when the rule does not
+  // apply, or the watch is done.
+  struct Watch {
+    double phi = 0;    // the highest unjammed flow
+    double tau = 0;    // of flow without a jam wanted there
+    double each = 0;   // tau: the length of each run
+    double t_jam = 0;  // the ruled-out law's at phi
+    PowerLaw law;      // the law it rules out
+    int runs() const { return static_cast<int>(std::min(std::ceil(tau / each), 1e9)); }
+  };
+  std::optional<Watch> j1_watch() const {
     const LineFit& f = lines_.j1;
-    const double prec = t_.precision_of(Line::J1);
-    if (!f.ok || !f.error_below_above || !phis_.count(top_flow)) return 0;
-    const double below = f.error_below_above->first;
-    if (!(below > prec)) return 0;
+    const double prec = t_.precision_of(Line::J1), top_flow = highest_unjammed_flow();
+    if (!f.ok || !f.error_below_above || !phis_.count(top_flow)) return std::nullopt;
+    if (!(f.error_below_above->first > prec)) return std::nullopt;
     const ProfiledLaw steep = j1_profiled_law(f, points_, f.phi_c - 2 * prec);
-    if (!steep.ok || steep.excess >= 4 || !(top_flow > steep.law.phi_c)) return 0;
+    if (!steep.ok || steep.excess >= 4 || !(top_flow > steep.law.phi_c)) return std::nullopt;
     const double t_jam = evaluate(steep.law, top_flow);
-    if (!std::isfinite(t_jam)) return 0;
-    const double watch = 0.5 * (4 - steep.excess) * t_jam, each = longer(top_flow);
-    const int runs = static_cast<int>(std::clamp(std::ceil(watch / each), double(a_.seeds_min), double(a_.seeds_max)));
+    if (!std::isfinite(t_jam)) return std::nullopt;
+    return Watch{top_flow, 0.5 * (4 - steep.excess) * t_jam, longer(top_flow), t_jam, steep.law};
+  }
+  // The watch's runs, within seeds.min - seeds.max at its phi; they take
+  // j1_watch_share of phi_J1's runs in a round. Returns how many were
+  // proposed (0: no watch).
+  std::size_t watch_the_highest_flow() {
+    const auto w = j1_watch();
+    if (!w) return 0;
+    const int runs = std::clamp(w->runs(), a_.seeds_min, a_.seeds_max);
     const std::size_t before = out_.size();
-    add(top_flow, "creep", runs,
-        "J1: error " + fmt(below) + " below it: at the highest unjammed flow, " + fmt(watch, 2) +
-            " tau of flow without a jam rule out phi_J1 " + fmt(steep.law.phi_c) + " (alpha " +
-            fmt(-steep.law.exponent, 3) + ", t_jam " + fmt(t_jam, 2) + " there) at 95%",
-        each);
+    add(w->phi, "creep", runs,
+        "J1: error " + fmt(lines_.j1.error_below_above->first) + " below it: at the highest unjammed flow, " +
+            fmt(w->tau, 2) + " tau of flow without a jam rule out phi_J1 " + fmt(w->law.phi_c) + " (alpha " +
+            fmt(-w->law.exponent, 3) + ", t_jam " + fmt(w->t_jam, 2) + " there) at 95%",
+        w->each);
     return out_.size() - before;
+  }
+  // The watch, when seeds.max leaves too few runs at its phi for it (a
+  // target the spec's limits do not reach; the rule still places what they
+  // allow, each run narrowing the lower side): what it needs, for the user.
+  std::string j1_watch_out_of_reach() const {
+    const auto w = j1_watch();
+    if (!w) return "";
+    int finished = 0;
+    for (const auto& p : points_)
+      if (p.phi == w->phi) finished = p.creep_runs;
+    const int placed = count(w->phi, "creep"), room = a_.seeds_max - placed;
+    const int wanted = w->runs() - std::max(0, placed - finished);  // beyond those placed, unfinished
+    if (wanted <= room) return "";
+    return "its watch at " + fmt(w->phi) + " needs " + fmt(w->tau, 2) + " tau of flow without a jam (" +
+           std::to_string(w->runs()) + " runs of " + fmt(w->each) + " tau) to rule out phi_J1 " + fmt(w->law.phi_c) +
+           " at 95%, and seeds.max " + std::to_string(a_.seeds_max) + " leaves " + std::to_string(std::max(room, 0)) +
+           " runs there";
   }
   // The watch's share of phi_J1's runs in a round: each side's excess over
   // the target, the lower side's part of both (all of them when the side

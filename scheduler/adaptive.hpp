@@ -55,6 +55,10 @@ struct LineStatus {
   // (aggregator/pressure_cusp.hpp), as text, beside the Delta L fit; not
   // what the target is judged by.
   std::string pressure_cusp;
+  // What keeps the target out of the spec's reach, when the planner can
+  // tell (phi_J1's watch wanting more runs than seeds.max leaves); empty
+  // otherwise.
+  std::string out_of_reach;
   bool met() const { return ok && confirmed && error <= precision; }
   std::string estimate() const;  // "0.6381 -0.0051 +0.0003", or "0.6425 +- 0.0003"
 };

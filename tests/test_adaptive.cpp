@@ -815,6 +815,37 @@ TEST(Adaptive, PhiJ1sLongLowSideGetsItsShareOfTheRoundAtTheHighestUnjammedFlow) 
   EXPECT_LT(watch, 5e4);
 }
 
+// A watch longer than seeds.max allows at its phi is out of the spec's
+// reach, and status says so (the paper box at 481 runs: 9e4 tau, ~225 runs,
+// with seeds.max 120): the paper box at round 24 wants ~3e4 tau at 0.6368,
+// ~75 runs of 400 tau, where 16 are placed; seeds.max 80 leaves 64, 200
+// leaves enough. The rule places what seeds.max allows either way.
+TEST(Adaptive, AWatchBeyondSeedsMaxIsReportedOutOfTheSpecsReach) {
+  const std::vector<RunRecord> runs = creep_runs_of(kPaperBoxAtRound24);
+  auto j1_status = [&](int seeds_max) {
+    json j = adaptive_spec();
+    j["adaptive"]["lines"] = {"J1"};
+    j["adaptive"]["precision"] = 0.003;
+    j["adaptive"]["seeds"] = {{"min", 4}, {"max", seeds_max}};
+    j["adaptive"]["round_tasks"] = 16;
+    j["adaptive"]["t_max_limit"] = 400;
+    j["protocols"]["creep"]["T_max"] = 100;
+    const RoundPlan plan = propose_round(parse_campaign(j, "spec.json"), 1, runs, placed_of(runs), Spent{}, 60);
+    EXPECT_GT(j1_round(plan).watched, 2) << "seeds.max " << seeds_max;
+    return plan.lines.at(0);
+  };
+  const LineStatus tight = j1_status(80);
+  ASSERT_EQ(tight.line, Line::J1);
+  ASSERT_FALSE(tight.met());
+  EXPECT_NE(tight.out_of_reach.find("its watch at 0.6368 needs"), std::string::npos) << tight.out_of_reach;
+  EXPECT_NE(tight.out_of_reach.find("seeds.max 80 leaves 64 runs there"), std::string::npos) << tight.out_of_reach;
+  const std::string& text = tight.out_of_reach;
+  const int runs_needed = std::stoi(text.substr(text.find(" tau of flow without a jam (") + 28));
+  EXPECT_GT(runs_needed, 64);
+  EXPECT_LE(runs_needed, 200 - 16);
+  EXPECT_EQ(j1_status(200).out_of_reach, "");
+}
+
 // With the side above met, every phi_J1 run of the round is the watch's.
 TEST(Adaptive, PhiJ1sLowSideAloneUnmetGetsAllItsRunsAtTheHighestUnjammedFlow) {
   const CampaignSpec spec = paper_box_j1_spec(0.005);
