@@ -748,12 +748,13 @@ const std::vector<CreepPoint> kPaperBoxAtRound24{
     {0.6425, 0, 0, {}, 4},
     {0.645, 0, 0, {}, 4}};
 
-// The paper campaign's adaptive section for phi_J1 alone, at a precision.
-CampaignSpec paper_box_j1_spec(double precision) {
+// The paper campaign's adaptive section for phi_J1 alone, at a precision
+// (and seeds.max, 80 at round 24).
+CampaignSpec paper_box_j1_spec(double precision, int seeds_max = 80) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J1"};
   j["adaptive"]["precision"] = precision;
-  j["adaptive"]["seeds"] = {{"min", 4}, {"max", 80}};
+  j["adaptive"]["seeds"] = {{"min", 4}, {"max", seeds_max}};
   j["adaptive"]["round_tasks"] = 16;
   j["adaptive"]["t_max_limit"] = 400;
   j["protocols"]["creep"]["T_max"] = 100;
@@ -823,14 +824,7 @@ TEST(Adaptive, PhiJ1sLongLowSideGetsItsShareOfTheRoundAtTheHighestUnjammedFlow) 
 TEST(Adaptive, AWatchBeyondSeedsMaxIsReportedOutOfTheSpecsReach) {
   const std::vector<RunRecord> runs = creep_runs_of(kPaperBoxAtRound24);
   auto j1_status = [&](int seeds_max) {
-    json j = adaptive_spec();
-    j["adaptive"]["lines"] = {"J1"};
-    j["adaptive"]["precision"] = 0.003;
-    j["adaptive"]["seeds"] = {{"min", 4}, {"max", seeds_max}};
-    j["adaptive"]["round_tasks"] = 16;
-    j["adaptive"]["t_max_limit"] = 400;
-    j["protocols"]["creep"]["T_max"] = 100;
-    const RoundPlan plan = propose_round(parse_campaign(j, "spec.json"), 1, runs, placed_of(runs), Spent{}, 60);
+    const RoundPlan plan = propose_round(paper_box_j1_spec(0.003, seeds_max), 1, runs, placed_of(runs), Spent{}, 60);
     EXPECT_GT(j1_round(plan).watched, 2) << "seeds.max " << seeds_max;
     return plan.lines.at(0);
   };
