@@ -535,10 +535,7 @@ class TargetPlanner {
   std::string j1_watch_out_of_reach() const {
     const auto w = j1_watch();
     if (!w) return "";
-    int finished = 0;
-    for (const auto& p : points_)
-      if (p.phi == w->phi) finished = p.creep_runs;
-    const int placed = count(w->phi, "creep"), room = a_.seeds_max - placed;
+    const int placed = count(w->phi, "creep"), room = a_.seeds_max - placed, finished = creep_runs_at(w->phi);
     const int wanted = w->runs() - std::max(0, placed - finished);  // beyond those placed, unfinished
     if (wanted <= room) return "";
     return "its watch at " + fmt(w->phi) + " needs " + fmt(w->tau, 2) + " tau of flow without a jam (" +
