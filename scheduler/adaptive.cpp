@@ -155,8 +155,10 @@ class TargetPlanner {
       if (l == Line::J1 && wants_unmet(l)) s.out_of_reach = j1_watch_out_of_reach();
       if (const auto end = unconfirmed_bracket_end(l)) {
         s.confirmed = false;
-        s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(creep_runs_at(*end)) +
-                 " creep runs (fewer than seeds.min " + std::to_string(a_.seeds_min) + ") saw no steady flow";
+        s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(runs_at_bracket_end(l, *end)) +
+                 (l == Line::J2 ? " creep runs" : " stress cycles") + " (fewer than seeds.min " +
+                 std::to_string(a_.seeds_min) + ")" +
+                 (l == Line::J2 ? " saw no steady flow" : " saw Delta L vanish");
         // add() places nothing at or above a phi that failed to pack: this
         // end stays as it is (seen: lines-vs-mu-8x8x8-intermediate at mu
         // 0.05, whose end 0.658 is where one seed's grains did not fit).
@@ -174,7 +176,7 @@ class TargetPlanner {
   // Every rule group (region boundaries, then each unmet line), their
   // proposals interleaved one by one, so that a round cut short by its cap
   // still serves every line; before them all, the runs that confirm a
-  // phi_J2 held at its bracket (a line that may stand on too few runs).
+  // phi_J2 or phi_J3 held at its bracket (a line that may stand on too few runs).
   std::vector<Proposal> plan() {
     // A rule's proposals (each rule appends to out_).
     auto proposals_of = [&](auto rule) {
@@ -182,8 +184,10 @@ class TargetPlanner {
       rule();
       return std::move(out_);
     };
-    std::vector<Proposal> first;
-    if (wants_unmet(Line::J2)) first = proposals_of([&] { confirm_bracket_end(); });
+    std::vector<Proposal> first = proposals_of([&] {
+      for (Line l : {Line::J2, Line::J3})
+        if (wants_unmet(l)) confirm_bracket_end(l);
+    });
     std::vector<std::vector<Proposal>> groups;
     auto group = [&](auto rule) { groups.push_back(proposals_of(rule)); };
     group([&] { complete_points(); });
@@ -196,7 +200,8 @@ class TargetPlanner {
       const std::vector<Proposal> watch(out_.begin(), watch_end), rest(watch_end, out_.end());
       out_ = in_shares(watch, interleaved_by_phi(rest), j1_watch_share());
     });
-    if (wants_unmet(Line::J3)) group([&] {
+    // (a phi_J3 met but for its bracket's end has its runs from confirm_bracket_end)
+    if (wants_unmet(Line::J3) && !met_but_for_its_bracket_end(Line::J3)) group([&] {
       plan_j3();
       plan_j3_cusp();
     });
@@ -217,17 +222,34 @@ class TargetPlanner {
       if (p.phi == phi) return p.creep_runs;
     return 0;
   }
-  // phi_J2 held at its bracket: the bracket's upper end, when fewer than
-  // seeds.min packings there were seen not to flow (in a finite box the
-  // fraction of packings that flow falls gradually: two runs without a flow
-  // are weak evidence; seen: lines-vs-mu-8x8x8 at mu 0.1, whose flows at
-  // 0.6425 and 0.6443 appeared in 1 of 4 and 1 of 2 runs, and whose bracket
-  // ended at 0.646 on 2 runs).
+  int cycle_runs_at(double phi) const {
+    for (const auto& p : points_)
+      if (p.phi == phi) return p.cycle_runs;
+    return 0;
+  }
+  // The runs that hold a line at its bracket's end: phi_J2's creep runs
+  // (none flowed steadily), phi_J3's stress cycles (Delta L vanished).
+  int runs_at_bracket_end(Line l, double phi) const {
+    return l == Line::J2 ? creep_runs_at(phi) : cycle_runs_at(phi);
+  }
+  // phi_J2 or phi_J3 held at its bracket: the bracket's upper end, when
+  // fewer than seeds.min runs there saw the line's definition hold (in a
+  // finite box the fraction of packings that flow falls gradually: two runs
+  // without a flow are weak evidence; seen: lines-vs-mu-8x8x8 at mu 0.1,
+  // whose flows at 0.6425 and 0.6443 appeared in 1 of 4 and 1 of 2 runs, and
+  // whose bracket ended at 0.646 on 2 runs. Delta L scatters as much between
+  // seeds: lines-vs-sigma-8x8x8 at 2e-3 held phi_J3 at 0.6775 on one cycle
+  // of 0.0082 D, where the friction campaign's two at 0.6774 gave 0.026 D).
   std::optional<double> unconfirmed_bracket_end(Line l) const {
     const LineFit& f = lines_.fit(l);
-    if (l != Line::J2 || !f.ok || f.method != FitMethod::power_law_at_bracket || !f.bound) return std::nullopt;
-    if (creep_runs_at(*f.bound) >= a_.seeds_min) return std::nullopt;
+    if (l == Line::J1 || !f.ok || f.method != FitMethod::power_law_at_bracket || !f.bound) return std::nullopt;
+    if (runs_at_bracket_end(l, *f.bound) >= a_.seeds_min) return std::nullopt;
     return f.bound;
+  }
+  // The line's error is within its target and only its bracket's end waits
+  // for its runs.
+  bool met_but_for_its_bracket_end(Line l) const {
+    return unconfirmed_bracket_end(l) && lines_.fit(l).phi_c_err <= t_.precision_of(l);
   }
   bool has_protocol(Protocol p) const { return jamfarm::has_protocol(spec_, p); }
   double creep_t_max() const { return spec_.protocol_specs.creep.stop.t_max; }
@@ -351,18 +373,19 @@ class TargetPlanner {
     }
   }
 
-  // phi_J2 held at a bracket whose end has fewer than seeds.min creep runs:
-  // that many finished there (a failed one is replaced). Ahead of every
-  // other rule (plan): complete_points, lowest phi first, would otherwise
-  // add them behind the thin points deep in the Flow region, and a round's
-  // cap cut them (seen: lines-vs-sigma-8x8x8, round 6, all three bracket
-  // ends of 2 runs left out).
-  void confirm_bracket_end() {
-    const auto end = unconfirmed_bracket_end(Line::J2);
+  // phi_J2 (phi_J3) held at a bracket whose end has fewer than seeds.min
+  // creep runs (stress cycles): that many finished there (a failed one is
+  // replaced). Ahead of every other rule (plan): complete_points, lowest phi
+  // first, would otherwise add them behind the thin points deep in the Flow
+  // region, and a round's cap cut them (seen: lines-vs-sigma-8x8x8, round 6,
+  // all three bracket ends of 2 runs left out).
+  void confirm_bracket_end(Line l) {
+    const auto end = unconfirmed_bracket_end(l);
     if (!end) return;
-    const int held_on = creep_runs_at(*end);
-    add(*end, "creep", a_.seeds_min - held_on,
-        "J2: seeds.min runs at the bracket's end (held there on " + std::to_string(held_on) + ")");
+    const int held_on = runs_at_bracket_end(l, *end);
+    add(*end, l == Line::J2 ? "creep" : "cycle", a_.seeds_min - held_on,
+        std::string(l == Line::J2 ? "J2" : "J3") + ": seeds.min runs at the bracket's end (held there on " +
+            std::to_string(held_on) + ")");
   }
 
   // phi_J2: eta = B (phi_J2 - phi)^-gamma needs flows, the closer to the
@@ -378,7 +401,7 @@ class TargetPlanner {
     const LineFit& f = lines_.j2;
     const double prec = t_.precision_of(Line::J2);
     // (the bracket's end has its runs from confirm_bracket_end)
-    if (unconfirmed_bracket_end(Line::J2) && f.phi_c_err <= prec) return;  // the rest of the line is met
+    if (met_but_for_its_bracket_end(Line::J2)) return;
     if (flowing.size() < kPowerLawMinPoints) {
       fill(a_.phi_min, lowest_stuck, kPowerLawMinPoints - static_cast<int>(flowing.size()), prec,
            "J2: eta needs " + std::to_string(kPowerLawMinPoints) + " flowing phi, has " + std::to_string(flowing.size()),

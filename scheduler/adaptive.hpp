@@ -45,8 +45,10 @@ struct LineStatus {
   double error_below = 0, error_above = 0;
   double exponent = 0, exponent_err = 0, chi2_dof = 0;
   // False while phi_J2 is held at a bracket whose upper end (the lowest phi
-  // above every flow where none flowed) has fewer than seeds.min creep runs:
-  // that end says "no flow" on too few packings to hold the line (`note`).
+  // above every flow where none flowed) has fewer than seeds.min creep runs,
+  // or phi_J3 at one whose upper end (the lowest phi above a slipping one
+  // where Delta L vanished) has fewer than seeds.min stress cycles: that end
+  // says "no flow" ("no slip") on too few packings to hold the line (`note`).
   bool confirmed = true;
   // phi_J2: where half the packings flow (aggregator/flowing_fraction.hpp),
   // as text, beside the eta fit; not what the target is judged by.

@@ -664,6 +664,58 @@ TEST(Adaptive, APhiJ3HeldAtItsBracketGetsItsMoreCyclesAtTheBracket) {
   EXPECT_EQ(more, (std::set<double>{0.6525, 0.655, 0.66, 0.68})) << proposed;
 }
 
+// Delta L falling to 0.65 and vanishing at 0.652 on one cycle: phi_J3 is
+// held at the bracket 0.65 - 0.652, within the target, but its end stands
+// on one cycle (seen: lines-vs-sigma-8x8x8 at 2e-3, 0.6775 on one cycle of
+// 0.0082 D). The line is unconfirmed and the next round gives that end its
+// seeds.min cycles, and nothing else; where a packing at the end could not
+// be prepared, the note says so and nothing is placed; on four cycles the
+// line is met.
+TEST(Adaptive, PhiJ3HeldAtABracketNeedsSeedsMinCyclesAtItsEnd) {
+  json j = adaptive_spec();
+  j["adaptive"]["lines"] = {"J3"};
+  const CampaignSpec spec = parse_campaign(j, "spec.json");  // precision 0.003, seeds.min 4
+  auto runs_with_end_cycles = [](int cycles) {
+    auto runs = cycles_with_slip({{0.62, 1.0}, {0.63, 0.5}, {0.64, 0.2}, {0.645, 0.1}, {0.65, 0.05}, {0.652, 0.005}});
+    std::erase_if(runs, [&](const RunRecord& r) { return r.phi == 0.652 && r.seed > cycles; });
+    return runs;
+  };
+  const auto one = runs_with_end_cycles(1);
+  LineOptions o;
+  o.bootstrap = 60;
+  const PhaseLines lines = fit_lines(one, o);
+  ASSERT_TRUE(lines.j3.ok) << lines.j3.reason;
+  ASSERT_EQ(lines.j3.method, FitMethod::power_law_at_bracket);
+  ASSERT_TRUE(lines.j3.bound);
+  ASSERT_EQ(*lines.j3.bound, 0.652);
+  ASSERT_LE(lines.j3.phi_c_err, 0.003);
+  const RoundPlan plan = propose_round(spec, 1, one, placed_of(one), Spent{}, 60);
+  const LineStatus& j3 = plan.lines.at(0);
+  EXPECT_FALSE(j3.confirmed);
+  EXPECT_FALSE(j3.met());
+  EXPECT_NE(j3.note.find("held at the bracket's end 0.652, where 1 stress cycles (fewer than seeds.min 4) saw Delta L vanish"),
+            std::string::npos)
+      << j3.note;
+  ASSERT_EQ(plan.proposals.size(), 3u) << plan.stop_text;
+  for (const Proposal& p : plan.proposals) {
+    EXPECT_EQ(p.phi, 0.652);
+    EXPECT_EQ(p.protocol, "cycle");
+    EXPECT_EQ(p.reason, "J3: seeds.min runs at the bracket's end (held there on 1)");
+  }
+  auto placed = placed_of(one);
+  placed.push_back({0.652, one.front().sigma, one.front().mu, "cycle", 2, true});
+  const RoundPlan blocked = propose_round(spec, 1, one, placed, Spent{}, 60);
+  EXPECT_FALSE(blocked.lines.at(0).confirmed);
+  EXPECT_NE(blocked.lines.at(0).note.find("no more can be placed there: a packing at 0.652 could not be prepared"),
+            std::string::npos)
+      << blocked.lines.at(0).note;
+  for (const Proposal& p : blocked.proposals) EXPECT_LT(p.phi, 0.652) << p.reason;
+  const auto four = runs_with_end_cycles(4);
+  const RoundPlan then = propose_round(spec, 2, four, placed_of(four), Spent{}, 60);
+  EXPECT_TRUE(then.lines.at(0).met()) << then.lines.at(0).note;
+  EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
+}
+
 // A round cut short by its cap still serves every Flow & Jam point that
 // phi_J1 wants jams from, not only the lowest (in the paper campaign 0.6413
 // and 0.6419 kept one jam each for rounds 10 - 13 while the highest unjammed
