@@ -621,6 +621,21 @@ TEST(Adaptive, AnUnstablePhiJ3GetsMoreCyclesAtItsSlippingPhi) {
   EXPECT_GE(more_cycles, 4) << plan.stop_text;
 }
 
+// phi_J3 fitted to the runs (60 bootstrap replicas).
+LineFit j3_fit(const std::vector<RunRecord>& runs) {
+  LineOptions o;
+  o.bootstrap = 60;
+  return fit_lines(runs, o).j3;
+}
+// Whether a fit is located and held at its bracket, whose upper end is `end`.
+::testing::AssertionResult held_at_bracket_end(const LineFit& f, double end) {
+  if (!f.ok) return ::testing::AssertionFailure() << "not located: " << f.reason;
+  if (f.method != FitMethod::power_law_at_bracket) return ::testing::AssertionFailure() << "not held at a bracket";
+  if (!f.bound || *f.bound != end)
+    return ::testing::AssertionFailure() << "the bracket ends at " << f.bound.value_or(0) << ", not " << end;
+  return ::testing::AssertionSuccess();
+}
+
 // phi_J3 held at its bracket 0.6525 - 0.655 (narrower than the precision)
 // with an error above its target: more cycles go to the bracket's ends, the
 // next vanished phi above them and the points above whose mean is at the
@@ -643,14 +658,9 @@ TEST(Adaptive, APhiJ3HeldAtItsBracketGetsItsMoreCyclesAtTheBracket) {
       r.slip = slips[k];
       runs.push_back(r);
     }
-  LineOptions o;
-  o.bootstrap = 60;
-  const PhaseLines lines = fit_lines(runs, o);
-  ASSERT_TRUE(lines.j3.ok) << lines.j3.reason;
-  ASSERT_EQ(lines.j3.method, FitMethod::power_law_at_bracket);
-  ASSERT_TRUE(lines.j3.bound);
-  EXPECT_EQ(*lines.j3.bound, 0.655);
-  ASSERT_GT(lines.j3.phi_c_err, 0.003);  // from the replicas whose bracket moved up
+  const LineFit j3 = j3_fit(runs);
+  ASSERT_TRUE(held_at_bracket_end(j3, 0.655));
+  ASSERT_GT(j3.phi_c_err, 0.003);  // from the replicas whose bracket moved up
   const RoundPlan plan = propose_round(spec, 1, runs, placed_of(runs), Spent{}, 60);
   std::set<double> more;
   std::string proposed;
@@ -681,14 +691,9 @@ TEST(Adaptive, PhiJ3HeldAtABracketNeedsSeedsMinCyclesAtItsEnd) {
     return runs;
   };
   const auto one = runs_with_end_cycles(1);
-  LineOptions o;
-  o.bootstrap = 60;
-  const PhaseLines lines = fit_lines(one, o);
-  ASSERT_TRUE(lines.j3.ok) << lines.j3.reason;
-  ASSERT_EQ(lines.j3.method, FitMethod::power_law_at_bracket);
-  ASSERT_TRUE(lines.j3.bound);
-  ASSERT_EQ(*lines.j3.bound, 0.652);
-  ASSERT_LE(lines.j3.phi_c_err, 0.003);
+  const LineFit fit = j3_fit(one);
+  ASSERT_TRUE(held_at_bracket_end(fit, 0.652));
+  ASSERT_LE(fit.phi_c_err, 0.003);
   const RoundPlan plan = propose_round(spec, 1, one, placed_of(one), Spent{}, 60);
   const LineStatus& j3 = plan.lines.at(0);
   EXPECT_FALSE(j3.confirmed);
