@@ -43,7 +43,8 @@ json RoundPlan::summary() const {
 
 std::vector<PlacedTask> placed_tasks(const std::vector<TaskRecord>& tasks) {
   std::vector<PlacedTask> out;
-  for (const auto& t : tasks) out.push_back({t.phi, t.sigma, t.mu, t.protocol, t.seed, failed_unpackable(t)});
+  for (const auto& t : tasks)
+    out.push_back({t.phi, t.sigma, t.mu, t.protocol, t.seed, failed_unpackable(t), t.status == "done"});
   return out;
 }
 
@@ -116,8 +117,16 @@ class TargetPlanner {
     // A packing is shared by every sigma (and, unless friction is on while
     // it is prepared, every mu) of its phi and seed.
     const bool by_mu = spec.preparation.variant == PreparationSpec::Variant::friction;
+    // A packing that could not be prepared below a phi where others were is
+    // its seed's, not the top of what packs (seen: lines-vs-sigma-8x8x8, one
+    // seed at 0.6622, overlaps 0.0531 D > 0.05, among ~130 prepared at
+    // 0.6622 - 0.6775: read as the top, it held every stress below 0.6622).
+    double highest_prepared = 0;
+    for (const auto& p : placed)
+      if (p.done && (!by_mu || p.mu == t_.mu)) highest_prepared = std::max(highest_prepared, p.phi);
     for (const auto& p : placed) {
-      if (p.unpackable && (!by_mu || p.mu == t_.mu)) unpackable_ = std::min(unpackable_.value_or(p.phi), p.phi);
+      if (p.unpackable && (!by_mu || p.mu == t_.mu) && p.phi >= highest_prepared)
+        unpackable_ = std::min(unpackable_.value_or(p.phi), p.phi);
       if (p.sigma == t_.sigma && p.mu == t_.mu) {
         auto& seeds = seeds_[{p.phi, p.protocol}];
         seeds.insert(p.seed);
@@ -170,7 +179,7 @@ class TargetPlanner {
     return out;
   }
 
-  // The lowest phi whose packing could not be prepared, if any.
+  // The lowest phi whose packing could not be prepared, with none prepared above it, if any.
   std::optional<double> unpackable() const { return unpackable_; }
 
   // Every rule group (region boundaries, then each unmet line), their
@@ -741,7 +750,7 @@ class TargetPlanner {
   std::map<std::pair<double, std::string>, std::set<long>> seeds_;
   std::set<double> phis_;
   std::vector<Proposal> out_;
-  std::optional<double> unpackable_;  // the lowest phi whose packing could not be prepared
+  std::optional<double> unpackable_;  // the lowest phi whose packing could not be prepared, none above it prepared
   double phi_top_;                    // the highest phi runs may be proposed at
 };
 

@@ -25,12 +25,14 @@ struct Proposal {
 };
 
 // A task already in the catalog (any status): where, which protocol, which
-// seed, and whether it failed because its packing cannot be prepared.
+// seed, whether it failed because its packing cannot be prepared, and
+// whether it finished (its packing was prepared).
 struct PlacedTask {
   double phi = 0, sigma = 0, mu = 0;
   std::string protocol;
   long seed = 0;
   bool unpackable = false;
+  bool done = false;
 };
 
 // The current estimate of one targeted line.

@@ -370,7 +370,7 @@ std::vector<RunRecord> cycles_with_slip(const std::vector<std::pair<double, doub
 
 std::vector<PlacedTask> placed_of(const std::vector<RunRecord>& runs) {
   std::vector<PlacedTask> placed;
-  for (const auto& r : runs) placed.push_back({r.phi, r.sigma, r.mu, r.protocol, r.seed, false});
+  for (const auto& r : runs) placed.push_back({r.phi, r.sigma, r.mu, r.protocol, r.seed, false, true});
   return placed;
 }
 
@@ -538,10 +538,10 @@ TEST(Adaptive, PhiJ2HeldAtABracketNeedsSeedsMinRunsAtItsEnd) {
   EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
 }
 
-// A bracket end where another seed's packing could not be prepared gets no
-// more runs (nothing is placed at or above a phi that failed to pack): the
-// line stays unconfirmed, and its note says why (seen:
-// lines-vs-mu-8x8x8-intermediate at mu 0.05, end 0.658).
+// A bracket end where another seed's packing could not be prepared, with
+// none prepared above it, gets no more runs (nothing is placed at or above
+// the top of what packs): the line stays unconfirmed, and its note says why
+// (seen: lines-vs-mu-8x8x8-intermediate at mu 0.05, end 0.658).
 TEST(Adaptive, ABracketEndWhereAPackingFailedSaysItCannotBeConfirmed) {
   json j = adaptive_spec();
   j["adaptive"]["lines"] = {"J2"};
@@ -556,6 +556,15 @@ TEST(Adaptive, ABracketEndWhereAPackingFailedSaysItCannotBeConfirmed) {
   EXPECT_NE(j2.note.find("no more can be placed there: a packing at 0.632 could not be prepared"), std::string::npos)
       << j2.note;
   for (const Proposal& p : plan.proposals) EXPECT_LT(p.phi, 0.632) << p.reason;
+  // Below a phi where packings were prepared, a packing that failed is its
+  // seed's: it cuts nothing (seen: lines-vs-sigma-8x8x8, one seed at 0.6622
+  // among ~130 prepared up to 0.6775).
+  placed.back().phi = 0.625;
+  const RoundPlan below = propose_round(spec, 1, runs, placed, Spent{}, 60);
+  EXPECT_EQ(below.lines.at(0).note.find("no more can be placed"), std::string::npos) << below.lines.at(0).note;
+  int at_end = 0;
+  for (const Proposal& p : below.proposals) at_end += p.phi == 0.632 && p.protocol == "creep";
+  EXPECT_EQ(at_end, 2) << below.stop_text;
 }
 
 // The runs that confirm phi_J2's bracket end come before every other rule:
