@@ -168,8 +168,8 @@ class TargetPlanner {
                  (l == Line::J2 ? " creep runs" : " stress cycles") + " (fewer than seeds.min " +
                  std::to_string(a_.seeds_min) + ")" +
                  (l == Line::J2 ? " saw no steady flow" : " saw Delta L vanish");
-        // add() places nothing at or above a phi that failed to pack: this
-        // end stays as it is (seen: lines-vs-mu-8x8x8-intermediate at mu
+        // add() places nothing at or above the top of what packs: this end
+        // stays as it is (seen: lines-vs-mu-8x8x8-intermediate at mu
         // 0.05, whose end 0.658 is where one seed's grains did not fit).
         if (unpackable_ && *end > phi_top_)
           s.note += "; no more can be placed there: a packing at " + fmt(*unpackable_) + " could not be prepared";
@@ -226,20 +226,24 @@ class TargetPlanner {
     const LineFit& f = lines_.fit(l);
     return !(f.ok && f.phi_c_err <= t_.precision_of(l)) || unconfirmed_bracket_end(l);
   }
-  int creep_runs_at(double phi) const {
+  // The finished runs' summary at phi, if any ran there.
+  const PointSummary* point_at(double phi) const {
     for (const auto& p : points_)
-      if (p.phi == phi) return p.creep_runs;
-    return 0;
+      if (p.phi == phi) return &p;
+    return nullptr;
   }
-  int cycle_runs_at(double phi) const {
-    for (const auto& p : points_)
-      if (p.phi == phi) return p.cycle_runs;
-    return 0;
+  int creep_runs_at(double phi) const {
+    const PointSummary* p = point_at(phi);
+    return p ? p->creep_runs : 0;
   }
   // The runs that hold a line at its bracket's end: phi_J2's creep runs
-  // (none flowed steadily), phi_J3's stress cycles (Delta L vanished).
+  // (none flowed steadily), phi_J3's stress cycles that measured Delta L
+  // (came to rest jammed: it vanished; a cycle still moving, or at rest
+  // unjammed, measured nothing).
   int runs_at_bracket_end(Line l, double phi) const {
-    return l == Line::J2 ? creep_runs_at(phi) : cycle_runs_at(phi);
+    const PointSummary* p = point_at(phi);
+    if (!p) return 0;
+    return l == Line::J2 ? p->creep_runs : p->slip ? p->slip->n : 0;
   }
   // phi_J2 or phi_J3 held at its bracket: the bracket's upper end, when
   // fewer than seeds.min runs there saw the line's definition hold (in a

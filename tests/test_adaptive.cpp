@@ -728,6 +728,17 @@ TEST(Adaptive, PhiJ3HeldAtABracketNeedsSeedsMinCyclesAtItsEnd) {
   const RoundPlan then = propose_round(spec, 2, four, placed_of(four), Spent{}, 60);
   EXPECT_TRUE(then.lines.at(0).met()) << then.lines.at(0).note;
   EXPECT_EQ(then.stop, RoundPlan::Stop::converged) << then.stop_text;
+  // Cycles still moving at the end of their rest measured no Delta L: three
+  // of them do not confirm the end, and three more cycles go there.
+  auto moving = four;
+  for (auto& r : moving)
+    if (r.phi == 0.652 && r.seed > 1) r.at_rest = false;
+  const RoundPlan still = propose_round(spec, 2, moving, placed_of(moving), Spent{}, 60);
+  EXPECT_FALSE(still.lines.at(0).confirmed);
+  EXPECT_NE(still.lines.at(0).note.find("where 1 stress cycles"), std::string::npos) << still.lines.at(0).note;
+  int more = 0;
+  for (const Proposal& p : still.proposals) more += p.phi == 0.652 && p.protocol == "cycle" && p.seed > 4;
+  EXPECT_EQ(more, 3) << still.stop_text;
 }
 
 // A round cut short by its cap still serves every Flow & Jam point that

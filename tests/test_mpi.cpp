@@ -46,25 +46,27 @@ const std::map<std::string, std::string>& long_reference() {
   return table;
 }
 
-int done_tasks(const std::string& db) {
+// What a count(*) query gives on the catalog (0 before it is created).
+int count_in(const std::string& db, const std::string& query) {
   if (!fs::exists(db)) return 0;
   try {
     Catalog c(db, Catalog::Access::read_only);
-    sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM outcomes");
+    sql::Statement q(CatalogSql::db(c), query);
     return q.step() ? static_cast<int>(q.integer(0)) : 0;
   } catch (const std::exception&) {
     return 0;  // not created yet
   }
 }
 
-// Waits (up to a minute) until the catalog holds `n` outcomes.
-bool wait_for_outcomes(const std::string& db, int n) {
+// Waits (up to a minute) until the query counts at least `n`.
+bool wait_for_count(const std::string& db, const std::string& query, int n) {
   for (int i = 0; i < 600; ++i) {
-    if (done_tasks(db) >= n) return true;
+    if (count_in(db, query) >= n) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   return false;
 }
+bool wait_for_outcomes(const std::string& db, int n) { return wait_for_count(db, "SELECT count(*) FROM outcomes", n); }
 
 // The pid of MPI rank `rank` among mpirun's children.
 pid_t rank_pid(pid_t mpirun_pid, int rank) {
@@ -106,6 +108,11 @@ TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
   const auto& reference = long_reference();
   const pid_t pid = launch(mpirun(3, "run " + spec + " --db " + db));
   ASSERT_TRUE(wait_for_outcomes(db, 1));
+  // and a creep run in flight, past its packing (its periodic checkpoint is
+  // stored): a signal that finds both workers preparing their next packings
+  // leaves no run to checkpoint (seen under load, the two workers' first
+  // tasks ending together).
+  ASSERT_TRUE(wait_for_count(db, "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL", 1));
   kill(pid, SIGUSR1);  // mpirun forwards it to every rank, as under Slurm's --signal
   EXPECT_EQ(wait_exit(pid), 3);  // stopped on request: the job script knows to resubmit
   EXPECT_EQ(integrity(db), "ok");
