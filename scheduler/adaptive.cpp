@@ -117,15 +117,16 @@ class TargetPlanner {
     // A packing is shared by every sigma (and, unless friction is on while
     // it is prepared, every mu) of its phi and seed.
     const bool by_mu = spec.preparation.variant == PreparationSpec::Variant::friction;
+    auto shares_packings = [&](const PlacedTask& p) { return !by_mu || p.mu == t_.mu; };
     // A packing that could not be prepared below a phi where others were is
     // its seed's, not the top of what packs (seen: lines-vs-sigma-8x8x8, one
     // seed at 0.6622, overlaps 0.0531 D > 0.05, among ~130 prepared at
     // 0.6622 - 0.6775: read as the top, it held every stress below 0.6622).
     double highest_prepared = 0;
     for (const auto& p : placed)
-      if (p.done && (!by_mu || p.mu == t_.mu)) highest_prepared = std::max(highest_prepared, p.phi);
+      if (p.done && shares_packings(p)) highest_prepared = std::max(highest_prepared, p.phi);
     for (const auto& p : placed) {
-      if (p.unpackable && (!by_mu || p.mu == t_.mu) && p.phi >= highest_prepared)
+      if (p.unpackable && shares_packings(p) && p.phi >= highest_prepared)
         unpackable_ = std::min(unpackable_.value_or(p.phi), p.phi);
       if (p.sigma == t_.sigma && p.mu == t_.mu) {
         auto& seeds = seeds_[{p.phi, p.protocol}];
@@ -164,10 +165,9 @@ class TargetPlanner {
       if (l == Line::J1 && wants_unmet(l)) s.out_of_reach = j1_watch_out_of_reach();
       if (const auto end = unconfirmed_bracket_end(l)) {
         s.confirmed = false;
+        const BracketEndRuns e = bracket_end_runs(l);
         s.note = "held at the bracket's end " + fmt(*end) + ", where " + std::to_string(runs_at_bracket_end(l, *end)) +
-                 (l == Line::J2 ? " creep runs" : " stress cycles") + " (fewer than seeds.min " +
-                 std::to_string(a_.seeds_min) + ")" +
-                 (l == Line::J2 ? " saw no steady flow" : " saw Delta L vanish");
+                 " " + e.called + " (fewer than seeds.min " + std::to_string(a_.seeds_min) + ") " + e.saw;
         // add() places nothing at or above the top of what packs: this end
         // stays as it is (seen: lines-vs-mu-8x8x8-intermediate at mu
         // 0.05, whose end 0.658 is where one seed's grains did not fit).
@@ -236,7 +236,16 @@ class TargetPlanner {
     const PointSummary* p = point_at(phi);
     return p ? p->creep_runs : 0;
   }
-  // The runs that hold a line at its bracket's end: phi_J2's creep runs
+  // The runs that hold phi_J2 (phi_J3) at its bracket's end: their
+  // protocol, what they are called, what they saw there.
+  struct BracketEndRuns {
+    const char *protocol, *called, *saw;
+  };
+  static BracketEndRuns bracket_end_runs(Line l) {
+    return l == Line::J2 ? BracketEndRuns{"creep", "creep runs", "saw no steady flow"}
+                         : BracketEndRuns{"cycle", "stress cycles", "saw Delta L vanish"};
+  }
+  // How many of them there are: phi_J2's creep runs
   // (none flowed steadily), phi_J3's stress cycles that measured Delta L
   // (came to rest jammed: it vanished; a cycle still moving, or at rest
   // unjammed, measured nothing).
@@ -396,9 +405,9 @@ class TargetPlanner {
     const auto end = unconfirmed_bracket_end(l);
     if (!end) return;
     const int held_on = runs_at_bracket_end(l, *end);
-    add(*end, l == Line::J2 ? "creep" : "cycle", a_.seeds_min - held_on,
-        std::string(l == Line::J2 ? "J2" : "J3") + ": seeds.min runs at the bracket's end (held there on " +
-            std::to_string(held_on) + ")");
+    add(*end, bracket_end_runs(l).protocol, a_.seeds_min - held_on,
+        std::string(to_string(l)) + ": seeds.min runs at the bracket's end (held there on " + std::to_string(held_on) +
+            ")");
   }
 
   // phi_J2: eta = B (phi_J2 - phi)^-gamma needs flows, the closer to the

@@ -102,6 +102,9 @@ TEST(MpiFarm, ThreeRanksGiveTheOpenMPFarmsOutcomes) {
   for (const auto& t : c.tasks()) EXPECT_EQ(t.attempts, 1);
 }
 
+// The tasks in flight whose run has stored a checkpoint.
+const char* const kCheckpointedRunning = "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL";
+
 TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
   const std::string spec = write_spec(long_spec(), "mpi_long");
   const std::string db = temp_db("mpi_usr1");
@@ -112,7 +115,7 @@ TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
   // stored): a signal that finds both workers preparing their next packings
   // leaves no run to checkpoint (seen under load, the two workers' first
   // tasks ending together).
-  ASSERT_TRUE(wait_for_count(db, "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL", 1));
+  ASSERT_TRUE(wait_for_count(db, kCheckpointedRunning, 1));
   kill(pid, SIGUSR1);  // mpirun forwards it to every rank, as under Slurm's --signal
   EXPECT_EQ(wait_exit(pid), 3);  // stopped on request: the job script knows to resubmit
   EXPECT_EQ(integrity(db), "ok");
@@ -120,7 +123,7 @@ TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
   EXPECT_LT(stopped.size(), reference.size());
   {
     Catalog c(db, Catalog::Access::read_only);
-    sql::Statement q(CatalogSql::db(c), "SELECT count(*) FROM tasks WHERE status = 'running' AND checkpoint IS NOT NULL");
+    sql::Statement q(CatalogSql::db(c), kCheckpointedRunning);
     q.step();
     EXPECT_GE(q.integer(0), 1) << "the creep runs in flight left checkpoints";
   }
