@@ -151,6 +151,24 @@ bool exponent_resolved(Eigen::NumericalDiff<Residuals>& nd, const Eigen::VectorX
   return var > 0 && std::abs(x[1]) > 2 * std::sqrt(var);
 }
 
+// The least of f over [a, b] that 40 steps of golden-section search find
+// (f unimodal there: the neighbours of a grid's best).
+template <class F>
+double golden_section(double a, double b, F&& f) {
+  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - g * (b - a), e = a + g * (b - a), fc = f(c), fe = f(e);
+  for (int k = 0; k < 40; ++k) {
+    if (fc < fe) {
+      b = e, e = c, fe = fc;
+      c = b - g * (b - a), fc = f(c);
+    } else {
+      a = c, c = e, fc = fe;
+      e = a + g * (b - a), fe = f(e);
+    }
+  }
+  return std::min(fc, fe);
+}
+
 // The least deviance of counts at a fixed phi_c (gap parameter q) over the
 // exponent: a grid from -12 to 1, then golden-section refinement; the law
 // that has it in `law` (a, p, q) when asked.
@@ -167,19 +185,7 @@ double profile_deviance(const Prepared& d, const Residuals& f, double q, double 
   double best_p = kLow, best = std::numeric_limits<double>::infinity();
   for (double p = kLow; p <= kHigh + 1e-9; p += kStep)
     if (const double v = at(p); v < best) best = v, best_p = p;
-  double a = std::max(kLow, best_p - kStep), b = std::min(kHigh, best_p + kStep);
-  const double g = 0.5 * (std::sqrt(5.0) - 1.0);
-  double c = b - g * (b - a), e = a + g * (b - a), fc = at(c), fe = at(e);
-  for (int k = 0; k < 40; ++k) {
-    if (fc < fe) {
-      b = e, e = c, fe = fc;
-      c = b - g * (b - a), fc = at(c);
-    } else {
-      a = c, c = e, fc = fe;
-      e = a + g * (b - a), fe = at(e);
-    }
-  }
-  return std::min({best, fc, fe});
+  return std::min(best, golden_section(std::max(kLow, best_p - kStep), std::min(kHigh, best_p + kStep), at));
 }
 
 // Counts prepared for the profile (phi_c below the data, the gap up to 0.5),
@@ -251,6 +257,42 @@ ProfiledLaw count_profiled_law(const FitData& data, double phi_c, double lowest)
   out.law.exponent = x[1];
   out.law.amplitude = std::exp(x[0]);
   out.excess = held - least;
+  return out;
+}
+
+ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double lowest) {
+  ProfiledLaw out;
+  Prepared d;
+  double events = 0;
+  if (!prepare_profile(data, d, events) || !(lowest < d.edge)) return out;
+  Residuals f(d);
+  std::vector<double> pcs, devs;
+  profile_scan(d, f, events, lowest, pcs, devs);
+  const double least = *std::min_element(devs.begin(), devs.end());
+  // phi_c over the profile's log scale of the gap, then refined between the
+  // neighbours of the best.
+  Eigen::VectorXd x(3), best_x(3);
+  double held = std::numeric_limits<double>::infinity();
+  auto at = [&](double g) {
+    const double v = deviance_at(d, f, exponent, d.q_of(g), events, x);
+    if (v < held) held = v, best_x = x;
+    return v;
+  };
+  int best_k = 0;
+  for (int k = 0; k <= kProfileSteps; ++k)
+    if (const double v = at(log_spaced(1e-5, d.edge - lowest, k, kProfileSteps)); v <= held) best_k = k;
+  if (!std::isfinite(held) || !std::isfinite(least)) return out;
+  golden_section(std::log(log_spaced(1e-5, d.edge - lowest, std::max(0, best_k - 1), kProfileSteps)),
+                 std::log(log_spaced(1e-5, d.edge - lowest, std::min(kProfileSteps, best_k + 1), kProfileSteps)),
+                 [&](double log_gap) { return at(std::exp(log_gap)); });
+  out.ok = true;
+  out.law.ok = true;
+  out.law.phi_c = d.phi_c(best_x[2]);
+  out.law.exponent = exponent;
+  out.law.amplitude = std::exp(best_x[0]);
+  out.law.deviance = held;
+  out.law.points = static_cast<int>(data.phi.size());
+  out.excess = std::max(0.0, held - least);
   return out;
 }
 

@@ -92,4 +92,12 @@ struct ProfiledLaw {
 };
 ProfiledLaw count_profiled_law(const FitData& data, double phi_c, double lowest);
 
+// The law of counts with its exponent held (phi_c below the data, down to
+// `lowest`, and the amplitude refitted): another work's exponent put to
+// these counts (the paper's alpha 1.75). excess: its deviance above the
+// least with the exponent free (the profile's scan, alpha up to 12: against
+// a steeper free fit the excess is a lower bound), a likelihood ratio of one
+// degree of freedom. Not ok without a jam.
+ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double lowest);
+
 }  // namespace jamfarm

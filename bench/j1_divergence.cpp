@@ -2,9 +2,13 @@
 // (sigma, mu), the test of aggregator/jam_rate_divergence.hpp: phi_J1's
 // counts (phi watched, jams, flow time), the power law's maximum-likelihood
 // phi_J1 and alpha, the deviance an exponential t_jam loses against it, and
-// its p-value: one table for bench/README.md and docs/paper-comparison.md.
+// its p-value; and the paper's law put to the same counts: alpha held at
+// its 1.75, the phi_J1 that fits best then, the deviance that costs against
+// alpha free, and its p-value: one table for bench/README.md and
+// docs/paper-comparison.md.
 //   build/bench/jamfarm_j1_divergence CATALOG...
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -16,6 +20,11 @@
 
 using namespace jamfarm;
 
+constexpr double kPaperAlpha = 1.75;  // sigma 2e-3, mu 0.1 (shared/physics.md)
+
+// p of a likelihood ratio of one degree of freedom.
+double p_chi2_1(double deviance) { return std::erfc(std::sqrt(std::max(0.0, deviance) / 2)); }
+
 int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: jamfarm_j1_divergence CATALOG...\n");
@@ -23,8 +32,9 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| catalog | sigma | mu | phi watched | jams | flow time (tau) | power law: phi_J1, alpha (max. likelihood) | "
-      "exponential: phi per e-fold of t_jam | deviance lost without a divergence | p |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
+      "exponential: phi per e-fold of t_jam | deviance lost without a divergence | p | "
+      "alpha held at the paper's 1.75: phi_J1 | its deviance above alpha free | p |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   for (int k = 1; k < argc; ++k) {
     Catalog db(argv[k], Catalog::Access::read_only);
     std::map<std::pair<double, double>, std::vector<RunRecord>> by_point;
@@ -36,15 +46,23 @@ int main(int argc, char** argv) {
       const JamRateDivergence t = jam_rate_divergence(d);
       std::printf("| %s | %g | %g | %d | %d | %.0f |", argv[k], key.first, key.second, t.points, t.jams, time);
       if (!t.ok) {
-        std::printf(" %s | | | |\n", t.reason.c_str());
-        continue;
+        std::printf(" %s | | | |", t.reason.c_str());
+      } else {
+        const PowerLaw& p = t.law;
+        if (p.ok)
+          std::printf(" %.4f, %.2f |", p.phi_c, -p.exponent);
+        else
+          std::printf(" none (%s) |", p.reason.c_str());
+        std::printf(" %.4f | %.2f | %.2g |", t.efold, std::max(0.0, t.deviance_lost), t.p_no_divergence);
       }
-      const PowerLaw& p = t.law;
-      if (p.ok)
-        std::printf(" %.4f, %.2f |", p.phi_c, -p.exponent);
+      // Its phi_J1 sought as far below the lowest jam as phi_J1's profile looks (0.5).
+      const ProfiledLaw paper =
+          d.phi.empty() ? ProfiledLaw{}
+                        : count_law_at_exponent(d, -kPaperAlpha, *std::min_element(d.phi.begin(), d.phi.end()) - 0.5);
+      if (paper.ok)
+        std::printf(" %.4f | %.2f | %.2g |\n", paper.law.phi_c, paper.excess, p_chi2_1(paper.excess));
       else
-        std::printf(" none (%s) |", p.reason.c_str());
-      std::printf(" %.4f | %.2f | %.2g |\n", t.efold, std::max(0.0, t.deviance_lost), t.p_no_divergence);
+        std::printf(" no jams | | |\n");
     }
   }
   return 0;

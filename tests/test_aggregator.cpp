@@ -272,6 +272,52 @@ TEST(PowerLawFit, ALawHeldBelowTheFitIsRuledOutByAWatchWhereItExpectsJams) {
   EXPECT_LT(after.excess, at_lo.excess + 2.0 + 1e-9);
 }
 
+// Another work's exponent put to the counts (count_law_at_exponent): the
+// counts of a law of alpha 2 at 0.62 held at alpha 2 give that law back, and
+// no excess; the campaign that stopped high (its truth alpha 1.75) admits
+// 1.75; a t_jam that only grows exponentially (e-fold per 0.001, watched
+// long below its jams) rejects it, as the paper box's counts are asked.
+TEST(PowerLawFit, AnExponentHeldIsAdmittedByItsOwnLawAndRejectedByAnExponential) {
+  std::vector<Count> exact{{0.60, 0, 1e4}, {0.61, 0, 1e4}};
+  for (double phi : {0.63, 0.64, 0.65, 0.66}) exact.push_back({phi, 10, 10 * 0.01 * std::pow(phi - 0.62, -2.0)});
+  const ProfiledLaw own = count_law_at_exponent(counted_data(exact), -2.0, 0.5);
+  ASSERT_TRUE(own.ok);
+  EXPECT_NEAR(own.law.phi_c, 0.62, 1e-5);
+  EXPECT_NEAR(own.law.amplitude, 0.01, 1e-4);
+  EXPECT_LT(own.excess, 1e-3);
+  // Held at alpha 1, phi_c moves up toward the jams to make up for it, and
+  // 10 jams at each of 4 phi do not reject it (excess 0.93): an exponent
+  // and phi_c trade off, and only many jams close to phi_J1 separate them.
+  const ProfiledLaw flatter = count_law_at_exponent(counted_data(exact), -1.0, 0.5);
+  ASSERT_TRUE(flatter.ok);
+  EXPECT_GT(flatter.law.phi_c, 0.625);
+  EXPECT_GT(flatter.excess, 0.1);
+  EXPECT_LT(flatter.excess, 3.84);
+
+  const FitData high = counted_data(counts_that_stopped_high());
+  const ProfiledLaw truth = count_law_at_exponent(high, -1.75, 0.56);
+  ASSERT_TRUE(truth.ok);
+  EXPECT_LT(truth.law.phi_c, 0.6038);  // below the lowest jam
+  EXPECT_GT(truth.law.phi_c, 0.59);
+  EXPECT_LT(truth.excess, 3.84);  // admitted at 95%
+
+  // Expected counts, rounded: 8 runs of 400 tau at 0.630 - 0.642.
+  std::vector<Count> exponential;
+  for (int i = 0; i <= 12; ++i) {
+    const double phi = 0.630 + 0.001 * i, t_jam = 50 * std::exp(-(phi - 0.642) / 0.001);
+    const int jams = static_cast<int>(std::lround(3200 / t_jam));
+    exponential.push_back({phi, jams, 3200.0});
+  }
+  const FitData steep = counted_data(exponential);
+  ASSERT_GE(steep.phi.size(), 5u);
+  const ProfiledLaw paper = count_law_at_exponent(steep, -1.75, 0.5);
+  ASSERT_TRUE(paper.ok);
+  EXPECT_LT(paper.law.phi_c, steep.phi.front());
+  EXPECT_GT(paper.excess, 3.84) << "phi_c " << paper.law.phi_c;
+  // Too few counts, or none with a jam: not ok.
+  EXPECT_FALSE(count_law_at_exponent(counted_data({{0.63, 0, 400.0}}), -1.75, 0.5).ok);
+}
+
 // Counts (phi, jams, time watched) as creep runs: each jam a flow that
 // jammed at the mean time, each point without one a flow watched that long.
 std::vector<RunRecord> runs_of_counts(const std::vector<std::tuple<double, int, double>>& counts) {
