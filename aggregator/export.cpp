@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "aggregator/statistics.hpp"
 #include "catalog/catalog.hpp"
 
 namespace jamfarm {
@@ -136,6 +137,12 @@ json cusp_json(const PressureCusp& c) {
   return j;
 }
 
+json alpha_held_json(const ProfiledLaw& h) {
+  if (!h.ok) return {{"ok", false}};
+  return {{"ok", true}, {"alpha", -h.law.exponent}, {"phi", h.law.phi_c}, {"amplitude", h.law.amplitude},
+          {"deviance_above_free", h.excess}, {"p", p_chi2_one_dof(h.excess)}};
+}
+
 json line_fit_json(const LineFit& f) {
   if (!f.ok) return {{"ok", false}, {"reason", f.reason}, {"points", f.points}, {"runs", f.runs}};
   json j{{"ok", true}, {"method", to_string(f.method)}, {"phi", f.phi_c}, {"phi_err", f.phi_c_err}, {"exponent", f.exponent},
@@ -154,6 +161,7 @@ json line_json(const LineFit& f) {
   json j = line_fit_json(f);
   if (f.jam_time_shape) j["jam_time_shape"] = shape_json(*f.jam_time_shape);
   if (f.divergence) j["divergence"] = divergence_json(*f.divergence);
+  if (f.alpha_held) j["alpha_held"] = alpha_held_json(*f.alpha_held);
   return j;
 }
 

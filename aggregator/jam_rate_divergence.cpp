@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "aggregator/line.hpp"
+#include "aggregator/statistics.hpp"
 
 namespace jamfarm {
 
@@ -89,7 +90,7 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
   d.power_law_found_none = !p.ok;
   d.power_law_deviance = p.ok ? p.deviance : e.deviance;
   d.deviance_lost = e.deviance - d.power_law_deviance;
-  d.p_no_divergence = std::erfc(std::sqrt(std::max(0.0, d.deviance_lost) / 2));
+  d.p_no_divergence = p_chi2_one_dof(d.deviance_lost);
   d.ok = true;
   return d;
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "aggregator/line.hpp"
+#include "aggregator/statistics.hpp"
 
 namespace jamfarm {
 
@@ -98,7 +99,7 @@ JamTimeShape jam_time_shape(const std::vector<RunRecord>& runs, const AggregateO
   s.shape_lo = where_it_falls(by_phi, s.shape, l_best, 0.5, kLo);
   s.shape_hi = where_it_falls(by_phi, s.shape, l_best, 0.5, kHi);
   const double ratio = std::max(0.0, 2 * (l_best - profile_log_likelihood(by_phi, 1)));
-  s.p_exponential = std::erfc(std::sqrt(ratio / 2));
+  s.p_exponential = p_chi2_one_dof(ratio);
   s.ok = true;
   return s;
 }

@@ -347,6 +347,15 @@ double beyond_data(const LineFit& f) {
   return info(f.line).above ? *lo - f.phi_c : f.phi_c - *hi;
 }
 
+std::string alpha_held_text(double alpha, const ProfiledLaw& held) {
+  const std::string at = "with alpha held at " + fixed_text(alpha, 2) + ": ";
+  if (!held.ok) return at + "no phi_J1 within the data's reach fits the counts";
+  char p[32];
+  std::snprintf(p, sizeof p, "%.2g", p_chi2_one_dof(held.excess));
+  return at + "phi_J1 " + fixed_text(held.law.phi_c, 4) + ", costing " + fixed_text(held.excess, 2) +
+         " in deviance against alpha free (p = " + p + ")";
+}
+
 bool extrapolated(const LineFit& f) {
   return f.ok && f.line != Line::J1 && f.method != FitMethod::inflection && !f.bound;
 }
@@ -363,6 +372,8 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   reject_extrapolated_j1(out.j1, pts);
   out.j1.jam_time_shape = jam_time_shape(runs, o.aggregate);
   if (!out.j1.data.phi.empty()) out.j1.divergence = jam_rate_divergence(out.j1.data);
+  if (o.alpha_held && !out.j1.data.phi.empty())
+    out.j1.alpha_held = count_law_at_exponent(out.j1.data, -*o.alpha_held, lowest_j1_allowed(out.j1, pts));
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j2_flowing = flowing_fraction(pts);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);

@@ -28,6 +28,9 @@ struct LineOptions {
   double slip_tolerance = 0.01;    // D: Delta L below this has vanished
   std::uint64_t seed = 1;
   AggregateOptions aggregate;
+  // phi_J1 fitted again with alpha held here (another work's: the paper's
+  // 1.75), LineFit::alpha_held. Unset: not fitted.
+  std::optional<double> alpha_held;
 };
 
 struct LineFit {
@@ -60,6 +63,11 @@ struct LineFit {
   // that only grows exponentially (jam_rate_divergence.hpp); set whenever
   // flows jammed, located or not.
   std::optional<JamRateDivergence> divergence;
+  // phi_J1 with alpha held at LineOptions::alpha_held (count_law_at_exponent,
+  // phi_J1 sought down to the lowest the data can locate): the phi_J1 its
+  // counts then give and its deviance above alpha free; set when asked and
+  // flows jammed.
+  std::optional<ProfiledLaw> alpha_held;
   int points = 0, runs = 0;
   int bootstrap_ok = 0;   // replicas that converged
   // The data's fit converged but fewer than half its bootstrap replicas did:
@@ -91,6 +99,10 @@ std::string phi_text(const LineFit& f);
 // the inflection): with no bound above it (phi_J2 where no phi above the
 // flows was run that stops them), that distance is an extrapolation.
 double beyond_data(const LineFit& f);
+// "with alpha held at 1.75: phi_J1 0.6360, costing 14.38 in deviance against
+// alpha free (p = 0.00015)", or why there is none.
+std::string alpha_held_text(double alpha, const ProfiledLaw& held);
+
 // A phi_J2 or phi_J3 power law with nothing above it that bounds it (no phi
 // run where the flows stop, or where Delta L has vanished): an extrapolation.
 bool extrapolated(const LineFit& f);

@@ -1,6 +1,7 @@
 #pragma once
 // Sample mean and standard deviation, shared by the point summaries (standard
 // errors between seeds) and the bootstrap (spread of the replicas).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -26,5 +27,9 @@ inline MeanStd mean_std(const std::vector<double>& v) {
 // P(F > x) = (1 + 2x/d)^(-d/2)): whether two more parameters fit
 // significantly better.
 inline double f_critical_2(double d) { return 0.5 * d * (std::pow(0.05, -2.0 / d) - 1.0); }
+
+// P(chi^2 of one degree of freedom > x): the p-value of a likelihood ratio
+// (a deviance lost) where one parameter is held (Wilks).
+inline double p_chi2_one_dof(double x) { return std::erfc(std::sqrt(std::max(0.0, x) / 2)); }
 
 }  // namespace jamfarm

@@ -10,13 +10,14 @@ namespace jamfarm::app {
 namespace {
 
 void export_command(const std::string& db, const std::string& out, int bootstrap, bool include_ordered, bool plots,
-                    double watch_time) {
+                    double watch_time, double alpha_held) {
   Catalog catalog(db, Catalog::Access::read_only);
   ExportOptions o;
   o.lines.bootstrap = bootstrap;
   o.lines.aggregate.include_ordered = include_ordered;
   o.plots = plots;
   if (watch_time > 0) o.watch_time = watch_time;
+  if (alpha_held > 0) o.lines.alpha_held = alpha_held;
   const ExportReport r = export_phase_diagram(catalog, out, o);
   std::cout << "phase diagram of " << db << " (" << r.points.size() << " points):\n";
   if (o.watch_time)
@@ -34,6 +35,8 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
       // (and whether its counts ask for a divergence at all)
       const std::string divergence =
           f->divergence && f->divergence->ok ? "      its t_jam: " + to_text(*f->divergence) + "\n" : "";
+      // (and what another work's alpha makes of its counts)
+      const std::string held = f->alpha_held ? "      " + alpha_held_text(alpha_held, *f->alpha_held) + "\n" : "";
       if (!f->ok)
         std::cout << "not determined (" << f->reason << ")";
       else if (f->method != FitMethod::inflection)
@@ -46,7 +49,7 @@ void export_command(const std::string& db, const std::string& out, int bootstrap
                   << ")";
       else
         std::cout << phi_text(*f) << " (" << to_string(f->method) << ")";
-      std::cout << "\n" << shape << divergence;
+      std::cout << "\n" << shape << divergence << held;
       // phi_J2 from the fraction of packings that flow, beside the eta fit.
       if (line == Line::J2) std::cout << "    half the packings flow at: " << to_text(l.j2_flowing) << "\n";
       // phi_J3 from the cusp of the jammed packings' pressure, beside the Delta L fit.
@@ -70,6 +73,7 @@ void add_export_command(CLI::App& app) {
   auto ordered = std::make_shared<bool>(false);
   auto no_plots = std::make_shared<bool>(false);
   auto watch_time = std::make_shared<double>(0.0);
+  auto alpha_held = std::make_shared<double>(0.0);
   auto* c = app.add_subcommand("export", "The phase diagram from a catalog: tables (CSV, JSON) and plots");
   c->add_option("--db", *db, "catalog file")->required()->check(CLI::ExistingFile);
   c->add_option("--out", *out, "output directory")->required();
@@ -80,7 +84,11 @@ void add_export_command(CLI::App& app) {
                 "tau: every creep run as if watched for at most this long (the jamming statistics of a shorter T_max; "
                 "phi_J1 must not move with it if the flows jam at a constant rate)")
       ->check(CLI::PositiveNumber);
-  c->callback([=] { export_command(*db, *out, *bootstrap, *ordered, !*no_plots, *watch_time); });
+  c->add_option("--alpha-held", *alpha_held,
+                "phi_J1 fitted again with alpha held at this value (another work's, e.g. the paper's 1.75): the phi_J1 "
+                "its counts then give, and what holding it costs in deviance against alpha free, with its p")
+      ->check(CLI::PositiveNumber);
+  c->callback([=] { export_command(*db, *out, *bootstrap, *ordered, !*no_plots, *watch_time, *alpha_held); });
 }
 
 }  // namespace jamfarm::app

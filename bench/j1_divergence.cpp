@@ -8,7 +8,6 @@
 // docs/paper-comparison.md.
 //   build/bench/jamfarm_j1_divergence CATALOG...
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -16,14 +15,12 @@
 
 #include "aggregator/lines.hpp"
 #include "aggregator/runs.hpp"
+#include "aggregator/statistics.hpp"
 #include "catalog/catalog.hpp"
 
 using namespace jamfarm;
 
 constexpr double kPaperAlpha = 1.75;  // sigma 2e-3, mu 0.1 (shared/physics.md)
-
-// p of a likelihood ratio of one degree of freedom.
-double p_chi2_1(double deviance) { return std::erfc(std::sqrt(std::max(0.0, deviance) / 2)); }
 
 int main(int argc, char** argv) {
   if (argc < 2) {
@@ -40,10 +37,16 @@ int main(int argc, char** argv) {
     std::map<std::pair<double, double>, std::vector<RunRecord>> by_point;
     for (const RunRecord& r : read_runs(db)) by_point[{r.sigma, r.mu}].push_back(r);
     for (const auto& [key, runs] : by_point) {
-      const FitData d = j1_data(summarize_points(runs));
+      // As export fits them (`jamfarm export --alpha-held 1.75`); phi_J1's own
+      // error is not printed, so one bootstrap replica is enough.
+      LineOptions o;
+      o.bootstrap = 1;
+      o.alpha_held = kPaperAlpha;
+      const LineFit j1 = fit_lines(runs, o).j1;
+      const FitData& d = j1.data;
       double time = 0;
       for (const Count& c : d.counts) time += c.exposure;
-      const JamRateDivergence t = jam_rate_divergence(d);
+      const JamRateDivergence t = j1.divergence.value_or(jam_rate_divergence(d));
       std::printf("| %s | %g | %g | %d | %d | %.0f |", argv[k], key.first, key.second, t.points, t.jams, time);
       if (!t.ok) {
         std::printf(" %s | | | |", t.reason.c_str());
@@ -55,12 +58,9 @@ int main(int argc, char** argv) {
           std::printf(" none (%s) |", p.reason.c_str());
         std::printf(" %.4f | %.2f | %.2g |", t.efold, std::max(0.0, t.deviance_lost), t.p_no_divergence);
       }
-      // Its phi_J1 sought as far below the lowest jam as phi_J1's profile looks (0.5).
-      const ProfiledLaw paper =
-          d.phi.empty() ? ProfiledLaw{}
-                        : count_law_at_exponent(d, -kPaperAlpha, *std::min_element(d.phi.begin(), d.phi.end()) - 0.5);
-      if (paper.ok)
-        std::printf(" %.4f | %.2f | %.2g |\n", paper.law.phi_c, paper.excess, p_chi2_1(paper.excess));
+      if (j1.alpha_held && j1.alpha_held->ok)
+        std::printf(" %.4f | %.2f | %.2g |\n", j1.alpha_held->law.phi_c, j1.alpha_held->excess,
+                    p_chi2_one_dof(j1.alpha_held->excess));
       else
         std::printf(" no jams | | |\n");
     }

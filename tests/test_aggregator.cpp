@@ -367,6 +367,35 @@ TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
   EXPECT_NE(phi_text(j1).find(" -"), std::string::npos) << phi_text(j1);
 }
 
+// phi_J1 with another work's alpha held (LineOptions::alpha_held, `export
+// --alpha-held`): fitted only when asked; the campaign whose truth is alpha
+// 1.75 admits it, a t_jam that grows e-fold per 0.001 rejects it.
+TEST(Lines, PhiJ1WithAnotherWorksAlphaHeldSaysWhatItCosts) {
+  LineOptions o;
+  o.bootstrap = 4;
+  EXPECT_FALSE(fit_lines(runs_of_counts(kCountsThatStoppedHigh), o).j1.alpha_held.has_value());
+  o.alpha_held = 1.75;
+  const LineFit j1 = fit_lines(runs_of_counts(kCountsThatStoppedHigh), o).j1;
+  ASSERT_TRUE(j1.alpha_held && j1.alpha_held->ok);
+  EXPECT_DOUBLE_EQ(j1.alpha_held->law.exponent, -1.75);
+  EXPECT_GT(j1.alpha_held->law.phi_c, 0.59);
+  EXPECT_LT(j1.alpha_held->law.phi_c, 0.6038);
+  EXPECT_LT(j1.alpha_held->excess, 3.84);
+  const std::string admitted = alpha_held_text(1.75, *j1.alpha_held);
+  EXPECT_EQ(admitted.rfind("with alpha held at 1.75: phi_J1 0.60", 0), 0u) << admitted;
+  EXPECT_NE(admitted.find("in deviance against alpha free (p = 0.1"), std::string::npos) << admitted;
+  std::vector<std::tuple<double, int, double>> exponential;
+  for (int i = 0; i <= 12; ++i) {
+    const double phi = 0.630 + 0.001 * i;
+    exponential.emplace_back(phi, static_cast<int>(std::lround(3200 / (50 * std::exp(-(phi - 0.642) / 0.001)))), 3200.0);
+  }
+  const LineFit steep = fit_lines(runs_of_counts(exponential), o).j1;
+  ASSERT_TRUE(steep.alpha_held && steep.alpha_held->ok);
+  EXPECT_GT(steep.alpha_held->excess, 6.63);  // rejected at 99%
+  EXPECT_NE(alpha_held_text(1.75, *steep.alpha_held).find("(p = 0.00"), std::string::npos)
+      << alpha_held_text(1.75, *steep.alpha_held);
+}
+
 TEST(Line, AnAsymmetricEstimateSaysBothSidesAndASymmetricOneItsPlusMinus) {
   EXPECT_EQ(estimate_text(0.58, 0.01, 0.0025, 4), "0.5800 -0.0100 +0.0025");
   EXPECT_EQ(estimate_text(0.6425, 0.0003, 0.0003, 4), "0.6425 +- 0.0003");
