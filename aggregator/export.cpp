@@ -1,9 +1,12 @@
 #include "aggregator/export.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <nlohmann/json.hpp>
@@ -429,11 +432,19 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     const LineInfo& q = info(line);
     const LineFit* fit = &l.fit(line);
     std::ostringstream rows, bounds;
+    double t_lo = std::numeric_limits<double>::infinity(), t_hi = 0;  // phi_J1: the t_jam drawn
     for (const auto& p : pts) {
       if (p.sigma != l.sigma || p.mu != l.mu) continue;
-      if (line == Line::J1 && p.t_jam) rows << p.phi << ' ' << p.t_jam->value << ' ' << p.t_jam->error << '\n';
-      if (line == Line::J1 && !p.t_jam && p.creep_runs > 0 && p.t_jam_lower_bound > 0)
+      if (line == Line::J1 && p.t_jam) {
+        rows << p.phi << ' ' << p.t_jam->value << ' ' << p.t_jam->error << '\n';
+        t_lo = std::min(t_lo, p.t_jam->value);
+        t_hi = std::max(t_hi, p.t_jam->value + p.t_jam->error);
+      }
+      if (line == Line::J1 && !p.t_jam && p.creep_runs > 0 && p.t_jam_lower_bound > 0) {
         bounds << p.phi << ' ' << p.t_jam_lower_bound << '\n';
+        t_lo = std::min(t_lo, p.t_jam_lower_bound);
+        t_hi = std::max(t_hi, p.t_jam_lower_bound);
+      }
       if (line == Line::J2 && p.eta) rows << p.phi << ' ' << p.eta->value << ' ' << drawn_error(*p.eta) << '\n';
       if (line == Line::J3 && slip_point(p))
         rows << p.phi << ' ' << std::max(p.slip->value, 0.1 * slip_tolerance) << ' ' << drawn_error(*p.slip) << '\n';
@@ -449,6 +460,9 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
     if (fit->ok) s << ": " << line_name(line) << " = " << phi_text(*fit);
     s << "'\nset logscale y\nset xlabel 'phi'\nset ylabel '" << q.label << "'\nset grid\nset key top left box opaque\n";
     if (fit->ok) s << "set arrow from " << fit->phi_c << ", graph 0 to " << fit->phi_c << ", graph 1 nohead dt 2\n";
+    // t_jam up to 100 x the longest measured: a divergence drawn to the top
+    // of the plot says so, without squeezing the data into its foot.
+    if (line == Line::J1 && t_hi > 0) s << "set yrange [" << 0.1 * t_lo << ":" << 100 * t_hi << "]\n";
     std::vector<std::string> items;
     if (line == Line::J3) {  // the criterion for "vanished", and whether phi_J3 is located
       items.push_back(num(slip_tolerance) + " with lines dt 3 lc rgb 'gray40' title 'Delta L = " + num(slip_tolerance) +
@@ -484,6 +498,15 @@ void plot_against_phi(const fs::path& dir, const std::vector<PointSummary>& pts,
       s << "e(x) = " << e.t_jam_ref << " * exp(-(x - " << e.phi_ref << ") / " << e.efold << ")\n";
       items.push_back("[" + num(from) + ":" + num(highest) + "] e(x) lw 2 dt 2 lc rgb 'gray30' title 'exponential, no divergence (p = " +
                       fixed(e.p_no_divergence, 2) + ")'");
+    }
+    // And another work's alpha held (export --alpha-held), from its phi_J1 up.
+    if (line == Line::J1 && fit->alpha_held && fit->alpha_held->ok && !fit->data.counts.empty()) {
+      const PowerLaw& h = fit->alpha_held->law;
+      s << "h(x) = " << h.amplitude << " * (x - " << h.phi_c << ")**(" << h.exponent << ")\n";
+      char p[32];
+      std::snprintf(p, sizeof p, "%.2g", p_chi2_one_dof(fit->alpha_held->excess));
+      items.push_back("[" + num(h.phi_c + 1e-4) + ":] h(x) lw 2 dt 4 lc rgb 'dark-orange' title 'alpha held at " +
+                      fixed(-h.exponent, 2) + ": phi_J1 " + fixed(h.phi_c, 4) + " (p = " + p + ")'");
     }
     s << "plot ";
     for (std::size_t k = 0; k < items.size(); ++k) s << items[k] << (k + 1 < items.size() ? ", " : "\n");

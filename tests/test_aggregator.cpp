@@ -10,6 +10,7 @@
 #include "aggregator/export.hpp"
 #include "aggregator/lines.hpp"
 #include "aggregator/pooled_spread.hpp"
+#include "aggregator/statistics.hpp"
 #include "aggregator/watch_window.hpp"
 #include "catalog/catalog.hpp"
 #include "engine/random.hpp"
@@ -1313,6 +1314,51 @@ TEST(Export, SeriesWithoutColumnsGiveAClearErrorAndTheTablesStillExport) {
   ExportOptions tables_only;
   tables_only.plots = false;
   EXPECT_FALSE(export_phase_diagram(c, out, tables_only).points.empty());
+}
+
+TEST(Export, AlphaHeldIsWrittenUnderPhiJ1OnlyWhenAsked) {
+  const std::string db = testing::temp_db("export_alpha_held");
+  {
+    Catalog c(db, Catalog::Access::read_write);
+    testing::SyntheticExecutor synthetic;
+    FarmOptions o;
+    o.executor = &synthetic;
+    o.threads = 1;
+    // Flows that jam: the synthetic phi_J1 is 0.600 (alpha 1.75), phi_J2 0.620.
+    nlohmann::json spec = testing::tiny_spec();
+    spec["axes"]["phi"] = {0.603, 0.606, 0.61, 0.615, 0.619};
+    spec["axes"]["seeds"] = 4;
+    spec["protocols"]["creep"]["T_max"] = 200;
+    run_campaign(parse_campaign(spec, "tiny.json"), c, o);
+  }
+  Catalog c(db, Catalog::Access::read_only);
+  ExportOptions o;
+  o.plots = false;
+  o.lines.bootstrap = 4;
+  const std::string plain = testing::temp_path("export_alpha_held_plain", "");
+  export_phase_diagram(c, plain, o);
+  o.lines.alpha_held = 1.75;
+  const std::string held = testing::temp_path("export_alpha_held", "");
+  const ExportReport r = export_phase_diagram(c, held, o);
+  const auto without = nlohmann::json::parse(std::ifstream(fs::path(plain) / "phase_diagram.json"));
+  const auto with = nlohmann::json::parse(std::ifstream(fs::path(held) / "phase_diagram.json"));
+  ASSERT_EQ(with.size(), r.lines.size());
+  int jammed = 0;
+  for (std::size_t k = 0; k < with.size(); ++k) {
+    EXPECT_FALSE(without[k]["phi_J1"].contains("alpha_held"));
+    const bool flows_jammed = !r.lines[k].j1.data.phi.empty();
+    ASSERT_EQ(with[k]["phi_J1"].contains("alpha_held"), flows_jammed) << with[k].dump();
+    if (!flows_jammed) continue;
+    ++jammed;
+    const auto& h = with[k]["phi_J1"]["alpha_held"];
+    ASSERT_TRUE(h.at("ok").get<bool>()) << h.dump();
+    EXPECT_EQ(h.at("alpha").get<double>(), 1.75);
+    EXPECT_LT(h.at("phi").get<double>(), 0.603);  // below every jam
+    EXPECT_NEAR(h.at("phi").get<double>(), 0.600, 0.002);  // the truth's own alpha: its phi_J1 (0.6006 seen)
+    EXPECT_GT(h.at("p").get<double>(), 0.05);              // and admitted (p 0.59 seen)
+    EXPECT_DOUBLE_EQ(h.at("p").get<double>(), p_chi2_one_dof(h.at("deviance_above_free").get<double>()));
+  }
+  EXPECT_GT(jammed, 0);
 }
 
 }  // namespace
