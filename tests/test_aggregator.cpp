@@ -1291,19 +1291,22 @@ TEST(Export, EmptyCatalogSaysWhatIsMissing) {
   }
 }
 
+// A catalog of `spec` run on the synthetic engine, named after `name`.
+std::string synthetic_catalog(const std::string& name, const nlohmann::json& spec) {
+  const std::string db = testing::temp_db(name);
+  Catalog c(db, Catalog::Access::read_write);
+  testing::SyntheticExecutor synthetic;
+  FarmOptions o;
+  o.executor = &synthetic;
+  o.threads = 1;
+  run_campaign(parse_campaign(spec, name + ".json"), c, o);
+  return db;
+}
+
 TEST(Export, SeriesWithoutColumnsGiveAClearErrorAndTheTablesStillExport) {
   // The synthetic engine stores no time series: the figures that draw them
   // cannot be made, and the export says why and how to get the tables.
-  const std::string db = testing::temp_db("export_no_series");
-  {
-    Catalog c(db, Catalog::Access::read_write);
-    testing::SyntheticExecutor synthetic;
-    FarmOptions o;
-    o.executor = &synthetic;
-    o.threads = 1;
-    run_campaign(parse_campaign(testing::tiny_spec(), "tiny.json"), c, o);
-  }
-  Catalog c(db, Catalog::Access::read_only);
+  Catalog c(synthetic_catalog("export_no_series", testing::tiny_spec()), Catalog::Access::read_only);
   const std::string out = testing::temp_path("export_no_series", "");
   try {
     export_phase_diagram(c, out);
@@ -1317,21 +1320,12 @@ TEST(Export, SeriesWithoutColumnsGiveAClearErrorAndTheTablesStillExport) {
 }
 
 TEST(Export, AlphaHeldIsWrittenUnderPhiJ1OnlyWhenAsked) {
-  const std::string db = testing::temp_db("export_alpha_held");
-  {
-    Catalog c(db, Catalog::Access::read_write);
-    testing::SyntheticExecutor synthetic;
-    FarmOptions o;
-    o.executor = &synthetic;
-    o.threads = 1;
-    // Flows that jam: the synthetic phi_J1 is 0.600 (alpha 1.75), phi_J2 0.620.
-    nlohmann::json spec = testing::tiny_spec();
-    spec["axes"]["phi"] = {0.603, 0.606, 0.61, 0.615, 0.619};
-    spec["axes"]["seeds"] = 4;
-    spec["protocols"]["creep"]["T_max"] = 200;
-    run_campaign(parse_campaign(spec, "tiny.json"), c, o);
-  }
-  Catalog c(db, Catalog::Access::read_only);
+  // Flows that jam: the synthetic phi_J1 is 0.600 (alpha 1.75), phi_J2 0.620.
+  nlohmann::json spec = testing::tiny_spec();
+  spec["axes"]["phi"] = {0.603, 0.606, 0.61, 0.615, 0.619};
+  spec["axes"]["seeds"] = 4;
+  spec["protocols"]["creep"]["T_max"] = 200;
+  Catalog c(synthetic_catalog("export_alpha_held", spec), Catalog::Access::read_only);
   ExportOptions o;
   o.plots = false;
   o.lines.bootstrap = 4;
