@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
       const FitData& d = j1.data;
       double time = 0;
       for (const Count& c : d.counts) time += c.exposure;
-      const JamRateDivergence t = j1.divergence.value_or(jam_rate_divergence(d));
+      // (no test where no flow jammed: jam_rate_divergence says why)
+      const JamRateDivergence t = j1.divergence ? *j1.divergence : jam_rate_divergence(d);
       std::printf("| %s | %g | %g | %d | %d | %.0f |", argv[k], key.first, key.second, t.points, t.jams, time);
       if (!t.ok) {
         std::printf(" %s | | | |", t.reason.c_str());

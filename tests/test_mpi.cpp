@@ -121,12 +121,7 @@ TEST(MpiFarm, Sigusr1StopsCleanlyAndTheNextAllocationResumes) {
   EXPECT_EQ(integrity(db), "ok");
   const auto stopped = outcome_table(db);
   EXPECT_LT(stopped.size(), reference.size());
-  {
-    Catalog c(db, Catalog::Access::read_only);
-    sql::Statement q(CatalogSql::db(c), kCheckpointedRunning);
-    q.step();
-    EXPECT_GE(q.integer(0), 1) << "the creep runs in flight left checkpoints";
-  }
+  EXPECT_GE(count_in(db, kCheckpointedRunning), 1) << "the creep runs in flight left checkpoints";
   ASSERT_EQ(wait_exit(launch(mpirun(3, "resume --db " + db))), 0);
   EXPECT_EQ(outcome_table(db), reference);
 }
