@@ -116,6 +116,7 @@ json shape_json(const JamTimeShape& s) {
 json divergence_json(const JamRateDivergence& d) {
   if (!d.ok) return {{"ok", false}, {"reason", d.reason}, {"points", d.points}, {"jams", d.jams}};
   return {{"ok", true}, {"power_law_deviance", d.power_law_deviance}, {"power_law_found_none", d.power_law_found_none},
+          {"power_law_from_profile", d.from_profile},
           {"exponential_efold", d.efold}, {"exponential_phi_ref", d.phi_ref}, {"exponential_t_jam_ref", d.t_jam_ref},
           {"exponential_deviance", d.exponential_deviance}, {"deviance_lost", d.deviance_lost},
           {"p_no_divergence", d.p_no_divergence}, {"points", d.points}, {"jams", d.jams}};
@@ -168,8 +169,9 @@ json line_json(const LineFit& f) {
   return j;
 }
 
-// What to do about a line that could not be located.
-std::string advice(const LineFit& f, double sigma, double mu) {
+}  // namespace
+
+std::string missing_line_advice(const LineFit& f, double sigma, double mu) {
   std::ostringstream os;
   os << line_name(f.line) << " at sigma " << sigma << ", mu " << mu << ": " << f.reason << ". ";
   if (f.unstable && f.line == Line::J1)
@@ -179,6 +181,12 @@ std::string advice(const LineFit& f, double sigma, double mu) {
   else if (f.unstable)
     os << "Its points are there but scatter too much between seeds for the fit to hold in every replica: add seeds "
           "at them";
+  else if (f.line == Line::J1 && f.data.phi.size() >= static_cast<std::size_t>(kPowerLawMinPoints))
+    os << "Its " << f.data.phi.size() << " phi where flows jammed are there, but they show no divergence to locate"
+       << (f.divergence && f.divergence->ok ? " (its t_jam: " + to_text(*f.divergence) + ")" : "")
+       << ": longer watches below the lowest jam (" << fixed_text(*std::min_element(f.data.phi.begin(), f.data.phi.end()), 4)
+       << ") tell a divergence (no flow jams below phi_J1) from a t_jam that only grows as phi falls (flows jam "
+          "there too, later): run creep with watch_for_jam and a longer T_max there";
   else if (f.line == Line::J1)
     os << "It needs at least 4 phi in the Flow & Jam region (some runs flow, some jam) where flows jammed (t_jam is "
           "the time a flow lasts; runs that slip and jam without flowing do not give one): add seeds there, and run "
@@ -193,6 +201,8 @@ std::string advice(const LineFit& f, double sigma, double mu) {
           "inflection point): add the cycle protocol, or phi";
   return os.str();
 }
+
+namespace {
 
 class Gnuplot {
  public:
@@ -819,7 +829,7 @@ ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, 
   r.files.push_back((dir / "points.csv").string());
   for (const auto& l : r.lines)
     for (const LineFit* f : {&l.j1, &l.j2, &l.j3})
-      if (!f->ok) r.missing.push_back(advice(*f, l.sigma, l.mu));
+      if (!f->ok) r.missing.push_back(missing_line_advice(*f, l.sigma, l.mu));
   std::set<double> mus, sigmas;
   for (const auto& l : r.lines) {
     mus.insert(l.mu);

@@ -33,4 +33,8 @@ struct ExportReport {
 
 ExportReport export_phase_diagram(Catalog& catalog, const std::string& out_dir, const ExportOptions& o = {});
 
+// What to do about a line that could not be located (f not ok), one line of
+// missing.txt: "phi_J1 at sigma 0.002, mu 0.1: <why>. <what would locate it>".
+std::string missing_line_advice(const LineFit& f, double sigma, double mu);
+
 }  // namespace jamfarm

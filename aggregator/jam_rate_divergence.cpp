@@ -62,7 +62,7 @@ Exponential fit_exponential(const std::vector<Count>& counts) {
 
 }  // namespace
 
-JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
+JamRateDivergence jam_rate_divergence(const FitData& j1_counts, double lowest) {
   JamRateDivergence d;
   d.points = static_cast<int>(j1_counts.counts.size());
   for (const Count& c : j1_counts.counts) d.jams += c.events;
@@ -71,11 +71,17 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
     return d;
   }
   d.law = fit_power_law(j1_counts, CriticalSide::below_data);
-  const PowerLaw& p = d.law;
-  if (!p.ok && !p.no_divergence) {
-    d.reason = "no power law of t_jam: " + p.reason;
-    return d;
+  if (!d.law.ok && !d.law.no_divergence) {
+    const ProfiledLaw best = count_profile_best(j1_counts, lowest);
+    if (!best.ok) {
+      d.reason = "no power law of t_jam: " + d.law.reason;
+      return d;
+    }
+    d.law = best.law;
+    d.from_profile = true;
+    d.profile_lowest = lowest;
   }
+  const PowerLaw& p = d.law;
   const Exponential e = fit_exponential(j1_counts.counts);
   if (!e.ok) {
     d.reason = "no exponential t_jam that grows as phi falls fits the counts";
@@ -87,8 +93,10 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
   d.t_jam_ref = std::exp(-e.a);
   // A power law whose fit finds no divergence (phi_J1 run off far below, or
   // a flat t_jam) has the exponential as its best: nothing is lost.
-  d.power_law_found_none = !p.ok;
-  d.power_law_deviance = p.ok ? p.deviance : e.deviance;
+  // Nor is a law whose t_jam is flat or falls as phi falls (alpha <= 0,
+  // seen at the profile's least of 4 jams in 13 phi).
+  d.power_law_found_none = !p.ok || p.exponent >= 0;
+  d.power_law_deviance = d.power_law_found_none ? e.deviance : p.deviance;
   d.deviance_lost = e.deviance - d.power_law_deviance;
   d.p_no_divergence = p_chi2_one_dof(d.deviance_lost);
   d.ok = true;
@@ -98,15 +106,31 @@ JamRateDivergence jam_rate_divergence(const FitData& j1_counts) {
 std::string to_text(const JamRateDivergence& d) {
   if (!d.ok) return "no divergence test: " + d.reason;
   std::ostringstream os;
+  const std::string reach = "alpha up to 12 and phi_J1 down to " + fixed_text(d.profile_lowest, 4);
+  if (d.power_law_found_none && d.law.ok) {
+    os << "no divergence: the power law of most likelihood"
+       << (d.from_profile ? " (its profile's least within " + reach + "; its free fit did not settle)" : "")
+       << " has t_jam flat or falling as phi falls (alpha " << fixed_text(-d.law.exponent, 2) << ")";
+    return os.str();
+  }
   if (d.power_law_found_none) {
     os << "no divergence: the power law's fit finds none, an exponential t_jam fits (e-fold per "
        << fixed_text(d.efold, 4) << " in phi)";
+    return os.str();
+  }
+  if (d.from_profile && d.deviance_lost <= 0) {
+    os << "no divergence: an exponential t_jam (e-fold per " << fixed_text(d.efold, 4)
+       << " in phi) fits the counts better than every power law with " << reach << " (its free fit did not settle)";
     return os.str();
   }
   os << "divergence over an exponential t_jam (e-fold per " << fixed_text(d.efold, 4) << " in phi): deviance "
      << fixed_text(std::max(0.0, d.deviance_lost), 2) << " lower, p "
      << (d.p_no_divergence < 1e-3 ? "< 0.001" : "= " + fixed_text(d.p_no_divergence, d.p_no_divergence < 0.01 ? 3 : 2))
      << (d.p_no_divergence < 0.05 ? "" : " (not significant at 95%)");
+  if (d.from_profile)
+    os << "; the power law at its profile's least (phi_J1 " << fixed_text(d.law.phi_c, 4) << ", alpha "
+       << fixed_text(-d.law.exponent, 2) << (d.law.at_bound ? ", at the profile's reach" : "") << "; within " << reach
+       << "): its free fit did not settle";
   return os.str();
 }
 

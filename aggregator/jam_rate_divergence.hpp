@@ -10,6 +10,10 @@
 // power law's least says how strongly the counts ask for a divergence: a
 // likelihood ratio, read as chi^2 of one degree of freedom (Wilks;
 // approximate at a limit point). Reported beside phi_J1, located or not.
+// Where the power law's free fit does not settle (it runs along a ridge
+// toward that limit), the profile's least stands for it (alpha up to 12,
+// phi_J1 down to the lowest that is a location): the test is then against
+// the best power law within that reach.
 #include <string>
 
 #include "aggregator/power_law_fit.hpp"
@@ -22,7 +26,10 @@ struct JamRateDivergence {
   int points = 0, jams = 0;           // phi watched, flows that jammed
   PowerLaw law;                       // the power law of t_jam it is tested against (maximum likelihood)
   double power_law_deviance = 0;      // at the power law's maximum likelihood
-  bool power_law_found_none = false;  // its fit ran off to no divergence (PowerLaw::no_divergence): p = 1
+  bool power_law_found_none = false;  // its fit ran off to no divergence (PowerLaw::no_divergence), or its
+                                      // t_jam does not grow as phi falls (alpha <= 0): p = 1
+  bool from_profile = false;          // its free fit did not settle: law is the profile's least
+  double profile_lowest = 0;          // that profile's reach in phi_J1
   double efold = 0;                   // the exponential's: phi per e-fold of t_jam,
   double phi_ref = 0, t_jam_ref = 0;  // t_jam = t_jam_ref exp(-(phi - phi_ref) / efold)
   double exponential_deviance = 0;
@@ -30,8 +37,9 @@ struct JamRateDivergence {
   double p_no_divergence = 1;         // P(chi^2_1 > deviance_lost)
 };
 
-// From phi_J1's counts (j1_data: every phi watched, with its jams and flow time).
-JamRateDivergence jam_rate_divergence(const FitData& j1_counts);
+// From phi_J1's counts (j1_data: every phi watched, with its jams and flow
+// time); `lowest`: the lowest phi_J1 that is a location (the profile's reach).
+JamRateDivergence jam_rate_divergence(const FitData& j1_counts, double lowest);
 
 // "divergence over an exponential t_jam (e-fold per 0.0010 in phi): deviance 2.14 lower, p = 0.14"
 std::string to_text(const JamRateDivergence& d);

@@ -172,6 +172,7 @@ double golden_section(double a, double b, F&& f) {
 // The least deviance of counts at a fixed phi_c (gap parameter q) over the
 // exponent: a grid from -12 to 1, then golden-section refinement; the law
 // that has it in `law` (a, p, q) when asked.
+constexpr double kSteepestExponent = -12;
 double profile_deviance(const Prepared& d, const Residuals& f, double q, double events,
                         Eigen::VectorXd* law = nullptr) {
   Eigen::VectorXd x(3);
@@ -181,7 +182,7 @@ double profile_deviance(const Prepared& d, const Residuals& f, double q, double 
     if (law && v < least) least = v, *law = x;
     return v;
   };
-  constexpr double kLow = -12, kHigh = 1, kStep = 0.25;
+  constexpr double kLow = kSteepestExponent, kHigh = 1, kStep = 0.25;
   double best_p = kLow, best = std::numeric_limits<double>::infinity();
   for (double p = kLow; p <= kHigh + 1e-9; p += kStep)
     if (const double v = at(p); v < best) best = v, best_p = p;
@@ -293,6 +294,40 @@ ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double l
   out.law.deviance = held;
   out.law.points = static_cast<int>(data.phi.size());
   out.excess = std::max(0.0, held - least);
+  return out;
+}
+
+ProfiledLaw count_profile_best(const FitData& data, double lowest) {
+  ProfiledLaw out;
+  Prepared d;
+  double events = 0;
+  if (!prepare_profile(data, d, events) || !(lowest < d.edge)) return out;
+  Residuals f(d);
+  std::vector<double> pcs, devs;
+  profile_scan(d, f, events, lowest, pcs, devs);
+  const auto best = std::min_element(devs.begin(), devs.end());
+  if (!std::isfinite(*best)) return out;
+  // Refined between the scan's neighbours of its best, in log gap.
+  const int k = static_cast<int>(best - devs.begin());
+  Eigen::VectorXd x(3), best_x(3);
+  double least = std::numeric_limits<double>::infinity();
+  auto at = [&](double log_gap) {
+    const double v = profile_deviance(d, f, d.q_of(std::exp(log_gap)), events, &x);
+    if (v < least) least = v, best_x = x;
+    return v;
+  };
+  const double gap_lo = log_spaced(1e-5, d.edge - lowest, std::max(0, k - 1), kProfileSteps);
+  const double gap_hi = log_spaced(1e-5, d.edge - lowest, std::min(kProfileSteps, k + 1), kProfileSteps);
+  at(std::log(d.edge - pcs[static_cast<std::size_t>(k)]));
+  golden_section(std::log(gap_lo), std::log(gap_hi), at);
+  out.ok = true;
+  out.law.ok = true;
+  out.law.phi_c = d.phi_c(best_x[2]);
+  out.law.exponent = best_x[1];
+  out.law.amplitude = std::exp(best_x[0]);
+  out.law.deviance = least;
+  out.law.points = static_cast<int>(data.phi.size());
+  out.law.at_bound = k == kProfileSteps || best_x[1] < kSteepestExponent + 0.01;
   return out;
 }
 

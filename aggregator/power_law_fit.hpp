@@ -100,4 +100,13 @@ ProfiledLaw count_profiled_law(const FitData& data, double phi_c, double lowest)
 // degree of freedom. Not ok without a jam.
 ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double lowest);
 
+// The profile's least itself: the law of counts of most likelihood with
+// phi_c scanned down to `lowest` and the exponent within -12 .. 1, for when
+// the free fit does not settle (its fit runs along a ridge toward the
+// exponential t_jam, alpha growing as phi_c recedes: seen in the stress
+// campaign at 5e-4 and 2e-3). law.deviance is that least; law.at_bound says
+// it lies at the scan's reach (phi_c at `lowest`, or alpha at 12), where the
+// counts would go further. Not ok without a jam.
+ProfiledLaw count_profile_best(const FitData& data, double lowest);
+
 }  // namespace jamfarm

@@ -47,14 +47,15 @@ int main(int argc, char** argv) {
       double time = 0;
       for (const Count& c : d.counts) time += c.exposure;
       // (no test where no flow jammed: jam_rate_divergence says why)
-      const JamRateDivergence t = j1.divergence ? *j1.divergence : jam_rate_divergence(d);
+      const JamRateDivergence t = j1.divergence ? *j1.divergence : jam_rate_divergence(d, 0);
       std::printf("| %s | %g | %g | %d | %d | %.0f |", argv[k], key.first, key.second, t.points, t.jams, time);
       if (!t.ok) {
         std::printf(" %s | | | |", t.reason.c_str());
       } else {
         const PowerLaw& p = t.law;
         if (p.ok)
-          std::printf(" %.4f, %.2f |", p.phi_c, -p.exponent);
+          std::printf(" %.4f, %.2f%s |", p.phi_c, -p.exponent,
+                      t.from_profile ? " (the profile's least, alpha <= 12: the free fit did not settle)" : "");
         else
           std::printf(" none (%s) |", p.reason.c_str());
         std::printf(" %.4f | %.2f | %.2g |", t.efold, std::max(0.0, t.deviance_lost), t.p_no_divergence);

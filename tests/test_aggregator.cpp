@@ -319,6 +319,62 @@ TEST(PowerLawFit, AnExponentHeldIsAdmittedByItsOwnLawAndRejectedByAnExponential)
   EXPECT_FALSE(count_law_at_exponent(counted_data({{0.63, 0, 400.0}}), -1.75, 0.5).ok);
 }
 
+TEST(PowerLawFit, TheProfilesBestIsTheFreeFitWhereThatSettles) {
+  std::vector<Count> exact{{0.60, 0, 1e4}, {0.61, 0, 1e4}};
+  for (double phi : {0.63, 0.64, 0.65, 0.66}) exact.push_back({phi, 10, 10 * 0.01 * std::pow(phi - 0.62, -2.0)});
+  const ProfiledLaw best = count_profile_best(counted_data(exact), 0.5);
+  ASSERT_TRUE(best.ok);
+  EXPECT_NEAR(best.law.phi_c, 0.62, 1e-4);
+  EXPECT_NEAR(best.law.exponent, -2.0, 0.01);
+  EXPECT_LT(best.law.deviance, 1e-3);
+  EXPECT_FALSE(best.law.at_bound);
+  EXPECT_FALSE(count_profile_best(counted_data({{0.63, 0, 400.0}}), 0.5).ok);  // no jam
+}
+
+// The stress campaign's counts at sigma 2e-3 (results/lines-vs-sigma-8x8x8,
+// 796 runs; phi, jams, flow time): 20 jams at 11 phi whose free fit runs
+// toward the exponential and does not settle.
+const std::vector<Count> kStressCampaignCounts2e3{
+    {0.5800, 0, 400.0},  {0.5913, 0, 400.0},  {0.6025, 0, 400.0},  {0.6250, 0, 600.0},  {0.6278, 0, 800.0},
+    {0.6306, 0, 1000.0}, {0.6320, 0, 500.0},  {0.6327, 1, 1629.9}, {0.6334, 1, 1187.1}, {0.6341, 1, 2042.2},
+    {0.6348, 1, 6407.9}, {0.6355, 4, 1898.8}, {0.6362, 2, 2439.9}, {0.6370, 1, 2835.8}, {0.6377, 2, 761.5},
+    {0.6391, 2, 474.5},  {0.6419, 0, 100.0},  {0.6443, 3, 50.5},   {0.6447, 2, 30.5}};
+
+TEST(JamRateDivergence, WhereTheFreeFitDoesNotSettleItIsTestedAgainstTheProfilesBest) {
+  const FitData data = counted_data(kStressCampaignCounts2e3);
+  const PowerLaw free = fit_power_law(data, CriticalSide::below_data);
+  ASSERT_FALSE(free.ok || free.no_divergence) << "the case this test is about: the free fit does not settle";
+  EXPECT_NE(free.reason.find("did not converge"), std::string::npos) << free.reason;
+
+  const ProfiledLaw best = count_profile_best(data, 0.58);
+  ASSERT_TRUE(best.ok);
+  EXPECT_TRUE(best.law.at_bound) << "alpha " << -best.law.exponent;  // the counts would take a steeper law still
+  const JamRateDivergence d = jam_rate_divergence(data, 0.58);
+  ASSERT_TRUE(d.ok) << d.reason;
+  EXPECT_TRUE(d.from_profile);
+  EXPECT_NEAR(d.power_law_deviance, best.law.deviance, 1e-9);
+  // An exponential (e-fold per ~0.002) fits better than every power law within reach: no divergence.
+  EXPECT_NEAR(d.efold, 0.0021, 0.0003) << to_text(d);
+  EXPECT_LE(d.deviance_lost, 0) << to_text(d);
+  EXPECT_EQ(d.p_no_divergence, 1.0);
+  EXPECT_NE(to_text(d).find("fits the counts better than every power law with alpha up to 12 and phi_J1 down to 0.5800"),
+            std::string::npos)
+      << to_text(d);
+
+  // The friction campaign's counts at mu 0.5 (4 jams at 3 phi, none in the
+  // flows above them): the best law's t_jam grows with phi, no divergence.
+  const FitData rising = counted_data({{0.5600, 0, 400.0}, {0.5669, 0, 400.0}, {0.5738, 0, 200.0}, {0.5807, 0, 400.0},
+                                       {0.5841, 0, 200.0}, {0.5858, 0, 200.0}, {0.5867, 0, 200.0}, {0.5875, 2, 716.4},
+                                       {0.5888, 1, 77.6},  {0.5901, 0, 200.0}, {0.5915, 1, 494.0}, {0.5928, 0, 200.0},
+                                       {0.5942, 0, 200.0}});
+  const JamRateDivergence r = jam_rate_divergence(rising, 0.56);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_TRUE(r.power_law_found_none) << to_text(r);
+  EXPECT_GE(r.law.exponent, 0) << to_text(r);
+  EXPECT_EQ(r.p_no_divergence, 1.0);
+  EXPECT_NE(to_text(r).find("has t_jam flat or falling as phi falls"), std::string::npos) << to_text(r);
+}
+
 // Counts (phi, jams, time watched) as creep runs: each jam a flow that
 // jammed at the mean time, each point without one a flow watched that long.
 std::vector<RunRecord> runs_of_counts(const std::vector<std::tuple<double, int, double>>& counts) {
@@ -395,6 +451,23 @@ TEST(Lines, PhiJ1WithAnotherWorksAlphaHeldSaysWhatItCosts) {
   EXPECT_GT(steep.alpha_held->excess, 6.63);  // rejected at 99%
   EXPECT_NE(alpha_held_text(1.75, *steep.alpha_held).find("(p = 0.00"), std::string::npos)
       << alpha_held_text(1.75, *steep.alpha_held);
+}
+
+TEST(Export, APhiJ1WithJamsAtManyPhiButNoDivergenceAsksForLongerWatchesBelowThem) {
+  std::vector<std::tuple<double, int, double>> counts;
+  for (const Count& c : kStressCampaignCounts2e3) counts.emplace_back(c.phi, c.events, c.exposure);
+  const PhaseLines lines = fit_lines(runs_of_counts(counts));
+  ASSERT_FALSE(lines.j1.ok);
+  const std::string advice = missing_line_advice(lines.j1, 2e-3, 0.1);
+  EXPECT_EQ(advice.find("It needs at least 4 phi"), std::string::npos) << advice;  // it has 11
+  EXPECT_NE(advice.find("Its 11 phi where flows jammed are there, but they show no divergence"), std::string::npos)
+      << advice;
+  EXPECT_NE(advice.find("fits the counts better than every power law"), std::string::npos) << advice;
+  EXPECT_NE(advice.find("longer watches below the lowest jam (0.6327)"), std::string::npos) << advice;
+  // Too few phi with a jam: what it needs.
+  const PhaseLines few = fit_lines(runs_of_counts({{0.60, 0, 400.0}, {0.62, 1, 300.0}, {0.63, 2, 100.0}}));
+  ASSERT_FALSE(few.j1.ok);
+  EXPECT_NE(missing_line_advice(few.j1, 2e-3, 0.1).find("It needs at least 4 phi"), std::string::npos);
 }
 
 TEST(Line, AnAsymmetricEstimateSaysBothSidesAndASymmetricOneItsPlusMinus) {
