@@ -205,13 +205,22 @@ bool prepare_profile(const FitData& data, Prepared& d, double& events) {
 // The profile's scan: phi_c on a log scale of the gap, from 1e-5 below the
 // edge down to `lowest` (falling with k), and the deviance at each.
 constexpr int kProfileSteps = 240;
+double scan_gap(const Prepared& d, double lowest, int k) { return log_spaced(1e-5, d.edge - lowest, k, kProfileSteps); }
 void profile_scan(const Prepared& d, const Residuals& f, double events, double lowest, std::vector<double>& pcs,
                   std::vector<double>& devs) {
   for (int k = 0; k <= kProfileSteps; ++k) {
-    const double g = log_spaced(1e-5, d.edge - lowest, k, kProfileSteps);
+    const double g = scan_gap(d, lowest, k);
     pcs.push_back(d.edge - g);
     devs.push_back(profile_deviance(d, f, d.q_of(g), events));
   }
+}
+
+// A least the scan found at its k-th gap, refined between its neighbours:
+// golden section of at(log gap).
+template <class F>
+void refine_between_scan_neighbours(const Prepared& d, double lowest, int k, F&& at) {
+  golden_section(std::log(scan_gap(d, lowest, std::max(0, k - 1))),
+                 std::log(scan_gap(d, lowest, std::min(kProfileSteps, k + 1))), at);
 }
 
 }  // namespace
@@ -274,18 +283,16 @@ ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double l
   // neighbours of the best.
   Eigen::VectorXd x(3), best_x(3);
   double held = std::numeric_limits<double>::infinity();
-  auto at = [&](double g) {
-    const double v = deviance_at(d, f, exponent, d.q_of(g), events, x);
+  auto at = [&](double log_gap) {
+    const double v = deviance_at(d, f, exponent, d.q_of(std::exp(log_gap)), events, x);
     if (v < held) held = v, best_x = x;
     return v;
   };
   int best_k = 0;
   for (int k = 0; k <= kProfileSteps; ++k)
-    if (const double v = at(log_spaced(1e-5, d.edge - lowest, k, kProfileSteps)); v <= held) best_k = k;
+    if (const double v = at(std::log(scan_gap(d, lowest, k))); v <= held) best_k = k;
   if (!std::isfinite(held) || !std::isfinite(least)) return out;
-  golden_section(std::log(log_spaced(1e-5, d.edge - lowest, std::max(0, best_k - 1), kProfileSteps)),
-                 std::log(log_spaced(1e-5, d.edge - lowest, std::min(kProfileSteps, best_k + 1), kProfileSteps)),
-                 [&](double log_gap) { return at(std::exp(log_gap)); });
+  refine_between_scan_neighbours(d, lowest, best_k, at);
   out.ok = true;
   out.law.ok = true;
   out.law.phi_c = d.phi_c(best_x[2]);
@@ -316,10 +323,8 @@ ProfiledLaw count_profile_best(const FitData& data, double lowest) {
     if (v < least) least = v, best_x = x;
     return v;
   };
-  const double gap_lo = log_spaced(1e-5, d.edge - lowest, std::max(0, k - 1), kProfileSteps);
-  const double gap_hi = log_spaced(1e-5, d.edge - lowest, std::min(kProfileSteps, k + 1), kProfileSteps);
-  at(std::log(d.edge - pcs[static_cast<std::size_t>(k)]));
-  golden_section(std::log(gap_lo), std::log(gap_hi), at);
+  at(std::log(scan_gap(d, lowest, k)));
+  refine_between_scan_neighbours(d, lowest, k, at);
   out.ok = true;
   out.law.ok = true;
   out.law.phi_c = d.phi_c(best_x[2]);

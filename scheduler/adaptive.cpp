@@ -540,24 +540,45 @@ class TargetPlanner {
   // each tau of flow adding 2 / t_jam (less as the law's exponent is
   // refitted: the rule is re-read every round). None when the rule does not
   // apply, or the watch is done.
+  // Where phi_J1 is not located (not merely unstable: its fit found no
+  // law) and its counts show no divergence (an exponential t_jam fits them
+  // as well: jam_rate_divergence.hpp), the same watch is the one that tells
+  // the two apart: the exponential's t_jam at the highest unjammed flow,
+  // and flow enough there without a jam to put it 4 above the power law's
+  // least (seen: the stress campaign at 2e-3, 20 jams at 11 phi whose fit
+  // did not settle, the exponential's t_jam 7700 tau at its highest
+  // unjammed flow, 0.632).
   struct Watch {
     double phi = 0;    // the highest unjammed flow
     double tau = 0;    // of flow without a jam wanted there
     double each = 0;   // tau: the length of each run
     double t_jam = 0;  // the ruled-out law's at phi
-    PowerLaw law;      // the law it rules out
+    std::string ruled_out;  // "phi_J1 0.6129 (alpha 3.1" or "an exponential t_jam (no divergence; e-fold per 0.0021"
     int runs() const { return static_cast<int>(std::min(std::ceil(tau / each), 1e9)); }
   };
   std::optional<Watch> j1_watch() const {
     const LineFit& f = lines_.j1;
     const double prec = t_.precision_of(Line::J1), top_flow = highest_unjammed_flow();
-    if (!f.ok || !f.error_below_above || !phis_.count(top_flow)) return std::nullopt;
-    if (!(f.error_below_above->first > prec)) return std::nullopt;
+    if (!phis_.count(top_flow)) return std::nullopt;
+    // (An unstable phi_J1 has its law; what it lacks is jams at its points.)
+    if (!f.ok) return f.unstable ? std::nullopt : j1_watch_against_exponential(top_flow);
+    if (!f.error_below_above || !(f.error_below_above->first > prec)) return std::nullopt;
     const ProfiledLaw steep = j1_profiled_law(f, points_, f.phi_c - 2 * prec);
     if (!steep.ok || steep.excess >= 4 || !(top_flow > steep.law.phi_c)) return std::nullopt;
     const double t_jam = evaluate(steep.law, top_flow);
     if (!std::isfinite(t_jam)) return std::nullopt;
-    return Watch{top_flow, 0.5 * (4 - steep.excess) * t_jam, longer(top_flow), t_jam, steep.law};
+    return Watch{top_flow, 0.5 * (4 - steep.excess) * t_jam, longer(top_flow), t_jam,
+                 "phi_J1 " + fmt(steep.law.phi_c) + " (alpha " + fmt(-steep.law.exponent, 3)};
+  }
+  std::optional<Watch> j1_watch_against_exponential(double top_flow) const {
+    const auto& d = lines_.j1.divergence;
+    if (!d || !d->ok) return std::nullopt;
+    const double excess = std::max(0.0, d->deviance_lost);  // the exponential's above the power law's least
+    if (excess >= 4) return std::nullopt;  // rejected already: the fit's own rules decide
+    const double t_jam = d->t_jam_ref * std::exp(-(top_flow - d->phi_ref) / d->efold);
+    if (!std::isfinite(t_jam)) return std::nullopt;
+    return Watch{top_flow, 0.5 * (4 - excess) * t_jam, longer(top_flow), t_jam,
+                 "an exponential t_jam (no divergence; e-fold per " + fmt(d->efold, 2) + " in phi"};
   }
   // The watch's runs, within seeds.min - seeds.max at its phi; they take
   // j1_watch_share of phi_J1's runs in a round. Returns how many were
@@ -567,10 +588,11 @@ class TargetPlanner {
     if (!w) return 0;
     const int runs = std::clamp(w->runs(), a_.seeds_min, a_.seeds_max);
     const std::size_t before = out_.size();
+    const LineFit& f = lines_.j1;
     add(w->phi, "creep", runs,
-        "J1: error " + fmt(lines_.j1.error_below_above->first) + " below it: at the highest unjammed flow, " +
-            fmt(w->tau, 2) + " tau of flow without a jam rule out phi_J1 " + fmt(w->law.phi_c) + " (alpha " +
-            fmt(-w->law.exponent, 3) + ", t_jam " + fmt(w->t_jam, 2) + " there) at 95%",
+        "J1: " + (f.ok ? "error " + fmt(f.error_below_above->first) + " below it" : "not located, no divergence seen") +
+            ": at the highest unjammed flow, " + fmt(w->tau, 2) + " tau of flow without a jam rule out " +
+            w->ruled_out + ", t_jam " + fmt(w->t_jam, 2) + " there) at 95%",
         w->each);
     return out_.size() - before;
   }
@@ -584,8 +606,8 @@ class TargetPlanner {
     const int wanted = w->runs() - std::max(0, placed - finished);  // beyond those placed, unfinished
     if (wanted <= room) return "";
     return "its watch at " + fmt(w->phi) + " needs " + fmt(w->tau, 2) + " tau of flow without a jam (" +
-           std::to_string(w->runs()) + " runs of " + fmt(w->each) + " tau) to rule out phi_J1 " + fmt(w->law.phi_c) +
-           " at 95%, and seeds.max " + std::to_string(a_.seeds_max) + " leaves " + std::to_string(std::max(room, 0)) +
+           std::to_string(w->runs()) + " runs of " + fmt(w->each) + " tau) to rule out " + w->ruled_out +
+           ") at 95%, and seeds.max " + std::to_string(a_.seeds_max) + " leaves " + std::to_string(std::max(room, 0)) +
            " runs there";
   }
   // The watch's share of phi_J1's runs in a round: each side's excess over

@@ -931,5 +931,72 @@ TEST(Adaptive, PhiJ1sLowSideAloneUnmetGetsAllItsRunsAtTheHighestUnjammedFlow) {
   EXPECT_EQ(r.watched, r.runs) << r.listed;
 }
 
+// The stress campaign's creep runs at sigma 2e-3 after 796 runs
+// (results/lines-vs-sigma-8x8x8; each point's unjammed flows at their mean
+// length): 20 jams at 11 phi whose power law does not settle, and an
+// exponential t_jam (e-fold per 0.0021 in phi) fits them better than every
+// power law within reach (JamRateDivergence).
+const std::vector<CreepPoint> kStressCampaignAt2e3{
+    {0.5800, 4, 100, {}},     {0.5913, 4, 100, {}},  {0.6025, 4, 100, {}},
+    {0.6250, 6, 100, {}},     {0.6278, 4, 200, {}},  {0.6306, 6, 166.67, {}},
+    {0.6320, 4, 125, {}, 1},  {0.6327, 4, 400, {29.88}},
+    {0.6334, 6, 166.67, {187.1}, 1},  {0.6341, 5, 400, {42.17}},
+    {0.6348, 17, 376.47, {7.85}, 1},  {0.6355, 9, 177.78, {227.1, 12.91, 40.75, 18.05}, 2},
+    {0.6362, 8, 300, {8.97, 30.97}, 3},  {0.6370, 7, 400, {35.82}},
+    {0.6377, 4, 175, {23.7, 37.84}, 2},  {0.6391, 2, 200, {33.26, 41.26}, 1},
+    {0.6405, 0, 0, {}, 4},    {0.6419, 1, 100, {}, 3},  {0.6443, 0, 0, {38.82, 7.59, 4.11}, 1},
+    {0.6447, 0, 0, {16.85, 13.64}, 2},  {0.6475, 0, 0, {}, 4},  {0.6700, 0, 0, {}, 4}};
+
+// Where phi_J1 is not located and its counts show no divergence, the watch
+// at the highest unjammed flow is the one that would reject the
+// exponential: as many runs as put it 4 in deviance above the power law's
+// least if none jams, first in the round; beyond seeds.max, status says so.
+TEST(Adaptive, AnUnlocatedPhiJ1WithoutADivergenceWatchesTheHighestUnjammedFlowAgainstTheExponential) {
+  const std::vector<RunRecord> runs = creep_runs_of(kStressCampaignAt2e3);
+  const LineFit j1 = fit_lines(runs).j1;
+  ASSERT_FALSE(j1.ok) << "the case this test is about";
+  ASSERT_TRUE(j1.divergence && j1.divergence->ok);
+  ASSERT_LE(j1.divergence->deviance_lost, 0) << to_text(*j1.divergence);
+  const JamRateDivergence& d = *j1.divergence;
+  const double t_exp = d.t_jam_ref * std::exp(-(0.632 - d.phi_ref) / d.efold);
+  EXPECT_GT(t_exp, 4000);  // ~7700 tau: beyond the 500 tau watched there
+  EXPECT_LT(t_exp, 15000);
+
+  auto plan_with = [&](int seeds_max, double t_max_limit) {
+    json j = adaptive_spec();
+    j["adaptive"]["lines"] = {"J1"};
+    j["adaptive"]["phi"] = {{"from", 0.58}, {"to", 0.68}};
+    j["adaptive"]["seeds"] = {{"min", 4}, {"max", seeds_max}};
+    j["adaptive"]["round_tasks"] = 64;  // room for the whole watch in one round
+    j["adaptive"]["t_max_limit"] = t_max_limit;
+    j["protocols"]["creep"]["T_max"] = 100;
+    return propose_round(parse_campaign(j, "spec.json"), 1, runs, placed_of(runs), Spent{}, 60);
+  };
+  const RoundPlan plan = plan_with(40, 400);
+  ASSERT_FALSE(plan.proposals.empty()) << plan.stop_text;
+  const Proposal& first = plan.proposals.front();
+  EXPECT_EQ(first.phi, 0.632);
+  EXPECT_EQ(first.creep_t_max.value_or(0), 250.0);  // twice the longest run there, within t_max_limit
+  EXPECT_NE(first.reason.find("J1: not located, no divergence seen: at the highest unjammed flow, "), std::string::npos)
+      << first.reason;
+  EXPECT_NE(first.reason.find("rule out an exponential t_jam (no divergence; e-fold per 0.0021 in phi"),
+            std::string::npos)
+      << first.reason;
+  const double tau = std::stod(first.reason.substr(first.reason.find("flow, ") + 6));
+  EXPECT_NEAR(tau, 2 * t_exp, 0.05 * tau);  // 4 in deviance, each tau adding 2 / t_jam (2 digits printed)
+  int watched = 0;
+  for (const Proposal& p : plan.proposals) watched += p.phi == 0.632 && p.reason == first.reason;
+  EXPECT_EQ(watched, 40 - 5) << "seeds.max 40 less the 5 runs there";
+  const LineStatus& status = plan.lines.at(0);
+  EXPECT_NE(status.out_of_reach.find("its watch at 0.632 needs"), std::string::npos) << status.out_of_reach;
+  EXPECT_NE(status.out_of_reach.find("to rule out an exponential t_jam"), std::string::npos) << status.out_of_reach;
+  // With room for it, the watch is what it needs and nothing is out of reach.
+  const RoundPlan roomy = plan_with(200, 400);
+  int placed = 0;
+  for (const Proposal& p : roomy.proposals) placed += p.phi == 0.632 && p.reason.find("rule out an exponential") != std::string::npos;
+  EXPECT_EQ(placed, static_cast<int>(std::ceil(2 * t_exp / 250))) << roomy.proposals.front().reason;
+  EXPECT_EQ(roomy.lines.at(0).out_of_reach, "");
+}
+
 }  // namespace
 }  // namespace jamfarm
