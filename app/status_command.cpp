@@ -32,6 +32,7 @@ json line_json(const LineStatus& l) {
   }
   if (!l.flowing_fraction.empty()) j["flowing_fraction"] = l.flowing_fraction;
   if (!l.pressure_cusp.empty()) j["pressure_cusp"] = l.pressure_cusp;
+  if (!l.divergence.empty()) j["divergence"] = l.divergence;
   if (!l.out_of_reach.empty()) j["out_of_reach"] = l.out_of_reach;
   return j;
 }
@@ -138,6 +139,7 @@ void print_adaptive(const json& a) {
       std::cout << "      half the packings flow at: " << l["flowing_fraction"].get<std::string>() << "\n";
     if (l.contains("pressure_cusp"))
       std::cout << "      the jammed packings' pressure has its cusp at: " << l["pressure_cusp"].get<std::string>() << "\n";
+    if (l.contains("divergence")) std::cout << "      its t_jam: " << l["divergence"].get<std::string>() << "\n";
     if (l.contains("out_of_reach"))
       std::cout << "      out of the spec's reach: " << l["out_of_reach"].get<std::string>() << "\n";
   }

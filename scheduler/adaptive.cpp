@@ -162,6 +162,7 @@ class TargetPlanner {
       s.chi2_dof = f.chi2_dof;
       if (l == Line::J2) s.flowing_fraction = to_text(lines_.j2_flowing);
       if (l == Line::J3) s.pressure_cusp = to_text(lines_.j3_cusp);
+      if (l == Line::J1 && f.divergence && f.divergence->ok) s.divergence = to_text(*f.divergence);
       if (l == Line::J1 && wants_unmet(l)) s.out_of_reach = j1_watch_out_of_reach();
       if (const auto end = unconfirmed_bracket_end(l)) {
         s.confirmed = false;

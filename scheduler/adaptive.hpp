@@ -59,6 +59,10 @@ struct LineStatus {
   // (aggregator/pressure_cusp.hpp), as text, beside the Delta L fit; not
   // what the target is judged by.
   std::string pressure_cusp;
+  // phi_J1: whether its counts ask for a divergence at all, against a t_jam
+  // that only grows exponentially (aggregator/jam_rate_divergence.hpp), as
+  // text; empty where no test could be made.
+  std::string divergence;
   // What keeps the target out of the spec's reach, when the planner can
   // tell (phi_J1's watch wanting more runs than seeds.max leaves); empty
   // otherwise.

@@ -990,6 +990,7 @@ TEST(Adaptive, AnUnlocatedPhiJ1WithoutADivergenceWatchesTheHighestUnjammedFlowAg
   const LineStatus& status = plan.lines.at(0);
   EXPECT_NE(status.out_of_reach.find("its watch at 0.632 needs"), std::string::npos) << status.out_of_reach;
   EXPECT_NE(status.out_of_reach.find("to rule out an exponential t_jam"), std::string::npos) << status.out_of_reach;
+  EXPECT_EQ(status.divergence, to_text(d));  // status shows the test the watch answers
   // With room for it, the watch is what it needs and nothing is out of reach.
   const RoundPlan roomy = plan_with(200, 400);
   int placed = 0;
