@@ -215,6 +215,19 @@ void profile_scan(const Prepared& d, const Residuals& f, double events, double l
   }
 }
 
+// The counts prepared for the profile and its scan down to `lowest`.
+struct ScannedProfile {
+  Prepared d;
+  double events = 0;
+  std::vector<double> pcs, devs;
+};
+// False when no event came or `lowest` is not below the data.
+bool scan_profile(const FitData& data, double lowest, ScannedProfile& s) {
+  if (!prepare_profile(data, s.d, s.events) || !(lowest < s.d.edge)) return false;
+  profile_scan(s.d, Residuals(s.d), s.events, lowest, s.pcs, s.devs);
+  return true;
+}
+
 // A least the scan found at its k-th gap, refined between its neighbours:
 // golden section of at(log gap).
 template <class F>
@@ -272,12 +285,12 @@ ProfiledLaw count_profiled_law(const FitData& data, double phi_c, double lowest)
 
 ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double lowest) {
   ProfiledLaw out;
-  Prepared d;
-  double events = 0;
-  if (!prepare_profile(data, d, events) || !(lowest < d.edge)) return out;
+  ScannedProfile scan;
+  if (!scan_profile(data, lowest, scan)) return out;
+  const Prepared& d = scan.d;
+  const double events = scan.events;
+  const std::vector<double>& devs = scan.devs;
   Residuals f(d);
-  std::vector<double> pcs, devs;
-  profile_scan(d, f, events, lowest, pcs, devs);
   const double least = *std::min_element(devs.begin(), devs.end());
   // phi_c over the profile's log scale of the gap, then refined between the
   // neighbours of the best.
@@ -306,12 +319,12 @@ ProfiledLaw count_law_at_exponent(const FitData& data, double exponent, double l
 
 ProfiledLaw count_profile_best(const FitData& data, double lowest) {
   ProfiledLaw out;
-  Prepared d;
-  double events = 0;
-  if (!prepare_profile(data, d, events) || !(lowest < d.edge)) return out;
+  ScannedProfile scan;
+  if (!scan_profile(data, lowest, scan)) return out;
+  const Prepared& d = scan.d;
+  const double events = scan.events;
+  const std::vector<double>& devs = scan.devs;
   Residuals f(d);
-  std::vector<double> pcs, devs;
-  profile_scan(d, f, events, lowest, pcs, devs);
   const auto best = std::min_element(devs.begin(), devs.end());
   if (!std::isfinite(*best)) return out;
   // Refined between the scan's neighbours of its best, in log gap.
