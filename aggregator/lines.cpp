@@ -119,11 +119,26 @@ PowerLaw inflection(const std::vector<PointSummary>& points) {
   const double dof = static_cast<double>(n) - 4.0;
   const double F = chi2_cubic > 0 ? 0.5 * (chi2_line - chi2_cubic) / (chi2_cubic / dof) : 1e300;
   if (!(F > f_critical_2(dof))) {
-    char m[240];
-    std::snprintf(m, sizeof m,
-                  "Delta L falls exponentially over the %d cycle points (a straight line in log Delta L; the cubic "
-                  "improves on it by F = %.2g < %.3g, 95%%): no crossover from slip to plasticity, and no vanishing",
-                  static_cast<int>(n), F, f_critical_2(dof));
+    // The straight line's slope against its error (scaled by the scatter
+    // when that exceeds the errors): a line without one is a flat Delta L,
+    // plastic throughout (seen: the stress campaign at 5e-3, 0.39 - 0.59 D
+    // over 0.6693 - 0.6774), whose crossover from slip lies below them.
+    const Eigen::Matrix2d cov = (line.transpose() * line).inverse() * std::max(1.0, chi2_line / (static_cast<double>(n) - 2));
+    const bool flat = std::abs(l[1]) < 2 * std::sqrt(cov(1, 1));
+    const auto [least, most] = std::minmax_element(d.y.begin(), d.y.end());
+    char m[320];
+    if (flat)
+      std::snprintf(m, sizeof m,
+                    "Delta L is flat over the %d cycle points (%.2g - %.2g D, no trend beyond its errors; the cubic "
+                    "improves on a line by F = %.2g < %.3g, 95%%): plastic throughout, so the crossover from slip, "
+                    "if any, lies below %.4f, the lowest",
+                    static_cast<int>(n), *least, *most, F, f_critical_2(dof), lo);
+    else
+      std::snprintf(m, sizeof m,
+                    "Delta L falls exponentially over the %d cycle points (e-fold per %.2g in phi; a straight line in "
+                    "log Delta L; the cubic improves on it by F = %.2g < %.3g, 95%%): no crossover from slip to "
+                    "plasticity, and no vanishing",
+                    static_cast<int>(n), scale / std::abs(l[1]), F, f_critical_2(dof));
     out.reason = m;
     return out;
   }

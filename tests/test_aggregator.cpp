@@ -1263,6 +1263,14 @@ TEST(Lines, PhiJ3IsTheInflectionOfLogDeltaLWhereSlipGivesWayToPlasticity) {
       fit_lines(cycles(phis, [](double phi) { return 2.5 * std::exp(-(phi - 0.6425) / 0.0075); }, 6), o);
   EXPECT_FALSE(exponential.j3.ok);
   EXPECT_NE(exponential.j3.reason.find("falls exponentially"), std::string::npos) << exponential.j3.reason;
+  EXPECT_NE(exponential.j3.reason.find("e-fold per 0.007"), std::string::npos) << exponential.j3.reason;
+  // Plastic throughout (the stress campaign at 5e-3: 0.39 - 0.59 D over
+  // 0.6693 - 0.6774): flat, and the crossover, if any, lies below them.
+  const PhaseLines plastic =
+      fit_lines(cycles({0.669, 0.670, 0.671, 0.672, 0.673, 0.674, 0.675, 0.676, 0.677}, [](double) { return 0.5; }, 7), o);
+  EXPECT_FALSE(plastic.j3.ok);
+  EXPECT_NE(plastic.j3.reason.find("Delta L is flat over the 9 cycle points"), std::string::npos) << plastic.j3.reason;
+  EXPECT_NE(plastic.j3.reason.find("lies below 0.6690, the lowest"), std::string::npos) << plastic.j3.reason;
 }
 
 TEST(Export, SmallRealCatalogGivesEveryFileAndNonEmptyImages) {
