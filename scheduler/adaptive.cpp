@@ -554,7 +554,7 @@ class TargetPlanner {
     double tau = 0;    // of flow without a jam wanted there
     double each = 0;   // tau: the length of each run
     double t_jam = 0;  // the ruled-out law's at phi
-    std::string ruled_out;  // "phi_J1 0.6129 (alpha 3.1" or "an exponential t_jam (no divergence; e-fold per 0.0021"
+    std::string ruled_out;  // "phi_J1 0.6129 (alpha 3.66)", "an exponential t_jam (no divergence; e-fold per 0.0021 in phi)"
     int runs() const { return static_cast<int>(std::min(std::ceil(tau / each), 1e9)); }
   };
   std::optional<Watch> j1_watch() const {
@@ -569,7 +569,7 @@ class TargetPlanner {
     const double t_jam = evaluate(steep.law, top_flow);
     if (!std::isfinite(t_jam)) return std::nullopt;
     return Watch{top_flow, 0.5 * (4 - steep.excess) * t_jam, longer(top_flow), t_jam,
-                 "phi_J1 " + fmt(steep.law.phi_c) + " (alpha " + fmt(-steep.law.exponent, 3)};
+                 "phi_J1 " + fmt(steep.law.phi_c) + " (alpha " + fmt(-steep.law.exponent, 3) + ")"};
   }
   std::optional<Watch> j1_watch_against_exponential(double top_flow) const {
     const auto& d = lines_.j1.divergence;
@@ -579,7 +579,7 @@ class TargetPlanner {
     const double t_jam = d->t_jam_ref * std::exp(-(top_flow - d->phi_ref) / d->efold);
     if (!std::isfinite(t_jam)) return std::nullopt;
     return Watch{top_flow, 0.5 * (4 - excess) * t_jam, longer(top_flow), t_jam,
-                 "an exponential t_jam (no divergence; e-fold per " + fmt(d->efold, 2) + " in phi"};
+                 "an exponential t_jam (no divergence; e-fold per " + fmt(d->efold, 2) + " in phi)"};
   }
   // The watch's runs, within seeds.min - seeds.max at its phi; they take
   // j1_watch_share of phi_J1's runs in a round. Returns how many were
@@ -593,7 +593,7 @@ class TargetPlanner {
     add(w->phi, "creep", runs,
         "J1: " + (f.ok ? "error " + fmt(f.error_below_above->first) + " below it" : "not located, no divergence seen") +
             ": at the highest unjammed flow, " + fmt(w->tau, 2) + " tau of flow without a jam rule out " +
-            w->ruled_out + ", t_jam " + fmt(w->t_jam, 2) + " there) at 95%",
+            w->ruled_out + " at 95% (its t_jam there " + fmt(w->t_jam, 2) + ")",
         w->each);
     return out_.size() - before;
   }
@@ -608,7 +608,7 @@ class TargetPlanner {
     if (wanted <= room) return "";
     return "its watch at " + fmt(w->phi) + " needs " + fmt(w->tau, 2) + " tau of flow without a jam (" +
            std::to_string(w->runs()) + " runs of " + fmt(w->each) + " tau) to rule out " + w->ruled_out +
-           ") at 95%, and seeds.max " + std::to_string(a_.seeds_max) + " leaves " + std::to_string(std::max(room, 0)) +
+           " at 95%, and seeds.max " + std::to_string(a_.seeds_max) + " leaves " + std::to_string(std::max(room, 0)) +
            " runs there";
   }
   // The watch's share of phi_J1's runs in a round: each side's excess over
