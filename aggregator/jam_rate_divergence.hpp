@@ -14,6 +14,7 @@
 // toward that limit), the profile's least stands for it (alpha up to 12,
 // phi_J1 down to the lowest that is a location): the test is then against
 // the best power law within that reach.
+#include <cmath>
 #include <string>
 
 #include "aggregator/power_law_fit.hpp"
@@ -32,6 +33,7 @@ struct JamRateDivergence {
   double profile_lowest = 0;          // that profile's reach in phi_J1
   double efold = 0;                   // the exponential's: phi per e-fold of t_jam,
   double phi_ref = 0, t_jam_ref = 0;  // t_jam = t_jam_ref exp(-(phi - phi_ref) / efold)
+  double exponential_t_jam(double phi) const { return t_jam_ref * std::exp(-(phi - phi_ref) / efold); }
   double exponential_deviance = 0;
   double deviance_lost = 0;           // exponential - power law (>= 0 up to the fits' reach)
   double p_no_divergence = 1;         // P(chi^2_1 > deviance_lost)

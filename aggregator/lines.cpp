@@ -386,10 +386,11 @@ PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   out.j1 = fit_one(Line::J1, pts, o, creep, J3Method::from_data);
   reject_extrapolated_j1(out.j1, pts);
   out.j1.jam_time_shape = jam_time_shape(runs, o.aggregate);
-  if (!out.j1.data.phi.empty())
-    out.j1.divergence = jam_rate_divergence(out.j1.data, lowest_j1_allowed(out.j1, pts));
-  if (o.alpha_held && !out.j1.data.phi.empty())
-    out.j1.alpha_held = count_law_at_exponent(out.j1.data, -*o.alpha_held, lowest_j1_allowed(out.j1, pts));
+  if (!out.j1.data.phi.empty()) {
+    const double lowest = lowest_j1_allowed(out.j1, pts);  // the reach of phi_J1's profile
+    out.j1.divergence = jam_rate_divergence(out.j1.data, lowest);
+    if (o.alpha_held) out.j1.alpha_held = count_law_at_exponent(out.j1.data, -*o.alpha_held, lowest);
+  }
   out.j2 = fit_one(Line::J2, pts, o, creep, J3Method::from_data);
   out.j2_flowing = flowing_fraction(pts);
   out.j3 = fit_one(Line::J3, pts, o, cycles, J3Method::from_data);

@@ -576,7 +576,7 @@ class TargetPlanner {
     if (!d || !d->ok) return std::nullopt;
     const double excess = std::max(0.0, d->deviance_lost);  // the exponential's above the power law's least
     if (excess >= 4) return std::nullopt;  // rejected already: the fit's own rules decide
-    const double t_jam = d->t_jam_ref * std::exp(-(top_flow - d->phi_ref) / d->efold);
+    const double t_jam = d->exponential_t_jam(top_flow);
     if (!std::isfinite(t_jam)) return std::nullopt;
     return Watch{top_flow, 0.5 * (4 - excess) * t_jam, longer(top_flow), t_jam,
                  "an exponential t_jam (no divergence; e-fold per " + fmt(d->efold, 2) + " in phi)"};

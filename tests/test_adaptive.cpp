@@ -958,7 +958,7 @@ TEST(Adaptive, AnUnlocatedPhiJ1WithoutADivergenceWatchesTheHighestUnjammedFlowAg
   ASSERT_TRUE(j1.divergence && j1.divergence->ok);
   ASSERT_LE(j1.divergence->deviance_lost, 0) << to_text(*j1.divergence);
   const JamRateDivergence& d = *j1.divergence;
-  const double t_exp = d.t_jam_ref * std::exp(-(0.632 - d.phi_ref) / d.efold);
+  const double t_exp = d.exponential_t_jam(0.632);
   EXPECT_GT(t_exp, 4000);  // ~7700 tau: beyond the 500 tau watched there
   EXPECT_LT(t_exp, 15000);
 
