@@ -28,6 +28,7 @@ add_dependencies(test_cli jamfarm)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 30)
 
 jamfarm_test(test_campaign_spec jamfarm_scheduler)
+target_compile_definitions(test_campaign_spec PRIVATE JAMFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 jamfarm_test(test_farm jamfarm_scheduler)
 target_compile_definitions(test_farm PRIVATE JAMFARM_BIN="$<TARGET_FILE:jamfarm>" JAMFARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_farm jamfarm)

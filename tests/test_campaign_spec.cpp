@@ -271,5 +271,22 @@ TEST(CampaignSpec, AStoredSpecMeansWhatTheJamfarmThatWroteItMeant) {
   EXPECT_EQ(parse_campaign(now.canonical, "catalog", SpecOrigin::stored).canonical, now.canonical);
 }
 
+// A spec shipped in campaigns/ or bench/ that no longer parses would fail
+// only when a user runs it; every one is read here as `jamfarm run` reads it.
+TEST(CampaignSpec, EveryShippedSpecIsValid) {
+  int specs = 0;
+  for (const char* dir : {"campaigns", "bench"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(JAMFARM_SOURCE_DIR) + "/" + dir)) {
+      if (entry.path().extension() != ".json") continue;
+      ++specs;
+      EXPECT_NO_THROW({
+        const CampaignSpec spec = read_campaign(entry.path().string());
+        EXPECT_FALSE(plan_tasks(spec, 0.0).tasks.empty()) << entry.path();
+      }) << entry.path();
+    }
+  }
+  EXPECT_GE(specs, 20);  // the folders were found
+}
+
 }  // namespace
 }  // namespace jamfarm
