@@ -377,7 +377,10 @@ bool extrapolated(const LineFit& f) {
 
 PhaseLines fit_lines(const std::vector<RunRecord>& runs, const LineOptions& o) {
   PhaseLines out;
-  if (runs.empty()) return out;
+  if (runs.empty()) {  // e.g. a point an adaptive campaign's spec has just added
+    for (LineFit* f : {&out.j1, &out.j2, &out.j3}) f->reason = "no finished runs at this (sigma, mu)";
+    return out;
+  }
   out.sigma = runs.front().sigma;
   out.mu = runs.front().mu;
   const std::vector<PointSummary> pts = summarize_points(runs, o.aggregate);

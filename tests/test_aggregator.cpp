@@ -398,6 +398,15 @@ std::vector<RunRecord> runs_of_counts(const std::vector<std::tuple<double, int, 
   return runs;
 }
 
+// A point without runs (one an adaptive spec has just added) says so, not "()".
+TEST(Lines, APointWithoutRunsSaysItHasNone) {
+  const PhaseLines lines = fit_lines({});
+  for (const LineFit* f : {&lines.j1, &lines.j2, &lines.j3}) {
+    EXPECT_FALSE(f->ok);
+    EXPECT_EQ(f->reason, "no finished runs at this (sigma, mu)");
+  }
+}
+
 TEST(Lines, PhiJ1sErrorSpansItsProfileInterval) {
   const std::vector<RunRecord> runs = runs_of_counts(kCountsThatStoppedHigh);
   LineOptions o;
