@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How compressed are the contacts? The rms overlap of the creep runs'
 contacts, from their time-averaged normal elastic energy U_n = sum 1/2 kn
-delta^2 and contact number Z (docs: engine/observables.hpp), per (sigma, mu,
+delta^2 and contact number Z (engine/observables.hpp), per (sigma, mu,
 regime) of each catalog given, with the density a uniform compression by
 that overlap adds to a packing of touching grains, phi ((1 + delta/D)^3 - 1)
 ~ 3 phi delta / D. The contact count is taken as Z N / 2, which leaves out
@@ -40,6 +40,6 @@ for path in sys.argv[1:]:
 print()
 print("| catalog | sigma (kn/D) | mu | runs that flowed | their median delta_rms (D) | (1 - delta/D)^3 |")
 print("| --- | --- | --- | --- | --- | --- |")
-for (path, sigma, mu), d in hard_core.items():
+for (path, sigma, mu), d in sorted(hard_core.items()):
     m = statistics.median(d)
     print(f"| {path} | {sigma:g} | {mu:g} | {len(d)} | {m:.4f} | {(1 - m) ** 3:.4f} |")
